@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(cambench VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Benchmark harness for spacecraft collision-avoidance-maneuver policies")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# ISO mode: GNU mode would let GCC contract a*b+c into FMA, changing results between machines.
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CAMBENCH_NATIVE "Optimise for the building machine (-march=native)" ON)
+set(CAMBENCH_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(CAMBENCH_BUILD_TESTS "Build the test suite" ON)
+option(CAMBENCH_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+if(CAMBENCH_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(CAMBENCH_SANITIZE)
+  add_compile_options(-fsanitize=${CAMBENCH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${CAMBENCH_SANITIZE})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunnonlinsolfixedpoint sunnonlinsolnewton
+             sunlinsoldense sunmatrixdense)
+find_package(CLI11 QUIET CONFIG)  # header-only; Debian's package ships a config, older ones may not
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+if(CAMBENCH_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(CAMBENCH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Shared data (reference values, real CDMs, scenario files) lives beside the repository.
+set(CAMBENCH_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Path of the shared/ folder")
+
+# cambench_add_test(NAME SOURCES... LIBS...): one GoogleTest binary, each suite a ctest entry.
+function(cambench_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    CAMBENCH_SHARED_DIR="${CAMBENCH_SHARED_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES ENVIRONMENT "CAMBENCH_SHARED_DIR=${CAMBENCH_SHARED_DIR}")
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(bench)
