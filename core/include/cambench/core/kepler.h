@@ -1,0 +1,49 @@
+// Keplerian elements <-> Cartesian state, anomaly conversions and a robust Kepler solver (SPEC §6).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "cambench/core/types.h"
+
+namespace cambench {
+
+// Osculating elements; angles in radians, wrapped to [0, 2 pi).
+// Degenerate orbits get defined values: a circular orbit has argp = 0 (anomaly measured from the node),
+// an equatorial one has RAAN = 0 (node on the x axis), so no conversion returns NaN.
+struct KeplerianElements {
+  double a_m = 0.0;
+  double e = 0.0;
+  double i_rad = 0.0;
+  double raan_rad = 0.0;
+  double argp_rad = 0.0;
+  double mean_anomaly_rad = 0.0;
+};
+
+// Angle wrapped to [0, 2 pi) and to [-pi, pi).
+double wrap_two_pi(double angle_rad);
+double wrap_pi(double angle_rad);
+
+// Kepler's equation M = E - e sin E for 0 <= e < 1, any M; returns E in the same turn as M.
+double eccentric_from_mean(double mean_anomaly_rad, double e);
+double mean_from_eccentric(double eccentric_anomaly_rad, double e);
+double true_from_eccentric(double eccentric_anomaly_rad, double e);
+double eccentric_from_true(double true_anomaly_rad, double e);
+double true_from_mean(double mean_anomaly_rad, double e);
+double mean_from_true(double true_anomaly_rad, double e);
+
+// Throws std::invalid_argument when e is not in [0, 1), a <= 0 or a value is not finite.
+CartesianState elements_to_state(const KeplerianElements& elements, double mu_m3ps2);
+// Throws std::invalid_argument when the state is not a closed orbit (e >= 1) or not finite.
+KeplerianElements state_to_elements(const CartesianState& state, double mu_m3ps2);
+
+// Why these elements are not an orbit about a body of this radius (perigee inside it, e >= 1, ...),
+// or nothing when they are.
+std::optional<std::string> orbit_problem(const KeplerianElements& elements, double body_radius_m);
+
+// Two-body motion: the same elements with the mean anomaly advanced by n dt.
+KeplerianElements kepler_advance(const KeplerianElements& elements, double mu_m3ps2, double dt_s);
+// Two-body propagation of a state by dt (analytic, via the elements).
+CartesianState kepler_propagate(const CartesianState& state, double mu_m3ps2, double dt_s);
+
+}  // namespace cambench
