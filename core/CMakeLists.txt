@@ -1,0 +1,40 @@
+add_library(cambench_core
+  constants.cpp
+  force_model.cpp
+  format.cpp
+  frames.cpp
+  kepler.cpp
+  propagator.cpp
+  short_vector_kernels.cpp
+  spec_string.cpp
+)
+add_library(cambench::core ALIAS cambench_core)
+target_include_directories(cambench_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(cambench_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint SUNDIALS::sunnonlinsolnewton
+          SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
+set_target_properties(cambench_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Test and benchmark helpers (random orbits, independent reference solutions, planted conjunctions).
+if(CAMBENCH_BUILD_TESTS OR CAMBENCH_BUILD_BENCHMARKS)
+  add_library(cambench_core_testing STATIC test_support.cpp)
+  target_link_libraries(cambench_core_testing PUBLIC cambench_core)
+  target_include_directories(cambench_core_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+
+if(CAMBENCH_BUILD_TESTS)
+  cambench_add_test(cambench_core_test
+    SOURCES
+      kepler_test.cpp
+      frames_test.cpp
+      force_model_test.cpp
+      format_test.cpp
+      propagator_test.cpp
+      short_vector_kernels_test.cpp
+      closest_approach_test.cpp
+      spec_string_test.cpp
+    LIBS cambench_core_testing SUNDIALS::cvode SUNDIALS::nvecserial)
+endif()

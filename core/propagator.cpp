@@ -1,0 +1,475 @@
+#include "cambench/core/propagator.h"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "cambench/core/format.h"
+#include "force_model_eval.h"
+#include "short_vector_kernels.h"
+
+namespace cambench {
+namespace {
+
+// RAII owners of every SUNDIALS object: freed in reverse order of creation by the members' order.
+struct ContextDeleter {
+  void operator()(SUNContext ctx) const { SUNContext_Free(&ctx); }
+};
+struct VectorDeleter {
+  void operator()(N_Vector v) const { N_VDestroy(v); }
+};
+struct CvodeDeleter {
+  void operator()(void* mem) const { CVodeFree(&mem); }
+};
+struct NonlinearSolverDeleter {
+  void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
+};
+struct LinearSolverDeleter {
+  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
+};
+struct MatrixDeleter {
+  void operator()(SUNMatrix m) const { SUNMatDestroy(m); }
+};
+using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
+using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
+using CvodePtr = std::unique_ptr<void, CvodeDeleter>;
+using NonlinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverDeleter>;
+using LinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
+using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
+
+constexpr int kStateSize = 6;
+constexpr int kStmSize = 36;
+
+}  // namespace
+
+PropagatorOptions PropagatorOptions::for_rtol(double rtol) {
+  PropagatorOptions o;
+  o.rtol = rtol;
+  o.atol_position_m = rtol * 1e4;
+  o.atol_velocity_mps = rtol * 10.0;
+  return o;
+}
+
+bool PropagatorOptions::IsValid(std::string* error) const {
+  const auto fail = [error](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!(rtol > 0.0 && rtol < 1e-2)) return fail("rtol must be in (0, 1e-2), got " + format_double(rtol));
+  if (!(atol_position_m > 0.0) || !std::isfinite(atol_position_m))
+    return fail("atol_position_m must be positive");
+  if (!(atol_velocity_mps > 0.0) || !std::isfinite(atol_velocity_mps)) {
+    return fail("atol_velocity_mps must be positive");
+  }
+  if (!(atol_stm > 0.0) || !std::isfinite(atol_stm)) return fail("atol_stm must be positive");
+  if (!(nonlinear_convergence_coefficient > 0.0 && nonlinear_convergence_coefficient <= 1.0)) {
+    return fail("nonlinear_convergence_coefficient must be in (0, 1]");
+  }
+  if (max_nonlinear_iterations < 1) return fail("max_nonlinear_iterations must be positive");
+  if (max_order < 1 || max_order > 12) return fail("max_order must be in 1..12 for the Adams method");
+  if (max_steps_per_call < 1) return fail("max_steps_per_call must be positive");
+  return true;
+}
+
+struct Propagator::Impl {
+  Impl(ForceModel m, PropagatorOptions o) : model(std::move(m)), options(o) {}
+
+  ForceModel model;
+  PropagatorOptions options;
+  std::vector<DragProperties> drag;
+  int n = 0;          // objects
+  int primary = -1;   // watched object, -1 when not watching
+  double t = 0.0;     // current epoch (the integrator sits exactly here unless sampling)
+  int direction = 0;  // +1 / -1 once integrating, 0 right after (re)initialisation
+  std::vector<CartesianState> states;
+  long reinits = 0;
+  std::string last_error;
+
+  ContextPtr ctx;
+  VectorPtr y;
+  VectorPtr abstol;
+  CvodePtr cvode;
+  NonlinearSolverPtr nls;
+  MatrixPtr matrix;
+  LinearSolverPtr linear_solver;
+
+  int size() const { return n * (kStateSize + (options.compute_stm ? kStmSize : 0)); }
+  double* data() const { return N_VGetArrayPointer(y.get()); }
+
+  void check(int flag, const char* what) const {
+    if (flag < 0) {
+      std::ostringstream msg;
+      msg << "CVODE " << what << " failed (" << CVodeGetReturnFlagName(flag) << ")";
+      if (!last_error.empty()) msg << ": " << last_error;
+      msg << " at t = " << format_double(t) << " s";
+      throw PropagationError(msg.str());
+    }
+  }
+
+  void load_states() {
+    const double* y_data = data();
+    for (int k = 0; k < n; ++k) {
+      states[k].position_m = Eigen::Map<const Vec3>(y_data + kStateSize * k);
+      states[k].velocity_mps = Eigen::Map<const Vec3>(y_data + kStateSize * k + 3);
+    }
+  }
+
+  static int rhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user_data) {
+    const Impl& self = *static_cast<const Impl*>(user_data);
+    const double* x = N_VGetArrayPointer(y);
+    double* dx = N_VGetArrayPointer(ydot);
+    const int n = self.n;
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Map<const Vec3> r(x + kStateSize * k), v(x + kStateSize * k + 3);
+      const double r2 = r.squaredNorm();
+      if (!(r2 > 1.0) || !std::isfinite(r2)) return -1;  // at the centre or non-finite: unrecoverable
+      Eigen::Map<Vec3>(dx + kStateSize * k) = v;
+      if (!self.options.compute_stm) {
+        Eigen::Map<Vec3>(dx + kStateSize * k + 3) =
+            detail::total_acceleration<double>(self.model, self.drag[k], Vec3(r), Vec3(v));
+        continue;
+      }
+      Vec3 a;
+      Mat3 da_dr, da_dv;
+      self.model.acceleration_jacobian(r, v, self.drag[k], &a, &da_dr, &da_dv);
+      Eigen::Map<Vec3>(dx + kStateSize * k + 3) = a;
+      // Phi' = A Phi with A = [[0, I], [da/dr, da/dv]].
+      const Eigen::Map<const Mat6> phi(x + kStateSize * n + kStmSize * k);
+      Eigen::Map<Mat6> dphi(dx + kStateSize * n + kStmSize * k);
+      dphi.topRows<3>() = phi.bottomRows<3>();
+      dphi.bottomRows<3>() = da_dr * phi.topRows<3>() + da_dv * phi.bottomRows<3>();
+    }
+    return 0;
+  }
+
+  // Switching functions: first |r_k|^2 - R^2 for every object (surface impact, crossing downwards),
+  // then, when watching, g_k = (r_k - r_p) . (v_k - v_p) for each k != primary (closest approach,
+  // crossing upwards), in object order.
+  static int roots(sunrealtype /*t*/, N_Vector y, sunrealtype* gout, void* user_data) {
+    const Impl& self = *static_cast<const Impl*>(user_data);
+    const double* x = N_VGetArrayPointer(y);
+    const double surface2 = self.model.constants().radius_m * self.model.constants().radius_m;
+    for (int k = 0; k < self.n; ++k)
+      gout[k] = Eigen::Map<const Vec3>(x + kStateSize * k).squaredNorm() - surface2;
+    if (self.primary < 0) return 0;
+    const Eigen::Map<const Vec3> rp(x + kStateSize * self.primary), vp(x + kStateSize * self.primary + 3);
+    int out = self.n;
+    for (int k = 0; k < self.n; ++k) {
+      if (k == self.primary) continue;
+      const Eigen::Map<const Vec3> r(x + kStateSize * k), v(x + kStateSize * k + 3);
+      gout[out++] = (r - rp).dot(v - vp);
+    }
+    return 0;
+  }
+
+  static void error_handler(int /*code*/, const char* /*module*/, const char* function, char* msg,
+                            void* data) {
+    static_cast<Impl*>(data)->last_error = std::string(function) + ": " + msg;
+  }
+
+  void create() {
+    SUNContext raw_ctx = nullptr;
+    if (SUNContext_Create(nullptr, &raw_ctx) != 0) throw PropagationError("SUNContext_Create failed");
+    ctx.reset(raw_ctx);
+    y.reset(N_VNew_Serial(size(), ctx.get()));
+    abstol.reset(N_VNew_Serial(size(), ctx.get()));
+    if (!y || !abstol) throw PropagationError("cannot allocate CVODE vectors");
+    // CVODE clones its work vectors from y, so they all inherit the short-vector kernels.
+    detail::use_short_vector_kernels(y.get());
+    double* tol = N_VGetArrayPointer(abstol.get());
+    for (int k = 0; k < n; ++k) {
+      for (int j = 0; j < 3; ++j) {
+        tol[kStateSize * k + j] = options.atol_position_m;
+        tol[kStateSize * k + 3 + j] = options.atol_velocity_mps;
+      }
+    }
+    if (options.compute_stm) {
+      std::fill(tol + kStateSize * n, tol + size(), options.atol_stm);
+    }
+    write_states_to_y();
+    if (options.compute_stm) set_stm_identity();
+
+    cvode.reset(CVodeCreate(CV_ADAMS, ctx.get()));
+    if (!cvode) throw PropagationError("CVodeCreate failed");
+    void* mem = cvode.get();
+    check(CVodeSetErrHandlerFn(mem, &Impl::error_handler, this), "SetErrHandlerFn");
+    check(CVodeInit(mem, &Impl::rhs, t, y.get()), "Init");
+    check(CVodeSetUserData(mem, this), "SetUserData");
+    check(CVodeSVtolerances(mem, options.rtol, abstol.get()), "SVtolerances");
+    check(CVodeSetMaxOrd(mem, options.max_order), "SetMaxOrd");
+    check(CVodeSetMaxNumSteps(mem, options.max_steps_per_call), "SetMaxNumSteps");
+    check(CVodeSetNonlinConvCoef(mem, options.nonlinear_convergence_coefficient), "SetNonlinConvCoef");
+    arm_roots();
+    if (options.iteration == PropagatorOptions::Iteration::kFixedPoint) {
+      nls.reset(SUNNonlinSol_FixedPoint(y.get(), 0, ctx.get()));
+      if (!nls) throw PropagationError("SUNNonlinSol_FixedPoint failed");
+      check(CVodeSetNonlinearSolver(mem, nls.get()), "SetNonlinearSolver");
+      check(CVodeSetMaxNonlinIters(mem, options.max_nonlinear_iterations), "SetMaxNonlinIters");
+    } else {
+      // Newton with a dense, finite-difference Jacobian (CVODE's default difference quotient).
+      nls.reset(SUNNonlinSol_Newton(y.get(), ctx.get()));
+      matrix.reset(SUNDenseMatrix(size(), size(), ctx.get()));
+      linear_solver.reset(SUNLinSol_Dense(y.get(), matrix.get(), ctx.get()));
+      if (!nls || !matrix || !linear_solver) throw PropagationError("cannot create the Newton solver");
+      check(CVodeSetNonlinearSolver(mem, nls.get()), "SetNonlinearSolver");
+      check(CVodeSetLinearSolver(mem, linear_solver.get(), matrix.get()), "SetLinearSolver");
+      check(CVodeSetMaxNonlinIters(mem, options.max_nonlinear_iterations), "SetMaxNonlinIters");
+    }
+  }
+
+  void write_states_to_y() {
+    double* y_data = data();
+    for (int k = 0; k < n; ++k) {
+      Eigen::Map<Vec3>(y_data + kStateSize * k) = states[k].position_m;
+      Eigen::Map<Vec3>(y_data + kStateSize * k + 3) = states[k].velocity_mps;
+    }
+  }
+
+  void set_stm_identity() {
+    double* y_data = data();
+    for (int k = 0; k < n; ++k) Eigen::Map<Mat6>(y_data + kStateSize * n + kStmSize * k).setIdentity();
+  }
+
+  // Restart at the current epoch from y (after a burn, an STM reset or a change of direction).
+  void reinit() {
+    check(CVodeReInit(cvode.get(), t, y.get()), "ReInit");
+    direction = 0;
+    ++reinits;
+  }
+
+  int root_count() const { return n + (primary >= 0 ? n - 1 : 0); }
+
+  void arm_roots() {
+    const int count = root_count();
+    check(CVodeRootInit(cvode.get(), count, &Impl::roots), "RootInit");
+    std::vector<int> direction_of(static_cast<std::size_t>(count), 1);  // minima of distance
+    std::fill(direction_of.begin(), direction_of.begin() + n, -1);      // going below the surface
+    check(CVodeSetRootDirection(cvode.get(), direction_of.data()), "SetRootDirection");
+    check(CVodeSetNoInactiveRootWarn(cvode.get()), "SetNoInactiveRootWarn");
+  }
+
+  // With `at_surface`, that object has just reached the surface (an impact root): report it even
+  // though round-off may leave it a hair above.
+  void check_above_surface(int at_surface = -1) const {
+    const double surface = model.constants().radius_m;
+    for (int k = 0; k < n; ++k) {
+      const double r = states[k].position_m.norm();
+      if (!(r > surface) || k == at_surface) {
+        std::ostringstream msg;
+        msg << "object " << k << " fell below the Earth's surface (radius " << format_double(surface)
+            << " m; r = " << format_double(r) << " m) at t = " << format_double(t) << " s";
+        throw PropagationError(msg.str());
+      }
+    }
+  }
+
+  // Handles the roots CVODE just returned at t_root (y holds the state there): an impact is an error,
+  // a closest approach is recorded.
+  void record_roots(double t_root, std::vector<ClosestApproach>* events) {
+    std::vector<int> found(static_cast<std::size_t>(root_count()), 0);
+    check(CVodeGetRootInfo(cvode.get(), found.data()), "GetRootInfo");
+    for (int k = 0; k < n; ++k) {
+      if (found[static_cast<std::size_t>(k)] != 0) {
+        t = t_root;
+        load_states();
+        check_above_surface(k);
+      }
+    }
+    if (primary < 0 || events == nullptr) return;
+    const double* x = data();
+    const Eigen::Map<const Vec3> rp(x + kStateSize * primary), vp(x + kStateSize * primary + 3);
+    int slot = n;
+    for (int k = 0; k < n; ++k) {
+      if (k == primary) continue;
+      if (found[static_cast<std::size_t>(slot++)] > 0) {
+        ClosestApproach ca;
+        ca.object = k;
+        ca.tca_s = t_root;
+        ca.primary = {rp, vp};
+        ca.secondary = {Eigen::Map<const Vec3>(x + kStateSize * k),
+                        Eigen::Map<const Vec3>(x + kStateSize * k + 3)};
+        ca.miss_m = (ca.secondary.position_m - ca.primary.position_m).norm();
+        ca.relative_speed_mps = (ca.secondary.velocity_mps - ca.primary.velocity_mps).norm();
+        events->push_back(ca);
+      }
+    }
+  }
+
+  // Advances CVODE to t_out; its last step ends exactly at stop_time (which lies at or beyond t_out, or
+  // is infinite for none). When CVODE passes t_out, y is its interpolant there.
+  void advance(double t_out, double stop_time, std::vector<ClosestApproach>* events) {
+    if (t_out == t) return;
+    const int wanted = t_out > t ? 1 : -1;
+    if (direction != 0 && wanted != direction) reinit();  // CVODE cannot turn back: restart here
+    const double span = std::abs(t_out - t);
+    if (direction == 0 && span <= 1e-9 * std::max(1.0, std::abs(t))) {
+      tiny_step(t_out);
+      return;
+    }
+    direction = wanted;
+    // 6.4.1 has no CVodeClearStopTime and keeps an old stop time armed, so every call sets one; "none"
+    // is a stop time far beyond the target.
+    if (!std::isfinite(stop_time)) stop_time = t_out + direction * 1e12;
+    check(CVodeSetStopTime(cvode.get(), stop_time), "SetStopTime");
+    while (true) {
+      sunrealtype t_reached = t;
+      last_error.clear();
+      const int flag = CVode(cvode.get(), t_out, y.get(), &t_reached, CV_NORMAL);
+      check(flag, "integration");
+      t = t_reached;
+      if (flag == CV_ROOT_RETURN) {
+        record_roots(t_reached, events);
+        continue;
+      }
+      break;
+    }
+    t = t_out;
+    load_states();
+    check_above_surface();
+  }
+
+  // Too short for CVODE to start (CV_TOO_CLOSE): a second-order Taylor step, exact to O(dt^3).
+  void tiny_step(double t_out) {
+    const double dt = t_out - t;
+    for (int k = 0; k < n; ++k) {
+      const Vec3 a = model.acceleration(states[k].position_m, states[k].velocity_mps, drag[k]);
+      states[k].position_m += states[k].velocity_mps * dt + 0.5 * a * dt * dt;
+      states[k].velocity_mps += a * dt;
+    }
+    t = t_out;
+    write_states_to_y();
+    reinit();
+  }
+};
+
+Propagator::Propagator(ForceModel model, double t0_s, std::vector<CartesianState> states,
+                       PropagatorOptions options, std::vector<DragProperties> drag)
+    : impl_(std::make_unique<Impl>(std::move(model), options)) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("propagator options: " + why);
+  if (states.empty()) throw std::invalid_argument("propagator needs at least one object");
+  if (!std::isfinite(t0_s)) throw std::invalid_argument("initial epoch is not finite");
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    if (!states[k].is_finite())
+      throw std::invalid_argument("state of object " + std::to_string(k) + " is not finite");
+  }
+  if (drag.empty()) drag.assign(states.size(), impl_->model.default_drag());
+  if (drag.size() != states.size()) {
+    throw std::invalid_argument("drag properties given for " + std::to_string(drag.size()) +
+                                " objects, states for " + std::to_string(states.size()));
+  }
+  Impl& s = *impl_;
+  s.n = static_cast<int>(states.size());
+  s.t = t0_s;
+  s.states = std::move(states);
+  s.drag = std::move(drag);
+  s.check_above_surface();
+  s.create();
+}
+
+Propagator::~Propagator() = default;
+Propagator::Propagator(Propagator&&) noexcept = default;
+Propagator& Propagator::operator=(Propagator&&) noexcept = default;
+
+double Propagator::time_s() const { return impl_->t; }
+int Propagator::object_count() const { return impl_->n; }
+const CartesianState& Propagator::state(int object) const {
+  return impl_->states.at(static_cast<std::size_t>(object));
+}
+const std::vector<CartesianState>& Propagator::states() const { return impl_->states; }
+const ForceModel& Propagator::force_model() const { return impl_->model; }
+const PropagatorOptions& Propagator::options() const { return impl_->options; }
+
+PropagatorStats Propagator::stats() const {
+  PropagatorStats s;
+  long value = 0;
+  CVodeGetNumSteps(impl_->cvode.get(), &value);
+  s.steps = value;
+  CVodeGetNumRhsEvals(impl_->cvode.get(), &value);
+  s.rhs_evaluations = value;
+  CVodeGetNumGEvals(impl_->cvode.get(), &value);
+  s.root_evaluations = value;
+  s.reinits = impl_->reinits;
+  return s;
+}
+
+void Propagator::watch_closest_approaches(int primary) {
+  if (primary < 0 || primary >= impl_->n) throw std::out_of_range("primary object index out of range");
+  impl_->primary = primary;
+  impl_->arm_roots();
+}
+
+std::vector<ClosestApproach> Propagator::propagate_to(double t_s, Landing landing) {
+  if (!std::isfinite(t_s)) throw std::invalid_argument("target epoch is not finite");
+  std::vector<ClosestApproach> events;
+  const double stop_time = landing == Landing::kExact ? t_s : std::numeric_limits<double>::infinity();
+  impl_->advance(t_s, stop_time, &events);
+  return events;
+}
+
+std::vector<ClosestApproach> Propagator::sample(std::span<const double> grid_s, const SampleVisitor& visit) {
+  std::vector<ClosestApproach> events;
+  if (grid_s.empty()) return events;
+  const double sign = grid_s.back() >= impl_->t ? 1.0 : -1.0;
+  double previous = impl_->t;
+  for (double g : grid_s) {
+    if (!std::isfinite(g) || sign * (g - previous) < 0.0) {
+      throw std::invalid_argument("sample grid must be finite and monotone from the current epoch");
+    }
+    previous = g;
+  }
+  for (double g : grid_s) {
+    impl_->advance(g, grid_s.back(), &events);
+    if (visit) visit(g, impl_->states);
+  }
+  return events;
+}
+
+void Propagator::apply_burn(int object, const Vec3& dv_inertial_mps) {
+  if (object < 0 || object >= impl_->n) throw std::out_of_range("object index out of range");
+  if (!dv_inertial_mps.allFinite()) throw std::invalid_argument("burn delta-v is not finite");
+  Impl& s = *impl_;
+  s.states[static_cast<std::size_t>(object)].velocity_mps += dv_inertial_mps;
+  Eigen::Map<Vec3>(s.data() + kStateSize * object + 3) =
+      s.states[static_cast<std::size_t>(object)].velocity_mps;
+  s.reinit();
+}
+
+Mat6 Propagator::stm(int object) const {
+  if (!impl_->options.compute_stm) throw std::logic_error("the state-transition matrix was not requested");
+  if (object < 0 || object >= impl_->n) throw std::out_of_range("object index out of range");
+  return Eigen::Map<const Mat6>(impl_->data() + kStateSize * impl_->n + kStmSize * object);
+}
+
+void Propagator::reset_stm() {
+  if (!impl_->options.compute_stm) throw std::logic_error("the state-transition matrix was not requested");
+  impl_->set_stm_identity();
+  impl_->reinit();
+}
+
+std::vector<ClosestApproach> find_conjunctions(const ForceModel& model, double t0_s,
+                                               const std::vector<CartesianState>& states, double t_end_s,
+                                               int primary, const ConjunctionScreening& screening,
+                                               const PropagatorOptions& options) {
+  if (!(t_end_s >= t0_s)) throw std::invalid_argument("screening window ends before it starts");
+  Propagator propagator(model, t0_s, states, options);
+  propagator.watch_closest_approaches(primary);
+  std::vector<ClosestApproach> all = propagator.propagate_to(t_end_s + screening.end_margin_s);
+  std::vector<ClosestApproach> kept;
+  for (const ClosestApproach& ca : all) {
+    if (ca.miss_m < screening.screening_distance_m) kept.push_back(ca);
+  }
+  return kept;
+}
+
+}  // namespace cambench

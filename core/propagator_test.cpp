@@ -1,0 +1,300 @@
+#include "cambench/core/propagator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "cambench/core/kepler.h"
+#include "test_support.h"
+
+namespace cambench {
+namespace {
+
+constexpr double kDay = 86400.0;
+constexpr double kPi = std::numbers::pi;
+
+const Constants& egm96() { return constants_by_name("egm96"); }
+double mu() { return egm96().mu_m3ps2; }
+
+TEST(PropagatorOptionsTest, ValidatesEveryField) {
+  std::string why;
+  EXPECT_TRUE(PropagatorOptions{}.IsValid(&why));
+  PropagatorOptions o;
+  o.rtol = 0.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("rtol"), std::string::npos);
+  o = {};
+  o.atol_position_m = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = {};
+  o.max_order = 13;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_THROW(Propagator(ForceModel(egm96()), 0.0, {{Vec3(7e6, 0, 0), Vec3(0, 7.5e3, 0)}}, o),
+               std::invalid_argument);
+  EXPECT_THROW(Propagator(ForceModel(egm96()), 0.0, {}), std::invalid_argument);
+}
+
+// Two-body, 1 day from LEO states at the default tolerance vs the analytic Kepler solution.
+TEST(PropagatorTest, TwoBodyMatchesKeplerOverOneDay) {
+  testing::TestRandom rng(42);
+  for (int trial = 0; trial < 8; ++trial) {
+    const KeplerianElements el = testing::random_leo(rng, trial % 2 ? 0.1 : 0.002);
+    const CartesianState s0 = elements_to_state(el, mu());
+    Propagator p(ForceModel(egm96()), 0.0, {s0});
+    p.propagate_to(kDay);
+    const CartesianState expected = elements_to_state(kepler_advance(el, mu(), kDay), mu());
+    EXPECT_LT((p.state(0).position_m - expected.position_m).norm(), 1.0) << "trial " << trial;
+    EXPECT_LT((p.state(0).velocity_mps - expected.velocity_mps).norm(), 1e-3);
+  }
+}
+
+TEST(PropagatorTest, TwoBodyConservesEnergyAndAngularMomentum) {
+  const CartesianState s0 = elements_to_state({7.0e6, 0.01, 0.9, 0.3, 0.2, 0.1}, mu());
+  const auto energy = [](const CartesianState& s) {
+    return 0.5 * s.velocity_mps.squaredNorm() - mu() / s.position_m.norm();
+  };
+  const Vec3 h0 = s0.position_m.cross(s0.velocity_mps);
+  const double e0 = energy(s0);
+  std::vector<double> grid;
+  for (int k = 1; k <= 288; ++k) grid.push_back(300.0 * k);
+  double worst_energy = 0.0, worst_h = 0.0;
+  Propagator p(ForceModel(egm96()), 0.0, {s0});
+  p.sample(grid, [&](double, const std::vector<CartesianState>& s) {
+    worst_energy = std::max(worst_energy, std::abs(energy(s[0]) / e0 - 1.0));
+    worst_h = std::max(worst_h, (s[0].position_m.cross(s[0].velocity_mps) - h0).norm() / h0.norm());
+  });
+  EXPECT_LT(worst_energy, 1e-9);
+  EXPECT_LT(worst_h, 1e-9);
+  EXPECT_DOUBLE_EQ(p.time_s(), kDay);
+}
+
+// J2 over one day against a fixed-step RK4 integration (independent code, step 1 s).
+TEST(PropagatorTest, J2MatchesAnIndependentIntegration) {
+  const CartesianState s0 = elements_to_state({6.9e6, 0.005, 1.2, 0.4, 0.6, 2.0}, mu());
+  Propagator p(ForceModel::parse("j2", egm96()), 0.0, {s0});
+  p.propagate_to(kDay);
+  const CartesianState reference = testing::rk4_j2(s0, mu(), egm96().radius_m, egm96().j(2), kDay, 1.0);
+  EXPECT_LT((p.state(0).position_m - reference.position_m).norm(), 1.0);
+}
+
+// Secular drift of RAAN and argp under J2 against the first-order analytic rates, within 1 %.
+TEST(PropagatorTest, J2SecularRatesMatchTheory) {
+  const KeplerianElements el{7.5e6, 0.05, 50.0 * kPi / 180.0, 0.5, 1.0, 0.0};
+  const double n = std::sqrt(mu() / std::pow(el.a_m, 3));
+  const double p_semi = el.a_m * (1 - el.e * el.e);
+  const double k = n * egm96().j(2) * std::pow(egm96().radius_m / p_semi, 2);
+  const double raan_rate = -1.5 * k * std::cos(el.i_rad);
+  const double argp_rate = 0.75 * k * (5.0 * std::pow(std::cos(el.i_rad), 2) - 1.0);
+
+  // Least-squares slope of the unwrapped osculating angles over 10 days (short-period terms average out).
+  std::vector<double> grid;
+  for (int i = 1; i <= 14400; ++i) grid.push_back(60.0 * i);
+  std::vector<double> t, raan, argp;
+  Propagator prop(ForceModel::parse("j2", egm96()), 0.0, {elements_to_state(el, mu())});
+  prop.sample(grid, [&](double ti, const std::vector<CartesianState>& s) {
+    const KeplerianElements e = state_to_elements(s[0], mu());
+    const auto unwrap = [](std::vector<double>& v, double x) {
+      if (!v.empty()) x = v.back() + wrap_pi(x - v.back());
+      v.push_back(x);
+    };
+    t.push_back(ti);
+    unwrap(raan, e.raan_rad);
+    unwrap(argp, e.argp_rad);
+  });
+  const auto slope = [&](const std::vector<double>& y) {
+    double mt = 0, my = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) mt += t[i], my += y[i];
+    mt /= t.size(), my /= t.size();
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      num += (t[i] - mt) * (y[i] - my), den += (t[i] - mt) * (t[i] - mt);
+    return num / den;
+  };
+  EXPECT_NEAR(slope(raan) / raan_rate, 1.0, 0.01);
+  EXPECT_NEAR(slope(argp) / argp_rate, 1.0, 0.01);
+}
+
+// A burn half-way through the day, against the analytic two-body answer: < 0.1 m after 1 day.
+TEST(PropagatorTest, BurnMidArcMatchesAnalyticTwoBody) {
+  const CartesianState s0 = elements_to_state({7.1e6, 0.002, 0.7, 1.0, 0.5, 0.25}, mu());
+  const Vec3 dv(0.3, -0.7, 1.1);
+  const double t_burn = 43210.5;
+  // The reference tolerance is tighter than the default, so the comparison tests the burn, not rtol.
+  PropagatorOptions tight;
+  tight.rtol = 1e-12;
+  tight.atol_position_m = 1e-6;
+  tight.atol_velocity_mps = 1e-9;
+  Propagator p(ForceModel(egm96()), 0.0, {s0}, tight);
+  p.propagate_to(t_burn);
+  EXPECT_EQ(p.time_s(), t_burn);
+  p.apply_burn(0, dv);
+  p.propagate_to(kDay);
+  CartesianState expected = kepler_propagate(s0, mu(), t_burn);
+  expected.velocity_mps += dv;
+  expected = kepler_propagate(expected, mu(), kDay - t_burn);
+  EXPECT_LT((p.state(0).position_m - expected.position_m).norm(), 0.1);
+
+  // And at the default tolerance, it stays within the 1 m budget of the two-body test.
+  Propagator q(ForceModel(egm96()), 0.0, {s0});
+  q.propagate_to(t_burn);
+  q.apply_burn(0, dv);
+  q.propagate_to(kDay);
+  EXPECT_LT((q.state(0).position_m - expected.position_m).norm(), 1.0);
+}
+
+// ../shared/reference/README.md: the Space Navigator burn of (1, 1, 1) m/s.
+TEST(PropagatorTest, SpaceNavigatorBurnVector) {
+  const double mu_sn = 3.986008e14;
+  Constants c = egm96();
+  c.mu_m3ps2 = mu_sn;
+  const CartesianState s0 = elements_to_state({7.8e6, 0.001, kPi / 180.0, 0.0, 0.0, 0.0}, mu_sn);
+  Propagator p(ForceModel(c), 6600.0 * kDay, {s0});
+  p.apply_burn(0, Vec3(1.0, 1.0, 1.0));
+  const KeplerianElements el = state_to_elements(p.state(0), mu_sn);
+  EXPECT_NEAR(el.a_m, 7802223.307087888, 1e-6);
+  EXPECT_NEAR(el.e, 0.0012922495763325007, 1e-15);
+  EXPECT_NEAR(el.i_rad, 0.017590560250921223, 1e-14);
+  EXPECT_NEAR(el.argp_rad, 6.174706362516025, 1e-11);
+  EXPECT_NEAR(el.mean_anomaly_rad, 0.10819939983993268, 1e-11);
+}
+
+TEST(PropagatorTest, BackwardsAndForwardsAgree) {
+  const CartesianState s0 = elements_to_state({7.3e6, 0.01, 0.3, 2.0, 1.0, 4.0}, mu());
+  Propagator p(ForceModel::parse("j2", egm96()), 1000.0, {s0});
+  p.propagate_to(1000.0 - 0.5 * kDay);
+  const CartesianState back = p.state(0);
+  p.propagate_to(1000.0);
+  EXPECT_LT((p.state(0).position_m - s0.position_m).norm(), 0.5);
+  // Going back directly from a fresh start gives the same state as the first leg.
+  Propagator q(ForceModel::parse("j2", egm96()), 1000.0, {s0});
+  q.propagate_to(1000.0 - 0.5 * kDay);
+  EXPECT_LT((q.state(0).position_m - back.position_m).norm(), 1e-9);
+}
+
+TEST(PropagatorTest, SamplingAgreesWithStoppingAndEndsExactly) {
+  const CartesianState s0 = elements_to_state({7.0e6, 0.02, 0.5, 0.0, 0.0, 0.0}, mu());
+  std::vector<double> grid;
+  for (int k = 1; k <= 100; ++k) grid.push_back(37.3 * k);
+  std::vector<CartesianState> sampled;
+  Propagator p(ForceModel(egm96()), 0.0, {s0});
+  p.sample(grid, [&](double, const std::vector<CartesianState>& s) { sampled.push_back(s[0]); });
+  ASSERT_EQ(sampled.size(), grid.size());
+  EXPECT_EQ(p.time_s(), grid.back());
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    const CartesianState exact = kepler_propagate(s0, mu(), grid[k]);
+    EXPECT_LT((sampled[k].position_m - exact.position_m).norm(), 1e-3) << "t = " << grid[k];
+  }
+  const std::vector<double> bad = {5000.0, 4000.0};  // not monotone from the current epoch
+  EXPECT_THROW(p.sample(bad, nullptr), std::invalid_argument);
+}
+
+TEST(PropagatorTest, InterpolatedLandingAgreesWithExactLanding) {
+  const CartesianState s0 = elements_to_state({7.0e6, 0.02, 0.5, 0.3, 0.2, 0.1}, mu());
+  Propagator exact(ForceModel::parse("j2", egm96()), 0.0, {s0});
+  Propagator interpolated(ForceModel::parse("j2", egm96()), 0.0, {s0});
+  double worst = 0.0;
+  for (int k = 1; k <= 100; ++k) {
+    exact.propagate_to(864.0 * k);
+    interpolated.propagate_to(864.0 * k, Propagator::Landing::kInterpolated);
+    EXPECT_EQ(interpolated.time_s(), 864.0 * k);
+    worst = std::max(worst, (exact.state(0).position_m - interpolated.state(0).position_m).norm());
+  }
+  EXPECT_LT(worst, 0.1);
+  // A burn after an interpolated landing restarts from the interpolated state at that epoch.
+  interpolated.apply_burn(0, Vec3(0.1, 0.0, 0.0));
+  exact.apply_burn(0, Vec3(0.1, 0.0, 0.0));
+  interpolated.propagate_to(2.0 * kDay);
+  exact.propagate_to(2.0 * kDay);
+  EXPECT_LT((exact.state(0).position_m - interpolated.state(0).position_m).norm(), 0.5);
+}
+
+TEST(PropagatorTest, SeveralObjectsInOneStateEachStayAccurate) {
+  testing::TestRandom rng(9);
+  std::vector<KeplerianElements> elements;
+  std::vector<CartesianState> states;
+  for (int k = 0; k < 4; ++k) {
+    elements.push_back(testing::random_leo(rng, 0.05));
+    states.push_back(elements_to_state(elements.back(), mu()));
+  }
+  Propagator p(ForceModel(egm96()), 0.0, states);
+  p.propagate_to(kDay);
+  for (int k = 0; k < 4; ++k) {
+    const CartesianState expected = elements_to_state(kepler_advance(elements[k], mu(), kDay), mu());
+    EXPECT_LT((p.state(k).position_m - expected.position_m).norm(), 1.0) << "object " << k;
+  }
+}
+
+TEST(PropagatorTest, NewtonIterationAlsoWorks) {
+  PropagatorOptions o;
+  o.iteration = PropagatorOptions::Iteration::kNewton;
+  const KeplerianElements el{7.0e6, 0.01, 0.5, 0.0, 0.0, 0.0};
+  Propagator p(ForceModel(egm96()), 0.0, {elements_to_state(el, mu())}, o);
+  p.propagate_to(kDay);
+  const CartesianState expected = elements_to_state(kepler_advance(el, mu(), kDay), mu());
+  EXPECT_LT((p.state(0).position_m - expected.position_m).norm(), 1.0);
+}
+
+// The state-transition matrix from the variational equations against central differences of whole
+// propagations, for each of the six initial-state directions.
+TEST(PropagatorTest, StateTransitionMatrixMatchesFiniteDifferences) {
+  for (const char* spec : {"two-body", "j2", "zonal+drag(cd=2.2,area_to_mass=0.02)"}) {
+    const ForceModel model = ForceModel::parse(spec, egm96());
+    const CartesianState s0 = elements_to_state({6.9e6, 0.01, 0.8, 0.2, 0.3, 0.4}, mu());
+    PropagatorOptions tight;
+    tight.rtol = 1e-12;
+    tight.atol_position_m = 1e-6;
+    tight.atol_velocity_mps = 1e-9;
+    PropagatorOptions with_stm = tight;
+    with_stm.compute_stm = true;
+    const double duration = 6000.0;
+    Propagator p(model, 0.0, {s0}, with_stm);
+    p.propagate_to(duration);
+    const Mat6 phi = p.stm(0);
+    for (int j = 0; j < 6; ++j) {
+      const double h = j < 3 ? 10.0 : 0.01;
+      const auto run = [&](double sign) {
+        Vec6 x = s0.as_vector();
+        x[j] += sign * h;
+        Propagator q(model, 0.0, {CartesianState::from_vector(x)}, tight);
+        q.propagate_to(duration);
+        return q.state(0).as_vector();
+      };
+      const Vec6 column = (run(1.0) - run(-1.0)) / (2.0 * h);
+      EXPECT_LT((phi.col(j) - column).norm(), 1e-5 * column.norm()) << spec << " column " << j;
+    }
+    // The STM is symplectic for conservative forces: det = 1.
+    if (!model.has_drag()) {
+      EXPECT_NEAR(phi.determinant(), 1.0, 1e-6) << spec;
+    }
+    p.reset_stm();
+    EXPECT_LT((p.stm(0) - Mat6::Identity()).norm(), 1e-15);
+  }
+  Propagator no_stm(ForceModel(egm96()), 0.0, {{Vec3(7e6, 0, 0), Vec3(0, 7.5e3, 0)}});
+  EXPECT_THROW(no_stm.stm(0), std::logic_error);
+}
+
+TEST(PropagatorTest, FallingIntoTheEarthIsAnError) {
+  // Perigee 300 km below the surface.
+  const KeplerianElements el{6.5e6, 0.065, 0.5, 0.0, 0.0, kPi * 0.9};
+  Propagator p(ForceModel(egm96()), 0.0, {elements_to_state(el, mu())});
+  try {
+    p.propagate_to(kDay);
+    FAIL() << "expected a PropagationError";
+  } catch (const PropagationError& e) {
+    EXPECT_NE(std::string(e.what()).find("below the Earth's surface"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(Propagator(ForceModel(egm96()), 0.0, {{Vec3(6e6, 0, 0), Vec3(0, 7.5e3, 0)}}),
+               PropagationError);
+}
+
+TEST(PropagatorTest, TinyStepsAreExact) {
+  const CartesianState s0 = elements_to_state({7.0e6, 0.01, 0.5, 0.0, 0.0, 0.0}, mu());
+  Propagator p(ForceModel(egm96()), 0.0, {s0});
+  p.propagate_to(1e-12);
+  p.propagate_to(100.0);
+  EXPECT_LT((p.state(0).position_m - kepler_propagate(s0, mu(), 100.0).position_m).norm(), 1e-3);
+}
+
+}  // namespace
+}  // namespace cambench

@@ -1,0 +1,85 @@
+#include "short_vector_kernels.h"
+
+#include <nvector/nvector_serial.h>
+
+#include <cmath>
+
+namespace cambench::detail {
+namespace {
+
+void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  const sunrealtype* yd = NV_DATA_S(y);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+}
+
+void scale(sunrealtype c, N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
+}
+
+void set_constant(sunrealtype c, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = c;
+}
+
+void product(N_Vector x, N_Vector y, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  const sunrealtype* yd = NV_DATA_S(y);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] * yd[i];
+}
+
+void absolute(N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = std::abs(xd[i]);
+}
+
+void inverse(N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = 1.0 / xd[i];
+}
+
+void add_constant(N_Vector x, sunrealtype b, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  sunrealtype* zd = NV_DATA_S(z);
+  for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + b;
+}
+
+sunrealtype weighted_rms_norm(N_Vector x, N_Vector w) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  const sunrealtype* wd = NV_DATA_S(w);
+  sunrealtype sum = 0.0;
+  for (sunindextype i = 0; i < n; ++i) {
+    const sunrealtype p = xd[i] * wd[i];
+    sum += p * p;
+  }
+  return std::sqrt(sum / static_cast<sunrealtype>(n));
+}
+
+}  // namespace
+
+void use_short_vector_kernels(N_Vector v) {
+  v->ops->nvlinearsum = linear_sum;
+  v->ops->nvscale = scale;
+  v->ops->nvconst = set_constant;
+  v->ops->nvprod = product;
+  v->ops->nvabs = absolute;
+  v->ops->nvinv = inverse;
+  v->ops->nvaddconst = add_constant;
+  v->ops->nvwrmsnorm = weighted_rms_norm;
+}
+
+}  // namespace cambench::detail

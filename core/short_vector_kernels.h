@@ -1,0 +1,16 @@
+// Private: faster N_Vector kernels for CVODE's short serial state vectors (6 to a few hundred entries).
+//
+// Profiling (callgrind, docs/propagation.md) showed a one-object propagation spending most of its time
+// in the generic serial kernels' dispatch, not in the force model: CVODE calls N_VLinearSum about q^2/2
+// times per step. These plain loops compute the same expressions as NVECTOR_SERIAL's and halve the
+// instruction count of a step.
+#pragma once
+
+#include <sundials/sundials_nvector.h>
+
+namespace cambench::detail {
+
+// Replaces the hot operations of a serial N_Vector (and of every vector later cloned from it).
+void use_short_vector_kernels(N_Vector serial_vector);
+
+}  // namespace cambench::detail
