@@ -1,0 +1,44 @@
+find_package(CLI11 REQUIRED CONFIG)
+
+# Version and build provenance, fixed at configure time.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE CAMBENCH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CAMBENCH_GIT_COMMIT)
+  set(CAMBENCH_GIT_COMMIT "unknown")
+endif()
+configure_file(cli/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cambench_version.h @ONLY)
+
+add_library(cambench_cli STATIC
+  cli/cli_common.cpp
+  cli/propagate_command.cpp)
+target_include_directories(cambench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(cambench_cli PUBLIC cambench_core CLI11::CLI11)
+
+add_executable(cambench cli/main.cpp)
+target_link_libraries(cambench PRIVATE cambench_cli)
+
+if(CAMBENCH_BUILD_TESTS)
+  cambench_add_test(cambench_cli_test
+    SOURCES cli/cli_test.cpp
+    LIBS cambench_core_testing)
+  target_compile_definitions(cambench_cli_test PRIVATE CAMBENCH_EXE="$<TARGET_FILE:cambench>")
+  add_dependencies(cambench_cli_test cambench)
+
+  # Optional oracle: poliastro's Cowell + J2 integration. Skips (exit 77) when poliastro is absent.
+  add_test(NAME poliastro_cross_check
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/oracles/poliastro_cross_check.py
+                   $<TARGET_FILE:cambench>)
+  set_tests_properties(poliastro_cross_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+
+if(CAMBENCH_BUILD_BENCHMARKS)
+  add_executable(cambench_micro_bench micro/bench_main.cpp micro/propagation_bench.cpp)
+  target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing benchmark::benchmark
+                        SUNDIALS::cvode)
+endif()
+
+if(CAMBENCH_BUILD_TESTS)
+  add_test(NAME analysis_plot_trajectory
+           COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/plot_trajectory_test.sh $<TARGET_FILE:cambench>
+                   ${Python3_EXECUTABLE})
+endif()

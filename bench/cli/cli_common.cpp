@@ -1,0 +1,40 @@
+#include "cli_common.h"
+
+#include "cambench/core/spec_string.h"
+
+namespace cambench::cli {
+
+double parse_number(std::string_view text, std::string_view option) {
+  try {
+    return parse_finite_double(text, option);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+std::vector<double> parse_number_list(std::string_view text, std::string_view option,
+                                      const std::vector<std::string>& names) {
+  std::vector<std::string_view> fields;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = text.find(',', start);
+    fields.push_back(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  std::string expected;
+  for (const std::string& n : names) expected += (expected.empty() ? "" : ",") + n;
+  if (fields.size() != names.size()) {
+    throw UsageError(std::string(option) + ": expected " + std::to_string(names.size()) +
+                     " comma-separated numbers " + expected + ", got " + std::to_string(fields.size()) +
+                     " field(s) in '" + std::string(text) + "'");
+  }
+  std::vector<double> values;
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    values.push_back(parse_number(
+        fields[k], std::string(option) + " field " + std::to_string(k + 1) + " (" + names[k] + ")"));
+  }
+  return values;
+}
+
+}  // namespace cambench::cli

@@ -1,0 +1,28 @@
+// What every subcommand shares: exit codes, the usage-error type and strict parsing of CLI values.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cambench::cli {
+
+// Exit codes of SPEC §12.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+// Bad input from the user (exit 2); other exceptions are failures (exit 1).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A finite number, or a UsageError naming the option.
+double parse_number(std::string_view text, std::string_view option);
+// Exactly `names.size()` comma-separated finite numbers; errors name the option and the field.
+std::vector<double> parse_number_list(std::string_view text, std::string_view option,
+                                      const std::vector<std::string>& names);
+
+}  // namespace cambench::cli

@@ -1,0 +1,136 @@
+// The cambench executable end to end: exit codes, messages and CSV output.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cambench/core/constants.h"
+#include "cambench/core/kepler.h"
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+Result run(const std::string& args) {
+  const std::string err_file = ::testing::TempDir() + "cambench_cli_test_stderr.txt";
+  const std::string command = std::string(CAMBENCH_EXE) + " " + args + " 2>" + err_file;
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer;
+  std::size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (FILE* f = fopen(err_file.c_str(), "r")) {
+    while ((n = fread(buffer.data(), 1, buffer.size(), f)) > 0) r.err.append(buffer.data(), n);
+    fclose(f);
+  }
+  return r;
+}
+
+std::vector<std::vector<double>> parse_csv(const std::string& text, std::string* header) {
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, *header);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream fields(line);
+    std::string f;
+    while (std::getline(fields, f, ',')) row.push_back(std::stod(f));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(CliTest, VersionAndHelp) {
+  const Result version = run("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_NE(version.out.find("cambench 0."), std::string::npos);
+  const Result help = run("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("propagate"), std::string::npos);
+  const Result sub_help = run("propagate --help");
+  EXPECT_EQ(sub_help.exit_code, 0);
+  EXPECT_NE(sub_help.out.find("--force-model"), std::string::npos);
+  EXPECT_EQ(run("").exit_code, 2);
+  EXPECT_EQ(run("no-such-command").exit_code, 2);
+}
+
+TEST(CliTest, PropagateWritesTheTrajectory) {
+  const Result r =
+      run("propagate --state 7000000,0,0,0,7546.049108166,0 --duration 3000 --step 1000 "
+          "--force-model two-body");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::string header;
+  const auto rows = parse_csv(r.out, &header);
+  EXPECT_EQ(header, "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps");
+  ASSERT_EQ(rows.size(), 4u);
+  const double mu = cambench::constants_by_name("egm96").mu_m3ps2;
+  const cambench::CartesianState s0{cambench::Vec3(7e6, 0, 0), cambench::Vec3(0, 7546.049108166, 0)};
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), 7u);
+    const cambench::CartesianState expected = cambench::kepler_propagate(s0, mu, row[0]);
+    EXPECT_NEAR(row[1], expected.position_m.x(), 0.05);
+    EXPECT_NEAR(row[2], expected.position_m.y(), 0.05);
+    EXPECT_NEAR(row[5], expected.velocity_mps.y(), 1e-4);
+  }
+  EXPECT_EQ(rows.back()[0], 3000.0);
+}
+
+TEST(CliTest, PropagateBackwardsAndPartialLastStep) {
+  const Result r = run("propagate --state 7000000,0,0,0,7546,0 --duration -250 --step 100 --force-model j2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::string header;
+  const auto rows = parse_csv(r.out, &header);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[1][0], -100.0);
+  EXPECT_EQ(rows[3][0], -250.0);
+}
+
+struct BadInput {
+  const char* args;
+  int exit_code;
+  const char* message;
+};
+
+TEST(CliTest, BadInputNamesTheProblem) {
+  const std::vector<BadInput> cases = {
+      {"propagate --state 7000000,0,0,0,7546 --duration 10", 2,
+       "--state: expected 6 comma-separated numbers"},
+      {"propagate --state 7000000,0,abc,0,7546,0 --duration 10", 2,
+       "--state field 3 (z): 'abc' is not a number"},
+      {"propagate --state 7000000,0,0,nan,7546,0 --duration 10", 2, "field 4 (vx): 'nan' is not finite"},
+      {"propagate --state 7000000,0,0,0,7546,0 --duration inf", 2, "--duration: 'inf' is not finite"},
+      {"propagate --state 6000000,0,0,0,7546,0 --duration 10", 2, "is not above the Earth's surface"},
+      {"propagate --state 7000000,0,0,0,7546,0 --duration 10 --force-model j7", 2,
+       "unknown force model term 'j7'"},
+      {"propagate --state 7000000,0,0,0,7546,0 --duration 10 --constants moon", 2,
+       "unknown constants set 'moon'"},
+      {"propagate --state 7000000,0,0,0,7546,0 --duration 10 --step 0", 2, "--step: must be positive"},
+      {"propagate --state 7000000,0,0,0,7546,0 --duration 10 --rtol 1", 2, "rtol must be in"},
+      {"propagate --state 7000000,0,0,0,7546,0 --duration 10 --mu -1", 2, "--mu: must be positive"},
+      {"propagate --duration 10", 2, "--state is required"},
+      // Falls into the Earth: a failure (1), and no partial CSV on stdout.
+      {"propagate --state 7000000,0,0,0,3000,0 --duration 86400", 1, "fell below the Earth's surface"},
+  };
+  for (const BadInput& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\nstderr: " << r.err;
+    if (c.exit_code == 1) {
+      EXPECT_TRUE(r.out.empty()) << r.out;
+    }
+  }
+}
+
+}  // namespace

@@ -1,0 +1,48 @@
+// cambench: the command-line entry point (SPEC §12). Exit 0 ok, 1 failure, 2 usage.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <map>
+
+#include "cambench_version.h"
+#include "cli_common.h"
+#include "propagate_command.h"
+
+int main(int argc, char** argv) {
+  using namespace cambench::cli;
+  CLI::App app{"cambench: a benchmark harness for spacecraft collision-avoidance-maneuver policies",
+               "cambench"};
+  app.set_version_flag("--version", std::string("cambench ") + CAMBENCH_VERSION + " (commit " +
+                                        CAMBENCH_GIT_COMMIT + ", " + CAMBENCH_COMPILER + ", " +
+                                        CAMBENCH_BUILD_TYPE + ")");
+  app.require_subcommand(1);
+
+  std::map<std::string, std::function<int()>> commands;
+  commands["propagate"] = add_propagate_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+  for (CLI::App* sub : app.get_subcommands()) {
+    try {
+      return commands.at(sub->get_name())();
+    } catch (const UsageError& e) {
+      std::cerr << "cambench " << sub->get_name() << ": " << e.what() << "\n";
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      std::cerr << "cambench " << sub->get_name() << ": error: " << e.what() << "\n";
+      return kExitFailure;
+    }
+  }
+  return kExitUsage;
+}

@@ -1,0 +1,157 @@
+// Propagation micro-benchmarks (issue "Foundation"): force-model evaluation, one-day propagations with
+// their accuracy, and the episode pattern (1 protected + 3 debris, closest approaches, 100 stops).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "cambench/core/kepler.h"
+#include "cambench/core/propagator.h"
+#include "test_support.h"
+
+namespace cambench {
+namespace {
+
+constexpr double kDay = 86400.0;
+const Constants& egm96() { return constants_by_name("egm96"); }
+const CartesianState& leo() {
+  static const CartesianState s = elements_to_state({6.9e6, 0.005, 1.2, 0.4, 0.6, 2.0}, egm96().mu_m3ps2);
+  return s;
+}
+
+void BM_AccelerationJ2(benchmark::State& state) {
+  const ForceModel model = ForceModel::parse("j2", egm96());
+  Vec3 r = leo().position_m, v = leo().velocity_mps;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(r);
+    Vec3 a = model.acceleration(r, v);
+    benchmark::DoNotOptimize(a);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AccelerationJ2);
+
+void BM_AccelerationZonal6(benchmark::State& state) {
+  const ForceModel model = ForceModel::parse("zonal", egm96());
+  Vec3 r = leo().position_m, v = leo().velocity_mps;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(r);
+    Vec3 a = model.acceleration(r, v);
+    benchmark::DoNotOptimize(a);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AccelerationZonal6);
+
+void BM_AccelerationJacobianJ2(benchmark::State& state) {
+  const ForceModel model = ForceModel::parse("j2", egm96());
+  Vec3 r = leo().position_m, v = leo().velocity_mps, a;
+  Mat3 dr, dv;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(r);
+    model.acceleration_jacobian(r, v, model.default_drag(), &a, &dr, &dv);
+    benchmark::DoNotOptimize(dr);
+  }
+}
+BENCHMARK(BM_AccelerationJacobianJ2);
+
+// One day from LEO; counters: CVODE steps, RHS evaluations and the error against a reference
+// (analytic Kepler for two-body, a 1 s RK4 integration for J2). Argument: -log10(rtol).
+void propagate_day(benchmark::State& state, const char* spec, PropagatorOptions::Iteration iteration) {
+  const ForceModel model = ForceModel::parse(spec, egm96());
+  const double rtol = std::pow(10.0, -static_cast<double>(state.range(0)));
+  PropagatorOptions options = PropagatorOptions::for_rtol(rtol);
+  options.iteration = iteration;
+  const CartesianState reference =
+      model.zonal_degree() == 0
+          ? kepler_propagate(leo(), egm96().mu_m3ps2, kDay)
+          : testing::rk4_j2(leo(), egm96().mu_m3ps2, egm96().radius_m, egm96().j(2), kDay, 1.0);
+  PropagatorStats stats;
+  double error_m = 0.0;
+  for (auto _ : state) {
+    Propagator p(model, 0.0, {leo()}, options);
+    p.propagate_to(kDay);
+    stats = p.stats();
+    error_m = (p.state(0).position_m - reference.position_m).norm();
+  }
+  state.counters["steps"] = static_cast<double>(stats.steps);
+  state.counters["rhs"] = static_cast<double>(stats.rhs_evaluations);
+  state.counters["error_m"] = error_m;
+}
+BENCHMARK_CAPTURE(propagate_day, two_body, "two-body", PropagatorOptions::Iteration::kFixedPoint)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(propagate_day, j2, "j2", PropagatorOptions::Iteration::kFixedPoint)
+    ->DenseRange(8, 12, 1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(propagate_day, j2_newton, "j2", PropagatorOptions::Iteration::kNewton)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond);
+
+std::vector<CartesianState> episode_objects() {
+  const double mu = egm96().mu_m3ps2;
+  const CartesianState p0 = leo();
+  return {p0, testing::planted_debris(p0, 20000.0, 2.0, 300.0, mu),
+          testing::planted_debris(p0, 50000.0, 1.0, 50.0, mu),
+          testing::planted_debris(p0, 80000.0, 2.6, 900.0, mu)};
+}
+
+// The episode pattern: all four objects in one CVODE state, closest approaches watched, 100 stops.
+void BM_EpisodePattern(benchmark::State& state) {
+  const ForceModel model = ForceModel::parse("j2", egm96());
+  const std::vector<CartesianState> objects = episode_objects();
+  std::size_t events = 0;
+  PropagatorStats stats;
+  for (auto _ : state) {
+    Propagator p(model, 0.0, objects);
+    p.watch_closest_approaches(0);
+    events = 0;
+    for (int k = 1; k <= 100; ++k) events += p.propagate_to(kDay * k / 100.0).size();
+    stats = p.stats();
+    benchmark::DoNotOptimize(events);
+  }
+  state.counters["closest_approaches"] = static_cast<double>(events);
+  state.counters["steps"] = static_cast<double>(stats.steps);
+  state.counters["rhs"] = static_cast<double>(stats.rhs_evaluations);
+}
+BENCHMARK(BM_EpisodePattern)->Unit(benchmark::kMillisecond);
+
+// The same 100 decision epochs reached through CVODE's interpolant instead of exact stops.
+void BM_EpisodePatternInterpolatedStops(benchmark::State& state) {
+  const ForceModel model = ForceModel::parse("j2", egm96());
+  const std::vector<CartesianState> objects = episode_objects();
+  std::size_t events = 0;
+  PropagatorStats stats;
+  for (auto _ : state) {
+    Propagator p(model, 0.0, objects);
+    p.watch_closest_approaches(0);
+    events = 0;
+    for (int k = 1; k <= 100; ++k) {
+      events += p.propagate_to(kDay * k / 100.0, Propagator::Landing::kInterpolated).size();
+    }
+    stats = p.stats();
+    benchmark::DoNotOptimize(events);
+  }
+  state.counters["closest_approaches"] = static_cast<double>(events);
+  state.counters["steps"] = static_cast<double>(stats.steps);
+  state.counters["rhs"] = static_cast<double>(stats.rhs_evaluations);
+}
+BENCHMARK(BM_EpisodePatternInterpolatedStops)->Unit(benchmark::kMillisecond);
+
+// The alternative layout: one integrator per object (no closest-approach search possible across them),
+// to measure what sharing one state costs or saves.
+void BM_EpisodeSeparateIntegrators(benchmark::State& state) {
+  const ForceModel model = ForceModel::parse("j2", egm96());
+  const std::vector<CartesianState> objects = episode_objects();
+  for (auto _ : state) {
+    std::vector<Propagator> props;
+    for (const CartesianState& s : objects) props.emplace_back(model, 0.0, std::vector<CartesianState>{s});
+    for (int k = 1; k <= 100; ++k) {
+      for (Propagator& p : props) p.propagate_to(kDay * k / 100.0);
+    }
+    benchmark::DoNotOptimize(props.front().state(0));
+  }
+}
+BENCHMARK(BM_EpisodeSeparateIntegrators)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace cambench
