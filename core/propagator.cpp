@@ -185,7 +185,7 @@ struct Propagator::Impl {
     abstol.reset(N_VNew_Serial(size(), ctx.get()));
     if (!y || !abstol) throw PropagationError("cannot allocate CVODE vectors");
     // CVODE clones its work vectors from y, so they all inherit the short-vector kernels.
-    detail::use_short_vector_kernels(y.get());
+    if (options.short_vector_kernels) detail::use_short_vector_kernels(y.get());
     double* tol = N_VGetArrayPointer(abstol.get());
     for (int k = 0; k < n; ++k) {
       for (int j = 0; j < 3; ++j) {

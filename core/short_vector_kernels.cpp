@@ -7,12 +7,23 @@
 namespace cambench::detail {
 namespace {
 
+// NVECTOR_SERIAL rounds a == b and a == -b as a (x +- y); every other case it computes is a x + b y
+// (multiplying by +-1 is exact), so these two branches make the results bitwise the same.
 void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(x);
   const sunrealtype* xd = NV_DATA_S(x);
   const sunrealtype* yd = NV_DATA_S(y);
   sunrealtype* zd = NV_DATA_S(z);
-  for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+  const bool unit = (a == 1.0 || a == -1.0 || b == 1.0 || b == -1.0);
+  if (a == 1.0 && b == 1.0) {  // the Nordsieck history update: most calls
+    for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + yd[i];
+  } else if (!unit && a == b) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] + yd[i]);
+  } else if (!unit && a == -b) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] - yd[i]);
+  } else {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+  }
 }
 
 void scale(sunrealtype c, N_Vector x, N_Vector z) {

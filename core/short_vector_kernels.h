@@ -2,8 +2,8 @@
 //
 // Profiling (callgrind, docs/propagation.md) showed a one-object propagation spending most of its time
 // in the generic serial kernels' dispatch, not in the force model: CVODE calls N_VLinearSum about q^2/2
-// times per step. These plain loops compute the same expressions as NVECTOR_SERIAL's and halve the
-// instruction count of a step.
+// times per step. These plain loops give bitwise the same results as NVECTOR_SERIAL's (tested) and
+// halve the instruction count of a step.
 #pragma once
 
 #include <sundials/sundials_nvector.h>

@@ -44,7 +44,17 @@ TEST_F(ShortVectorKernelsTest, SameResultsAsSerial) {
     NV_Ith_S(fy, i) = NV_Ith_S(y, i);
     NV_Ith_S(fw, i) = NV_Ith_S(w, i);
   }
-  for (auto [a, b] : {std::pair{1.0, 1.0}, {1.0, -1.0}, {-1.0, 1.0}, {2.5, 1.0}, {1.0, -3.0}, {0.3, 0.7}}) {
+  for (auto [a, b] : {std::pair{1.0, 1.0},
+                      {1.0, -1.0},
+                      {-1.0, 1.0},
+                      {2.5, 1.0},
+                      {1.0, -3.0},
+                      {0.3, 0.7},
+                      {0.3, 0.3},
+                      {0.3, -0.3},
+                      {-1.0, -1.0},
+                      {-1.0, 2.0},
+                      {2.0, -1.0}}) {
     N_VLinearSum(a, x, b, y, ref);
     N_VLinearSum(a, fx, b, fy, fast);
     expect_equal(ref, fast);

@@ -56,11 +56,13 @@ BENCHMARK(BM_AccelerationJacobianJ2);
 
 // One day from LEO; counters: CVODE steps, RHS evaluations and the error against a reference
 // (analytic Kepler for two-body, a 1 s RK4 integration for J2). Argument: -log10(rtol).
-void propagate_day(benchmark::State& state, const char* spec, PropagatorOptions::Iteration iteration) {
+void propagate_day(benchmark::State& state, const char* spec, PropagatorOptions::Iteration iteration,
+                   bool short_vector_kernels = true) {
   const ForceModel model = ForceModel::parse(spec, egm96());
   const double rtol = std::pow(10.0, -static_cast<double>(state.range(0)));
   PropagatorOptions options = PropagatorOptions::for_rtol(rtol);
   options.iteration = iteration;
+  options.short_vector_kernels = short_vector_kernels;
   const CartesianState reference =
       model.zonal_degree() == 0
           ? kepler_propagate(leo(), egm96().mu_m3ps2, kDay)
@@ -79,12 +81,17 @@ void propagate_day(benchmark::State& state, const char* spec, PropagatorOptions:
 }
 BENCHMARK_CAPTURE(propagate_day, two_body, "two-body", PropagatorOptions::Iteration::kFixedPoint)
     ->Arg(10)
+    ->Arg(12)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(propagate_day, j2, "j2", PropagatorOptions::Iteration::kFixedPoint)
     ->DenseRange(8, 12, 1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(propagate_day, j2_newton, "j2", PropagatorOptions::Iteration::kNewton)
-    ->Arg(10)
+    ->Arg(12)
+    ->Unit(benchmark::kMillisecond);
+// Baseline for the short-vector kernels: NVECTOR_SERIAL's generic ones, in the same run.
+BENCHMARK_CAPTURE(propagate_day, j2_serial_kernels, "j2", PropagatorOptions::Iteration::kFixedPoint, false)
+    ->Arg(12)
     ->Unit(benchmark::kMillisecond);
 
 std::vector<CartesianState> episode_objects() {

@@ -33,6 +33,9 @@ struct PropagatorOptions {
   int max_order = 12;  // Adams order limit (1..12)
   long max_steps_per_call = 1'000'000;
   bool compute_stm = false;  // integrate the 6x6 variational equations of every object
+  // CVODE's vector kernels: the short-vector ones (same arithmetic, less dispatch) or, as a baseline
+  // for benchmarks, NVECTOR_SERIAL's own.
+  bool short_vector_kernels = true;
 
   // Options with this rtol and absolute tolerances scaled with it as in the defaults
   // (rtol x 1e4 m, rtol x 10 m/s).
