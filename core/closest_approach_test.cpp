@@ -21,13 +21,14 @@ double brute_force_tca(const CartesianState& a0, const CartesianState& b0, doubl
     return (kepler_propagate(a0, mu(), t).position_m - kepler_propagate(b0, mu(), t).position_m).norm();
   };
   double best = guess;
-  for (double t = guess - 200.0; t <= guess + 200.0; t += 1.0) {
-    if (distance(t) < distance(best)) best = t;
+  for (int k = -200; k <= 200; ++k) {
+    if (distance(guess + k) < distance(best)) best = guess + k;
   }
   double fine = best;
   for (double step : {1e-2, 1e-4, 1e-6}) {
     const double centre = fine;
-    for (double t = centre - 100 * step; t <= centre + 100 * step; t += step) {
+    for (int k = -100; k <= 100; ++k) {
+      const double t = centre + k * step;
       if (distance(t) < distance(fine)) fine = t;
     }
   }
@@ -85,8 +86,8 @@ TEST(ClosestApproachTest, MinimumAtAStopPointIsReportedOnce) {
   Propagator prop(ForceModel(egm96()), 0.0, {p0, d0});
   prop.watch_closest_approaches(0);
   std::vector<ClosestApproach> all;
-  for (double t = 1000.0; t <= 40000.0; t += 1000.0) {
-    for (const ClosestApproach& ca : prop.propagate_to(t)) {
+  for (int k = 1; k <= 40; ++k) {
+    for (const ClosestApproach& ca : prop.propagate_to(1000.0 * k)) {
       if (ca.miss_m < 2000.0) all.push_back(ca);
     }
   }

@@ -86,7 +86,8 @@ std::string ForceModel::spec() const {
     Spec d{"drag",
            {{"cd", format_double(default_drag_.cd)},
             {"area_to_mass", format_double(default_drag_.area_to_mass_m2pkg)}}};
-    s += "+" + d.to_string();
+    s += '+';  // appended separately: "+" + string trips a known false -Wrestrict of GCC 12
+    s += d.to_string();
   }
   return s;
 }

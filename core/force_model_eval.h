@@ -50,7 +50,7 @@ Eigen::Matrix<T, 3, 1> gravity(const Constants& c, int degree, const Eigen::Matr
   const T mu_over_r2 = c.mu_m3ps2 * inv_r * inv_r;
   Eigen::Matrix<T, 3, 1> a = -mu_over_r2 * r_hat;
   if (degree < 2) return a;
-  const T s = r_hat.z();
+  const T s = T(r_hat.z());  // NOLINT(performance-unnecessary-copy-initialization): a value, not a view
   const T rho = c.radius_m * inv_r;
   T p_prev = T(1.0), p = s;         // P_0, P_1
   T dp_prev = T(0.0), dp = T(1.0);  // P_0', P_1'

@@ -52,7 +52,8 @@ TEST(KeplerTest, KeplerEquationResidualIsTiny) {
 
 TEST(KeplerTest, AnomalyConversionsAreInverse) {
   for (double e : {0.0, 0.001, 0.2, 0.9}) {
-    for (double nu = -3.1; nu < 3.1; nu += 0.05) {
+    for (int k = -62; k < 62; ++k) {
+      const double nu = 0.05 * k;
       EXPECT_NEAR(true_from_mean(mean_from_true(nu, e), e), nu, 1e-12) << "e=" << e;
       EXPECT_NEAR(true_from_eccentric(eccentric_from_true(nu, e), e), nu, 1e-13);
     }

@@ -47,8 +47,9 @@ using NonlinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNNonlinearSol
 using LinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
 using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
 
-constexpr int kStateSize = 6;
-constexpr int kStmSize = 36;
+// std::ptrdiff_t, so that offsets like kStateSize * k are computed in pointer width.
+constexpr std::ptrdiff_t kStateSize = 6;
+constexpr std::ptrdiff_t kStmSize = 36;
 
 }  // namespace
 
@@ -103,7 +104,7 @@ struct Propagator::Impl {
   MatrixPtr matrix;
   LinearSolverPtr linear_solver;
 
-  int size() const { return n * (kStateSize + (options.compute_stm ? kStmSize : 0)); }
+  sunindextype size() const { return n * (kStateSize + (options.compute_stm ? kStmSize : 0)); }
   double* data() const { return N_VGetArrayPointer(y.get()); }
 
   void check(int flag, const char* what) const {

@@ -152,7 +152,7 @@ long long SpecParams::get_integer(std::string_view key, long long fallback) cons
   return v ? parse_integer(*v, spec_.name + "(" + std::string(key) + ")") : fallback;
 }
 
-std::string SpecParams::get_string(std::string_view key, std::string fallback) const {
+std::string SpecParams::get_string(std::string_view key, const std::string& fallback) const {
   const std::string* v = find(key);
   return v ? *v : fallback;
 }

@@ -9,7 +9,9 @@
 #include "cli_common.h"
 #include "propagate_command.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   using namespace cambench::cli;
   CLI::App app{"cambench: a benchmark harness for spacecraft collision-avoidance-maneuver policies",
                "cambench"};
@@ -45,4 +47,17 @@ int main(int argc, char** argv) {
     }
   }
   return kExitUsage;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "cambench: error: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "cambench: unknown error\n";
+  }
+  return cambench::cli::kExitFailure;
 }

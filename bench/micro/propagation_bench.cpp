@@ -96,7 +96,7 @@ BENCHMARK_CAPTURE(propagate_day, j2_serial_kernels, "j2", PropagatorOptions::Ite
 
 std::vector<CartesianState> episode_objects() {
   const double mu = egm96().mu_m3ps2;
-  const CartesianState p0 = leo();
+  const CartesianState& p0 = leo();
   return {p0, testing::planted_debris(p0, 20000.0, 2.0, 300.0, mu),
           testing::planted_debris(p0, 50000.0, 1.0, 50.0, mu),
           testing::planted_debris(p0, 80000.0, 2.6, 900.0, mu)};
@@ -151,6 +151,7 @@ void BM_EpisodeSeparateIntegrators(benchmark::State& state) {
   const std::vector<CartesianState> objects = episode_objects();
   for (auto _ : state) {
     std::vector<Propagator> props;
+    props.reserve(objects.size());
     for (const CartesianState& s : objects) props.emplace_back(model, 0.0, std::vector<CartesianState>{s});
     for (int k = 1; k <= 100; ++k) {
       for (Propagator& p : props) p.propagate_to(kDay * k / 100.0);

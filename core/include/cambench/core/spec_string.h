@@ -32,7 +32,7 @@ class SpecParams {
   bool has(std::string_view key) const;
   double get_double(std::string_view key, double fallback) const;
   long long get_integer(std::string_view key, long long fallback) const;
-  std::string get_string(std::string_view key, std::string fallback) const;
+  std::string get_string(std::string_view key, const std::string& fallback) const;
 
  private:
   const std::string* find(std::string_view key) const;
