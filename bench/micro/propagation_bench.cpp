@@ -94,6 +94,44 @@ BENCHMARK_CAPTURE(propagate_day, j2_serial_kernels, "j2", PropagatorOptions::Ite
     ->Arg(12)
     ->Unit(benchmark::kMillisecond);
 
+// The survey behind the default tolerances (docs/propagation.md): 16 LEO orbits (a 6800-8000 km,
+// e <= 0.032, all inclinations), two-body for one day against Kepler. Arguments: -log10(rtol) and the
+// corrector's convergence coefficient in thousandths. Counters: worst error and mean steps.
+void BM_ToleranceSurvey(benchmark::State& state) {
+  const double mu = egm96().mu_m3ps2;
+  PropagatorOptions options =
+      PropagatorOptions::for_rtol(std::pow(10.0, -static_cast<double>(state.range(0))));
+  options.nonlinear_convergence_coefficient = static_cast<double>(state.range(1)) / 1000.0;
+  std::vector<KeplerianElements> orbits;
+  for (int o = 0; o < 16; ++o) {
+    orbits.push_back(
+        {6.8e6 + o * 80e3, (o % 4) * 0.01 + (o % 2) * 0.002, 0.2 + o * 0.18, 0.3 * o, 0.7 * o, 0.4 * o});
+  }
+  double worst_m = 0.0, steps = 0.0;
+  for (auto _ : state) {
+    worst_m = 0.0;
+    steps = 0.0;
+    for (const KeplerianElements& el : orbits) {
+      Propagator p(ForceModel(egm96()), 0.0, {elements_to_state(el, mu)}, options);
+      p.propagate_to(kDay);
+      const CartesianState exact = elements_to_state(kepler_advance(el, mu, kDay), mu);
+      worst_m = std::max(worst_m, (p.state(0).position_m - exact.position_m).norm());
+      steps += static_cast<double>(p.stats().steps);
+    }
+  }
+  state.counters["worst_error_m"] = worst_m;
+  state.counters["mean_steps"] = steps / static_cast<double>(orbits.size());
+}
+BENCHMARK(BM_ToleranceSurvey)
+    ->ArgNames({"rtol_exp", "nl_coef_milli"})
+    ->Args({10, 100})
+    ->Args({10, 10})
+    ->Args({11, 10})
+    ->Args({12, 100})
+    ->Args({12, 10})
+    ->Args({13, 10})
+    ->Unit(benchmark::kMillisecond);
+
 std::vector<CartesianState> episode_objects() {
   const double mu = egm96().mu_m3ps2;
   const CartesianState& p0 = leo();
