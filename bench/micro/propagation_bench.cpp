@@ -18,8 +18,9 @@ const CartesianState& leo() {
   return s;
 }
 
-void BM_AccelerationJ2(benchmark::State& state) {
-  const ForceModel model = ForceModel::parse("j2", egm96());
+// Force-model evaluation at a LEO state.
+void acceleration(benchmark::State& state, const char* spec) {
+  const ForceModel model = ForceModel::parse(spec, egm96());
   Vec3 r = leo().position_m, v = leo().velocity_mps;
   for (auto _ : state) {
     benchmark::DoNotOptimize(r);
@@ -28,19 +29,9 @@ void BM_AccelerationJ2(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_AccelerationJ2);
-
-void BM_AccelerationZonal6(benchmark::State& state) {
-  const ForceModel model = ForceModel::parse("zonal", egm96());
-  Vec3 r = leo().position_m, v = leo().velocity_mps;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(r);
-    Vec3 a = model.acceleration(r, v);
-    benchmark::DoNotOptimize(a);
-  }
-  state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK(BM_AccelerationZonal6);
+BENCHMARK_CAPTURE(acceleration, j2, "j2");
+BENCHMARK_CAPTURE(acceleration, zonal6, "zonal");
+BENCHMARK_CAPTURE(acceleration, j2_drag, "j2+drag");
 
 void BM_AccelerationJacobianJ2(benchmark::State& state) {
   const ForceModel model = ForceModel::parse("j2", egm96());
@@ -140,8 +131,9 @@ std::vector<CartesianState> episode_objects() {
           testing::planted_debris(p0, 80000.0, 2.6, 900.0, mu)};
 }
 
-// The episode pattern: all four objects in one CVODE state, closest approaches watched, 100 stops.
-void BM_EpisodePattern(benchmark::State& state) {
+// The episode pattern: all four objects in one CVODE state, closest approaches watched, 100 stops
+// reached exactly (CVODE's stop time) or through its interpolant.
+void episode_pattern(benchmark::State& state, Propagator::Landing landing) {
   const ForceModel model = ForceModel::parse("j2", egm96());
   const std::vector<CartesianState> objects = episode_objects();
   std::size_t events = 0;
@@ -150,7 +142,7 @@ void BM_EpisodePattern(benchmark::State& state) {
     Propagator p(model, 0.0, objects);
     p.watch_closest_approaches(0);
     events = 0;
-    for (int k = 1; k <= 100; ++k) events += p.propagate_to(kDay * k / 100.0).size();
+    for (int k = 1; k <= 100; ++k) events += p.propagate_to(kDay * k / 100.0, landing).size();
     stats = p.stats();
     benchmark::DoNotOptimize(events);
   }
@@ -158,29 +150,9 @@ void BM_EpisodePattern(benchmark::State& state) {
   state.counters["steps"] = static_cast<double>(stats.steps);
   state.counters["rhs"] = static_cast<double>(stats.rhs_evaluations);
 }
-BENCHMARK(BM_EpisodePattern)->Unit(benchmark::kMillisecond);
-
-// The same 100 decision epochs reached through CVODE's interpolant instead of exact stops.
-void BM_EpisodePatternInterpolatedStops(benchmark::State& state) {
-  const ForceModel model = ForceModel::parse("j2", egm96());
-  const std::vector<CartesianState> objects = episode_objects();
-  std::size_t events = 0;
-  PropagatorStats stats;
-  for (auto _ : state) {
-    Propagator p(model, 0.0, objects);
-    p.watch_closest_approaches(0);
-    events = 0;
-    for (int k = 1; k <= 100; ++k) {
-      events += p.propagate_to(kDay * k / 100.0, Propagator::Landing::kInterpolated).size();
-    }
-    stats = p.stats();
-    benchmark::DoNotOptimize(events);
-  }
-  state.counters["closest_approaches"] = static_cast<double>(events);
-  state.counters["steps"] = static_cast<double>(stats.steps);
-  state.counters["rhs"] = static_cast<double>(stats.rhs_evaluations);
-}
-BENCHMARK(BM_EpisodePatternInterpolatedStops)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(episode_pattern, exact_stops, Propagator::Landing::kExact)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(episode_pattern, interpolated_stops, Propagator::Landing::kInterpolated)
+    ->Unit(benchmark::kMillisecond);
 
 // The alternative layout: one integrator per object (no closest-approach search possible across them),
 // to measure what sharing one state costs or saves.
