@@ -294,6 +294,14 @@ TEST(PropagatorTest, TinyStepsAreExact) {
   p.propagate_to(1e-12);
   p.propagate_to(100.0);
   EXPECT_LT((p.state(0).position_m - kepler_propagate(s0, mu(), 100.0).position_m).norm(), 1e-3);
+  // Tiny steps once CVODE is running, forwards and after a burn, in both landing modes.
+  p.propagate_to(100.0 + 1e-10);
+  p.propagate_to(100.0 + 2e-10, Propagator::Landing::kInterpolated);
+  p.apply_burn(0, Vec3(0.0, 0.0, 0.0));
+  p.propagate_to(100.0 + 3e-10);
+  p.propagate_to(200.0);
+  EXPECT_EQ(p.time_s(), 200.0);
+  EXPECT_LT((p.state(0).position_m - kepler_propagate(s0, mu(), 200.0).position_m).norm(), 1e-3);
 }
 
 }  // namespace
