@@ -1,0 +1,28 @@
+// Portable random numbers: fixed algorithms (SplitMix64 seeding xoshiro256**) and our own uniform and
+// normal transforms, because std::*_distribution output differs between standard libraries.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace cambench {
+
+// SplitMix64: a bijective mixing of a 64-bit counter, used to seed and to derive streams.
+std::uint64_t splitmix64(std::uint64_t& state);
+
+class Random {
+ public:
+  explicit Random(std::uint64_t seed);
+  std::uint64_t next_u64();
+  // Uniform on [0, 1) with 53 random bits.
+  double uniform();
+  // Standard normal (Box-Muller, both values of a pair used).
+  double normal();
+
+ private:
+  std::array<std::uint64_t, 4> s_{};
+  double spare_normal_ = 0.0;
+  bool has_spare_ = false;
+};
+
+}  // namespace cambench
