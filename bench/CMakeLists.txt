@@ -32,7 +32,8 @@ if(CAMBENCH_BUILD_TESTS)
 endif()
 
 if(CAMBENCH_BUILD_BENCHMARKS)
-  add_executable(cambench_micro_bench micro/bench_main.cpp micro/propagation_bench.cpp)
+  add_executable(cambench_micro_bench micro/bench_main.cpp micro/propagation_bench.cpp
+                 micro/collision_probability_bench.cpp)
   target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing benchmark::benchmark
                         SUNDIALS::cvode)
 endif()

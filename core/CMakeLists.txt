@@ -1,10 +1,13 @@
 add_library(cambench_core
+  collision_probability.cpp
   constants.cpp
   force_model.cpp
   format.cpp
   frames.cpp
   kepler.cpp
   propagator.cpp
+  quadrature.cpp
+  random.cpp
   short_vector_kernels.cpp
   spec_string.cpp
 )
@@ -35,6 +38,9 @@ if(CAMBENCH_BUILD_TESTS)
       propagator_test.cpp
       short_vector_kernels_test.cpp
       closest_approach_test.cpp
+      collision_probability_test.cpp
+      quadrature_test.cpp
+      random_test.cpp
       spec_string_test.cpp
     LIBS cambench_core_testing SUNDIALS::cvode SUNDIALS::nvecserial)
 endif()

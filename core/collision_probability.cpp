@@ -1,0 +1,363 @@
+#include "cambench/core/collision_probability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "cambench/core/format.h"
+#include "cambench/core/random.h"
+#include "quadrature.h"
+
+namespace cambench {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kSqrt2 = std::numbers::sqrt2;
+constexpr double kInvSqrt2Pi = 0.3989422804014326779399460599343819;
+
+// Upper tail Q(t) = P(Z > t).
+double upper_tail(double t) { return 0.5 * std::erfc(t / kSqrt2); }
+double normal_density(double t) { return kInvSqrt2Pi * std::exp(-0.5 * t * t); }
+
+PcResult invalid(const std::string& why) {
+  PcResult r;
+  r.message = why;
+  return r;
+}
+
+// The plane's covariance in principal axes: sigma_u >= sigma_v, and the miss in those axes.
+struct Principal {
+  double u0, v0, sigma_u, sigma_v, hbr;
+  PcStatus status = PcStatus::kOk;
+  std::string message;
+};
+
+// Validates the plane and diagonalises its covariance; clips a non-positive minor eigenvalue.
+bool to_principal(const EncounterPlane& p, Principal* out, PcResult* failure) {
+  const double values[] = {p.miss_x_m, p.miss_y_m, p.cov_xx_m2, p.cov_xy_m2, p.cov_yy_m2, p.hbr_m};
+  for (double v : values) {
+    if (!std::isfinite(v)) {
+      *failure = invalid("encounter plane has a non-finite value");
+      return false;
+    }
+  }
+  if (!(p.hbr_m > 0.0)) {
+    *failure = invalid("hard-body radius must be positive, got " + format_double(p.hbr_m) + " m");
+    return false;
+  }
+  const double a = p.cov_xx_m2, b = p.cov_xy_m2, c = p.cov_yy_m2;
+  const double mean = 0.5 * (a + c);
+  const double radius = std::hypot(0.5 * (a - c), b);
+  const double major = mean + radius;
+  if (!(major > 0.0)) {
+    *failure = invalid("covariance has no positive eigenvalue");
+    return false;
+  }
+  // The minor eigenvalue from the determinant: mean - radius cancels for elongated covariances.
+  double minor = (a * c - b * b) / major;
+  out->status = PcStatus::kOk;
+  const double floor = major * 1e-20;
+  if (!(minor > floor)) {
+    std::ostringstream msg;
+    msg << "covariance not positive definite (eigenvalues " << format_double(major) << ", "
+        << format_double(minor) << " m^2): minor eigenvalue clipped to " << format_double(floor) << " m^2";
+    out->status = PcStatus::kCovarianceRepaired;
+    out->message = msg.str();
+    minor = floor;
+  }
+  const double angle = 0.5 * std::atan2(2.0 * b, a - c);  // direction of the major axis
+  const double cu = std::cos(angle), su = std::sin(angle);
+  out->u0 = cu * p.miss_x_m + su * p.miss_y_m;
+  out->v0 = -su * p.miss_x_m + cu * p.miss_y_m;
+  out->sigma_u = std::sqrt(major);
+  out->sigma_v = std::sqrt(minor);
+  out->hbr = p.hbr_m;
+  return true;
+}
+
+PcResult ok_result(double pc, const Principal& q) {
+  PcResult r;
+  r.pc = pc;
+  r.status = q.status;
+  r.message = q.message;
+  return r;
+}
+
+// Square of half-side `half` aligned with the principal axes.
+PcResult square(const EncounterPlane& plane, double half_side_over_hbr) {
+  Principal q;
+  PcResult failure;
+  if (!to_principal(plane, &q, &failure)) return failure;
+  const double h = half_side_over_hbr * q.hbr;
+  const double pu = normal_interval_probability((-h - q.u0) / q.sigma_u, (h - q.u0) / q.sigma_u);
+  const double pv = normal_interval_probability((-h - q.v0) / q.sigma_v, (h - q.v0) / q.sigma_v);
+  return ok_result(pu * pv, q);
+}
+
+// P(Poisson(mu) >= m) without cancellation: a tail sum below the mean, 1 - head above it.
+double poisson_upper_tail(int m, double mu) {
+  if (m <= 0) return 1.0;
+  if (mu == 0.0) return 0.0;
+  const auto log_pmf = [mu](int k) { return -mu + k * std::log(mu) - std::lgamma(k + 1.0); };
+  if (mu < m) {
+    double term = std::exp(log_pmf(m)), sum = 0.0;
+    for (int k = m; term > 1e-18 * sum || sum == 0.0; ++k) {
+      sum += term;
+      term *= mu / (k + 1.0);
+      if (term == 0.0) break;
+    }
+    return sum;
+  }
+  double head = 0.0;
+  for (int k = 0; k < m; ++k) head += std::exp(log_pmf(k));
+  return std::max(0.0, 1.0 - head);
+}
+
+}  // namespace
+
+EncounterPlane EncounterPlane::from_sigmas(double miss_x_m, double miss_y_m, double sigma_x_m,
+                                           double sigma_y_m, double hbr_m) {
+  return {miss_x_m, miss_y_m, sigma_x_m * sigma_x_m, 0.0, sigma_y_m * sigma_y_m, hbr_m};
+}
+
+double EncounterPlane::miss_m() const { return std::hypot(miss_x_m, miss_y_m); }
+
+Encounter encounter_from_states(const CartesianState& primary, const Mat3& cov_primary_m2,
+                                const CartesianState& secondary, const Mat3& cov_secondary_m2, double hbr_m) {
+  if (!primary.is_finite() || !secondary.is_finite() || !cov_primary_m2.allFinite() ||
+      !cov_secondary_m2.allFinite()) {
+    throw std::invalid_argument("encounter: states and covariances must be finite");
+  }
+  const Vec3 dr = secondary.position_m - primary.position_m;
+  const Vec3 dv = secondary.velocity_mps - primary.velocity_mps;
+  const double speed = dv.norm();
+  if (!(speed > 0.0)) throw std::invalid_argument("encounter: zero relative velocity, no encounter plane");
+  const Vec3 z = dv / speed;
+  Vec3 x = dr - dr.dot(z) * z;
+  // CARA's convention (Pc2D): the states are taken to be at TCA, so the whole separation |dr| is the
+  // miss, laid along x. Off TCA by dt it differs from the projected miss by a factor
+  // 1 / cos(angle(dr, plane)); the reference values of ../shared/reference are computed this way.
+  if (x.norm() == 0.0) {
+    // Zero miss: any direction normal to z will do; take the one closest to the primary's radial.
+    x = primary.position_m - primary.position_m.dot(z) * z;
+    if (x.norm() == 0.0) x = z.unitOrthogonal();
+  }
+  x.normalize();
+  const Vec3 y = z.cross(x);
+  Encounter e;
+  e.axes.row(0) = x.transpose();
+  e.axes.row(1) = y.transpose();
+  e.axes.row(2) = z.transpose();
+  e.relative_speed_mps = speed;
+  const Mat3 combined = cov_primary_m2 + cov_secondary_m2;
+  const Eigen::Matrix<double, 2, 3> plane_axes = e.axes.topRows<2>();
+  const Eigen::Matrix2d c = plane_axes * combined * plane_axes.transpose();
+  e.plane.miss_x_m = dr.norm();
+  e.plane.miss_y_m = 0.0;
+  e.plane.cov_xx_m2 = c(0, 0);
+  e.plane.cov_xy_m2 = 0.5 * (c(0, 1) + c(1, 0));
+  e.plane.cov_yy_m2 = c(1, 1);
+  e.plane.hbr_m = hbr_m;
+  return e;
+}
+
+std::string_view to_string(PcStatus status) {
+  switch (status) {
+    case PcStatus::kOk:
+      return "ok";
+    case PcStatus::kCovarianceRepaired:
+      return "covariance-repaired";
+    case PcStatus::kInvalid:
+      return "invalid";
+  }
+  return "invalid";
+}
+
+double normal_interval_probability(double a, double b) {
+  if (!(b > a)) return 0.0;
+  const double width = b - a;
+  const double scale = std::max({1.0, std::abs(a), std::abs(b)});
+  // A short interval (the density changes by less than e^0.5 across it), where a difference of tail
+  // probabilities would cancel: the Taylor series of the density about the midpoint m,
+  //   int_{m-h}^{m+h} phi = 2 phi(m) sum_k He_2k(m) h^(2k+1) / (2k+1)!,  He the Hermite polynomials.
+  if (width * scale < 0.5) {
+    const double m = 0.5 * (a + b), h = 0.5 * width;
+    double he_prev = 1.0, he = m;  // He_0, He_1
+    double sum = h, power = h, factorial = 1.0;
+    for (int k = 1; k < 40; ++k) {
+      // He_{2k} from He_{2k-2}, He_{2k-1}: He_{n+1} = m He_n - n He_{n-1}.
+      const double he_even = m * he - (2 * k - 1) * he_prev;
+      const double he_odd = m * he_even - (2 * k) * he;
+      power *= h * h;
+      factorial *= (2.0 * k) * (2.0 * k + 1.0);
+      const double term = he_even * power / factorial;
+      sum += term;
+      he_prev = he_even;
+      he = he_odd;
+      if (std::abs(term) <= 1e-17 * std::abs(sum)) break;
+    }
+    return 2.0 * normal_density(m) * sum;
+  }
+  if (a >= 0.0) return upper_tail(a) - upper_tail(b);
+  if (b <= 0.0) return upper_tail(-b) - upper_tail(-a);
+  return 1.0 - upper_tail(-a) - upper_tail(b);
+}
+
+PcResult pc_circle(const EncounterPlane& plane) {
+  Principal q;
+  PcResult failure;
+  if (!to_principal(plane, &q, &failure)) return failure;
+  const double R = q.hbr;
+  // Chords of the disk at u = R sin(theta): the substitution removes the square-root end points.
+  const auto integrand = [&q, R](double theta) {
+    const double u = R * std::sin(theta);
+    const double h = R * std::cos(theta);
+    if (!(h > 0.0)) return 0.0;
+    const double outer = normal_density((u - q.u0) / q.sigma_u) / q.sigma_u;
+    if (outer == 0.0) return 0.0;
+    return h * outer * normal_interval_probability((-h - q.v0) / q.sigma_v, (h - q.v0) / q.sigma_v);
+  };
+  // Break points where the integrand changes character: the centre (two rules over the halves meet the
+  // tolerance for a smooth integrand in 30 evaluations, one rule then needs 45), the outer Gaussian's
+  // peak and shoulders when it is narrower than the disk, and the chords where the inner probability
+  // switches when the minor axis is.
+  std::vector<double> breaks = {0.0};
+  const auto theta_of = [R](double u) { return std::asin(std::clamp(u / R, -1.0, 1.0)); };
+  if (q.sigma_u < R) {
+    // A ladder out to 15 sigma: the rule's nodes never sit on an interval's ends, so each band of the
+    // Gaussian must have an interval of its own (beyond 15 sigma lies 1e-50 of its mass).
+    for (double k : {-15.0, -10.0, -6.0, -3.0, -1.0, 0.0, 1.0, 3.0, 6.0, 10.0, 15.0}) {
+      breaks.push_back(theta_of(q.u0 + k * q.sigma_u));
+    }
+  }
+  if (q.sigma_v < R) {
+    // A disk beyond a narrow minor axis puts all the probability on the longest chords, near
+    // theta = 0, in a peak that may fall between the rule's nodes: a ladder of break points finds it.
+    for (int decade = 1; decade <= 8; ++decade) {
+      const double t = std::pow(10.0, -decade);
+      breaks.push_back(t);
+      breaks.push_back(-t);
+    }
+  }
+  if (q.sigma_v < R && std::abs(q.v0) < R) {
+    const double edge = std::acos(std::abs(q.v0) / R);
+    breaks.push_back(edge);
+    breaks.push_back(-edge);
+  }
+  const detail::QuadratureResult r = detail::integrate_adaptive(integrand, -kPi / 2, kPi / 2, breaks, 1e-13);
+  PcResult out = ok_result(std::clamp(r.value, 0.0, 1.0), q);
+  if (!r.converged) {
+    out.message += (out.message.empty() ? "" : "; ") +
+                   std::string("quadrature did not reach its tolerance (error ") + format_double(r.error) +
+                   ")";
+  }
+  return out;
+}
+
+PcResult pc_square_circumscribing(const EncounterPlane& plane) { return square(plane, 1.0); }
+PcResult pc_square_equal_area(const EncounterPlane& plane) { return square(plane, 0.5 * std::sqrt(kPi)); }
+
+PcResult pc_chan(const EncounterPlane& plane) {
+  Principal q;
+  PcResult failure;
+  if (!to_principal(plane, &q, &failure)) return failure;
+  // Scaled to unit variance, the disk becomes an ellipse of area pi R^2 / (sigma_u sigma_v); Chan uses
+  // the circle of that area, radius^2 = u. Then Pc = sum_m Pois(m; v/2) P(Pois(u/2) >= m + 1).
+  const double u = q.hbr * q.hbr / (q.sigma_u * q.sigma_v);
+  const double v = (q.u0 / q.sigma_u) * (q.u0 / q.sigma_u) + (q.v0 / q.sigma_v) * (q.v0 / q.sigma_v);
+  const double lambda = 0.5 * v, mu = 0.5 * u;
+  double sum = 0.0;
+  for (int m = 0; m < 100000; ++m) {
+    const double weight = lambda == 0.0 ? (m == 0 ? 1.0 : 0.0)
+                                        : std::exp(-lambda + m * std::log(lambda) - std::lgamma(m + 1.0));
+    const double term = weight * poisson_upper_tail(m + 1, mu);
+    sum += term;
+    if (m > lambda && term <= 1e-17 * sum) break;
+    if (m > lambda && sum == 0.0 && weight < 1e-300) break;
+  }
+  return ok_result(std::min(sum, 1.0), q);
+}
+
+PcResult pc_monte_carlo(const EncounterPlane& plane, const MonteCarloOptions& options) {
+  Principal q;
+  PcResult failure;
+  if (!to_principal(plane, &q, &failure)) return failure;
+  if (options.samples <= 0) return invalid("monte-carlo needs a positive sample count");
+  if (!(options.confidence > 0.0 && options.confidence < 1.0)) return invalid("confidence must be in (0, 1)");
+  Random rng(options.seed);
+  const double r2 = q.hbr * q.hbr;
+  std::int64_t hits = 0;
+  for (std::int64_t k = 0; k < options.samples; ++k) {
+    const double du = q.u0 + q.sigma_u * rng.normal();
+    const double dv = q.v0 + q.sigma_v * rng.normal();
+    if (du * du + dv * dv <= r2) ++hits;
+  }
+  const double n = static_cast<double>(options.samples);
+  const double p = static_cast<double>(hits) / n;
+  // Wilson score interval; z from the two-sided confidence by bisection on erfc.
+  const double alpha = 1.0 - options.confidence;
+  double lo = 0.0, hi = 40.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (std::erfc(mid / kSqrt2) > alpha ? lo : hi) = mid;
+  }
+  const double z = 0.5 * (lo + hi);
+  const double denominator = 1.0 + z * z / n;
+  const double centre = (p + z * z / (2.0 * n)) / denominator;
+  const double spread = z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / denominator;
+  PcResult r = ok_result(p, q);
+  r.interval_low = std::max(0.0, centre - spread);
+  r.interval_high = std::min(1.0, centre + spread);
+  r.samples = options.samples;
+  return r;
+}
+
+PcResult pc_chen_bai(const CartesianState& primary, const Vec3& s1, double radius1,
+                     const CartesianState& secondary, const Vec3& s2, double radius2) {
+  if (!primary.is_finite() || !secondary.is_finite() || !s1.allFinite() || !s2.allFinite() ||
+      !std::isfinite(radius1) || !std::isfinite(radius2)) {
+    return invalid("chen-bai: non-finite input");
+  }
+  // Space Navigator guards every zero denominator with 1e-6 (so identical states give P = 1).
+  const auto guarded = [](double x) { return x == 0.0 ? x + 1e-6 : x; };
+  const Vec3& v1 = primary.velocity_mps;
+  const Vec3& v2 = secondary.velocity_mps;
+  const Vec3 dr = secondary.position_m - primary.position_m;
+  const double v1n = v1.norm(), v2n = v2.norm();
+  if (!(v1n > 0.0)) return invalid("chen-bai: the primary's speed is zero");
+  const double nu = v2n / v1n;
+  const double psi = std::atan2(v1.cross(v2).norm(), v1.dot(v2));
+  const double cos_psi = std::cos(psi), sin_psi = std::sin(psi);
+  const double d = guarded(v1n * v2n * sin_psi * sin_psi);
+  const double t1 = (nu * dr.dot(v1) - cos_psi * dr.dot(v2)) / d;
+  const double t2 = (cos_psi * dr.dot(v1) - dr.dot(v2) / nu) / d;
+  const double k = guarded(1.0 + nu * nu - 2.0 * nu * cos_psi);
+  const double mu_x = (dr + v2 * t2 - v1 * t1).norm();
+  const double mu_y = v2n * sin_psi * std::abs(t2 - t1) / std::sqrt(k);
+  const double sx2 = guarded(s1.x() * s1.x() + s2.x() * s2.x());
+  const double sy2 =
+      guarded((std::pow(s1.y() * nu * sin_psi, 2) + std::pow((1.0 - nu * cos_psi) * s1.z(), 2) +
+               std::pow(s2.y() * sin_psi, 2) + std::pow((nu - cos_psi) * s2.z(), 2)) /
+              k);
+  const double radius = radius1 + radius2;
+  const double pc = std::exp(-0.5 * (mu_x * mu_x / sx2 + mu_y * mu_y / sy2)) *
+                    -std::expm1(-radius * radius / (2.0 * std::sqrt(sx2) * std::sqrt(sy2)));
+  PcResult r;
+  r.pc = pc;
+  r.status = PcStatus::kOk;
+  return r;
+}
+
+double combine_probabilities(std::span<const double> probabilities) {
+  double log_miss = 0.0;
+  for (double p : probabilities) {
+    if (p >= 1.0) return 1.0;
+    log_miss += std::log1p(-p);
+  }
+  return -std::expm1(log_miss);
+}
+
+}  // namespace cambench

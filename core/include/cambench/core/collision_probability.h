@@ -1,0 +1,93 @@
+// Collision probability (SPEC §7): the encounter plane from two states and covariances, and the Pc
+// methods `circle`, `square-equal-area`, `square-circumscribing`, `chan`, `monte-carlo`, `chen-bai`.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "cambench/core/types.h"
+
+namespace cambench {
+
+// The 2-D problem: where the secondary passes relative to the primary, in the plane normal to the
+// relative velocity at TCA, with the combined position covariance in the same axes.
+struct EncounterPlane {
+  double miss_x_m = 0.0;
+  double miss_y_m = 0.0;
+  double cov_xx_m2 = 0.0;
+  double cov_xy_m2 = 0.0;
+  double cov_yy_m2 = 0.0;
+  double hbr_m = 0.0;  // combined hard-body radius
+
+  // Axes along the covariance's principal axes: sigmas sx, sy and no correlation.
+  static EncounterPlane from_sigmas(double miss_x_m, double miss_y_m, double sigma_x_m, double sigma_y_m,
+                                    double hbr_m);
+  double miss_m() const;
+};
+
+struct Encounter {
+  EncounterPlane plane;
+  Mat3 axes;  // rows: the plane's x and y axes and the relative-velocity direction, inertial
+  double relative_speed_mps = 0.0;
+};
+
+// x is along the miss vector's component normal to the relative velocity (any normal direction for a
+// zero miss), z along v_secondary - v_primary, y = z x x; the miss is |r_secondary - r_primary| along
+// x (CARA's convention: the states are at TCA). Covariances: 3x3 inertial position blocks.
+// Throws std::invalid_argument for a zero relative velocity or non-finite input.
+Encounter encounter_from_states(const CartesianState& primary, const Mat3& cov_primary_m2,
+                                const CartesianState& secondary, const Mat3& cov_secondary_m2, double hbr_m);
+
+enum class PcStatus {
+  kOk,
+  kCovarianceRepaired,  // a non-positive eigenvalue was clipped; the message says which
+  kInvalid,             // pc is NaN; the message says why
+};
+std::string_view to_string(PcStatus status);  // "ok", "covariance-repaired", "invalid"
+
+struct PcResult {
+  double pc = std::numeric_limits<double>::quiet_NaN();
+  PcStatus status = PcStatus::kInvalid;
+  std::string message;
+  // monte-carlo only: the confidence interval of the estimate and the sample count.
+  double interval_low = std::numeric_limits<double>::quiet_NaN();
+  double interval_high = std::numeric_limits<double>::quiet_NaN();
+  std::int64_t samples = 0;
+};
+
+// Integral of the 2-D Gaussian over the HBR disk: adaptive Gauss-Kronrod over the disk's chords
+// (u = R sin theta), the inner chord probability from erfc without cancellation. Relative accuracy
+// ~1e-12 for covariance aspect ratios up to 1e6 and Pc down to 1e-300.
+PcResult pc_circle(const EncounterPlane& plane);
+// Squares aligned with the covariance's principal axes: side 2 R (circumscribing) or sqrt(pi) R
+// (equal area). Products of normal interval probabilities.
+PcResult pc_square_circumscribing(const EncounterPlane& plane);
+PcResult pc_square_equal_area(const EncounterPlane& plane);
+// Chan's series: the Gaussian made isotropic by scaling, the ellipse the disk becomes replaced by the
+// circle of equal area; exact for an isotropic covariance.
+PcResult pc_chan(const EncounterPlane& plane);
+
+struct MonteCarloOptions {
+  std::int64_t samples = 10'000'000;
+  std::uint64_t seed = 1;
+  double confidence = 0.99;  // of the Wilson score interval
+};
+// Samples the relative position in the encounter plane; Pc = hits / samples with a Wilson interval.
+PcResult pc_monte_carlo(const EncounterPlane& plane, const MonteCarloOptions& options = {});
+
+// Space Navigator's closed form (Chen & Bai) from the two states at closest approach, per-object
+// position sigmas (N, T, W) and radii (SPEC §7, including its 1e-6 guard on zero denominators).
+PcResult pc_chen_bai(const CartesianState& primary, const Vec3& sigma_primary_ntw_m, double radius_primary_m,
+                     const CartesianState& secondary, const Vec3& sigma_secondary_ntw_m,
+                     double radius_secondary_m);
+
+// 1 - prod(1 - p_i), summed in log space so that many small probabilities keep their precision.
+double combine_probabilities(std::span<const double> probabilities);
+
+// P(a <= Z <= b) for a standard normal Z, accurate to a few ulp in the tails and for short intervals.
+double normal_interval_probability(double a, double b);
+
+}  // namespace cambench
