@@ -21,7 +21,8 @@
 namespace cambench {
 namespace {
 
-// RAII owners of every SUNDIALS object: freed in reverse order of creation by the members' order.
+// RAII owners of every SUNDIALS object; Impl declares them so that they are freed integrator first,
+// then solvers, vectors and the context, as SUNDIALS asks.
 struct ContextDeleter {
   void operator()(SUNContext ctx) const { SUNContext_Free(&ctx); }
 };
@@ -99,10 +100,10 @@ struct Propagator::Impl {
   ContextPtr ctx;
   VectorPtr y;
   VectorPtr abstol;
-  CvodePtr cvode;
   NonlinearSolverPtr nls;
   MatrixPtr matrix;
   LinearSolverPtr linear_solver;
+  CvodePtr cvode;  // declared last, so destroyed first: CVodeFree before the solvers it points to
 
   sunindextype size() const { return n * (kStateSize + (options.compute_stm ? kStmSize : 0)); }
   double* data() const { return N_VGetArrayPointer(y.get()); }
