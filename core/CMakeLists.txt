@@ -10,6 +10,7 @@ add_library(cambench_core
   random.cpp
   short_vector_kernels.cpp
   spec_string.cpp
+  time.cpp
 )
 add_library(cambench::core ALIAS cambench_core)
 target_include_directories(cambench_core PUBLIC
@@ -42,5 +43,6 @@ if(CAMBENCH_BUILD_TESTS)
       quadrature_test.cpp
       random_test.cpp
       spec_string_test.cpp
+      time_test.cpp
     LIBS cambench_core_testing SUNDIALS::cvode SUNDIALS::nvecserial)
 endif()
