@@ -55,4 +55,5 @@ function(cambench_add_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(scenarios)
 add_subdirectory(bench)

@@ -1,0 +1,15 @@
+add_library(cambench_scenarios
+  cdm.cpp
+)
+add_library(cambench::scenarios ALIAS cambench_scenarios)
+target_include_directories(cambench_scenarios PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(cambench_scenarios PUBLIC cambench_core)
+set_target_properties(cambench_scenarios PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(CAMBENCH_BUILD_TESTS)
+  cambench_add_test(cambench_scenarios_test
+    SOURCES cdm_test.cpp
+    LIBS cambench_scenarios)
+endif()

@@ -1,0 +1,455 @@
+#include "cambench/scenarios/cdm.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "cambench/core/spec_string.h"
+#include "cambench/core/time.h"
+
+namespace cambench {
+namespace {
+
+// Keywords of CCSDS 508.0 (CDM 1.0 and 2.0) before the first OBJECT line: header and relative
+// metadata/data.
+const std::set<std::string, std::less<>>& header_keywords() {
+  static const std::set<std::string, std::less<>> keys = {"CCSDS_CDM_VERS",
+                                                          "CREATION_DATE",
+                                                          "ORIGINATOR",
+                                                          "MESSAGE_FOR",
+                                                          "MESSAGE_ID",
+                                                          "CLASSIFICATION",
+                                                          "CONJUNCTION_ID",
+                                                          "TCA",
+                                                          "MISS_DISTANCE",
+                                                          "MAHALANOBIS_DISTANCE",
+                                                          "RELATIVE_SPEED",
+                                                          "RELATIVE_POSITION_R",
+                                                          "RELATIVE_POSITION_T",
+                                                          "RELATIVE_POSITION_N",
+                                                          "RELATIVE_VELOCITY_R",
+                                                          "RELATIVE_VELOCITY_T",
+                                                          "RELATIVE_VELOCITY_N",
+                                                          "APPROACH_ANGLE",
+                                                          "START_SCREEN_PERIOD",
+                                                          "STOP_SCREEN_PERIOD",
+                                                          "SCREEN_TYPE",
+                                                          "SCREEN_VOLUME_FRAME",
+                                                          "SCREEN_VOLUME_SHAPE",
+                                                          "SCREEN_VOLUME_RADIUS",
+                                                          "SCREEN_VOLUME_X",
+                                                          "SCREEN_VOLUME_Y",
+                                                          "SCREEN_VOLUME_Z",
+                                                          "SCREEN_ENTRY_TIME",
+                                                          "SCREEN_EXIT_TIME",
+                                                          "SCREEN_PC_THRESHOLD",
+                                                          "COLLISION_PERCENTILE",
+                                                          "COLLISION_PROBABILITY",
+                                                          "COLLISION_PROBABILITY_METHOD",
+                                                          "COLLISION_MAX_PROBABILITY",
+                                                          "COLLISION_MAX_PC_METHOD",
+                                                          "SEFI_COLLISION_PROBABILITY",
+                                                          "SEFI_COLLISION_PROBABILITY_METHOD",
+                                                          "SEFI_FRAGMENTATION_MODEL",
+                                                          "PREVIOUS_MESSAGE_ID",
+                                                          "PREVIOUS_MESSAGE_EPOCH",
+                                                          "NEXT_MESSAGE_EPOCH"};
+  return keys;
+}
+
+// The lower triangles of the RTN covariance (to 9x9: drag, SRP, thrust) and of v2's XYZ alternative.
+const std::set<std::string, std::less<>>& covariance_keywords() {
+  static const std::set<std::string, std::less<>> keys = [] {
+    std::set<std::string, std::less<>> k;
+    for (const auto& axes :
+         {std::array<const char*, 9>{"R", "T", "N", "RDOT", "TDOT", "NDOT", "DRG", "SRP", "THR"},
+          std::array<const char*, 9>{"X", "Y", "Z", "XDOT", "YDOT", "ZDOT", "DRG", "SRP", "THR"}}) {
+      for (int i = 0; i < 9; ++i) {
+        for (int j = 0; j <= i; ++j) k.insert(std::string("C") + axes[i] + "_" + axes[j]);
+      }
+    }
+    return k;
+  }();
+  return keys;
+}
+
+// Keywords of an object's section: metadata, OD and additional parameters, state and covariances.
+const std::set<std::string, std::less<>>& object_keywords() {
+  static const std::set<std::string, std::less<>> keys = [] {
+    std::set<std::string, std::less<>> k = {"OBJECT",
+                                            "OBJECT_DESIGNATOR",
+                                            "CATALOG_NAME",
+                                            "OBJECT_NAME",
+                                            "INTERNATIONAL_DESIGNATOR",
+                                            "OBJECT_TYPE",
+                                            "OPERATOR_CONTACT_POSITION",
+                                            "OPERATOR_ORGANIZATION",
+                                            "OPERATOR_PHONE",
+                                            "OPERATOR_EMAIL",
+                                            "ODM_MSG_LINK",
+                                            "ADM_MSG_LINK",
+                                            "OBS_BEFORE_NEXT_MESSAGE",
+                                            "EPHEMERIS_NAME",
+                                            "COVARIANCE_METHOD",
+                                            "COVARIANCE_SOURCE",
+                                            "MANEUVERABLE",
+                                            "ORBIT_CENTER",
+                                            "REF_FRAME",
+                                            "ALT_COV_TYPE",
+                                            "ALT_COV_REF_FRAME",
+                                            "GRAVITY_MODEL",
+                                            "ATMOSPHERIC_MODEL",
+                                            "N_BODY_PERTURBATIONS",
+                                            "SOLAR_RAD_PRESSURE",
+                                            "EARTH_TIDES",
+                                            "INTRACK_THRUST",
+                                            "TIME_LASTOB_START",
+                                            "TIME_LASTOB_END",
+                                            "RECOMMENDED_OD_SPAN",
+                                            "ACTUAL_OD_SPAN",
+                                            "OBS_AVAILABLE",
+                                            "OBS_USED",
+                                            "TRACKS_AVAILABLE",
+                                            "TRACKS_USED",
+                                            "RESIDUALS_ACCEPTED",
+                                            "WEIGHTED_RMS",
+                                            "OD_EPOCH",
+                                            "AREA_PC",
+                                            "AREA_PC_MIN",
+                                            "AREA_PC_MAX",
+                                            "AREA_DRG",
+                                            "AREA_SRP",
+                                            "OEB_PARENT_FRAME",
+                                            "OEB_PARENT_FRAME_EPOCH",
+                                            "OEB_Q1",
+                                            "OEB_Q2",
+                                            "OEB_Q3",
+                                            "OEB_QC",
+                                            "OEB_MAX",
+                                            "OEB_INT",
+                                            "OEB_MIN",
+                                            "AREA_ALONG_OEB_MAX",
+                                            "AREA_ALONG_OEB_INT",
+                                            "AREA_ALONG_OEB_MIN",
+                                            "RCS",
+                                            "RCS_MIN",
+                                            "RCS_MAX",
+                                            "VM_ABSOLUTE",
+                                            "VM_APPARENT_MIN",
+                                            "VM_APPARENT",
+                                            "VM_APPARENT_MAX",
+                                            "REFLECTANCE",
+                                            "MASS",
+                                            "HBR",
+                                            "CD_AREA_OVER_MASS",
+                                            "CR_AREA_OVER_MASS",
+                                            "THRUST_ACCELERATION",
+                                            "SEDR",
+                                            "MIN_DV",
+                                            "MAX_DV",
+                                            "LEAD_TIME_REQD_BEFORE_TCA",
+                                            "APOAPSIS_ALTITUDE",
+                                            "PERIAPSIS_ALTITUDE",
+                                            "INCLINATION",
+                                            "COV_CONFIDENCE",
+                                            "COV_CONFIDENCE_METHOD",
+                                            "SCREENING_DATA_SOURCE",
+                                            "DCP_DENSITY_FORECAST_UNCERTAINTY",
+                                            "DENSITY_FORECAST_UNCERTAINTY",
+                                            "DCP_SENSITIVITY_VECTOR_POSITION",
+                                            "DCP_SENSITIVITY_VECTOR_VELOCITY",
+                                            "CSCALE_FACTOR",
+                                            "CSCALE_FACTOR_MIN",
+                                            "CSCALE_FACTOR_MAX",
+                                            "X",
+                                            "Y",
+                                            "Z",
+                                            "X_DOT",
+                                            "Y_DOT",
+                                            "Z_DOT",
+                                            "CSIG3EIGVEC3"};
+    k.insert(covariance_keywords().begin(), covariance_keywords().end());
+    return k;
+  }();
+  return keys;
+}
+
+constexpr std::array<const char*, 6> kRtnAxes = {"R", "T", "N", "RDOT", "TDOT", "NDOT"};
+constexpr std::array<const char*, 6> kStateKeys = {"X", "Y", "Z", "X_DOT", "Y_DOT", "Z_DOT"};
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string_view::npos) return {};
+  return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
+}
+
+struct Entry {
+  std::string value;
+  std::string unit;  // inside [...] at the end, if any
+  int line = 0;
+};
+
+// One section: the header, or an object's.
+struct Section {
+  std::map<std::string, Entry, std::less<>> entries;
+  int first_line = 0;
+};
+
+class Parser {
+ public:
+  Parser(std::string_view text, std::string source) : text_(text), source_(std::move(source)) {}
+
+  Cdm parse() {
+    split_sections();
+    Cdm cdm;
+    cdm.source = source_;
+    const Section& h = header_;
+    cdm.version = required(h, "CCSDS_CDM_VERS", "").value;
+    if (cdm.version != "1.0" && cdm.version != "2.0") {
+      fail(h.entries.at("CCSDS_CDM_VERS").line, "CCSDS_CDM_VERS",
+           "version '" + cdm.version + "' is not 1.0 or 2.0");
+    }
+    if (const Entry* e = find(h, "MESSAGE_ID")) cdm.message_id = e->value;
+    const Entry& tca = required(h, "TCA", "");
+    cdm.tca_utc = tca.value;
+    cdm.tca_mjd2000 = date(tca, "TCA");
+    for (const char* key : {"CREATION_DATE", "START_SCREEN_PERIOD", "STOP_SCREEN_PERIOD", "SCREEN_ENTRY_TIME",
+                            "SCREEN_EXIT_TIME", "PREVIOUS_MESSAGE_EPOCH", "NEXT_MESSAGE_EPOCH"}) {
+      if (const Entry* e = find(h, key)) date(*e, key);
+    }
+    if (const Entry* e = find(h, "MISS_DISTANCE")) cdm.miss_distance_m = number(*e, "MISS_DISTANCE", {"m"});
+    if (const Entry* e = find(h, "COLLISION_PROBABILITY")) {
+      cdm.collision_probability = number(*e, "COLLISION_PROBABILITY", {});
+    }
+    cdm.comment_hbr_m = comment_hbr_;
+    if (objects_.size() != 2) {
+      fail(last_line_, "OBJECT",
+           "expected sections OBJECT1 and OBJECT2, found " + std::to_string(objects_.size()));
+    }
+    bool itrf = false;
+    for (std::size_t k = 0; k < objects_.size(); ++k) {
+      cdm.objects.push_back(object(objects_[k], "OBJECT" + std::to_string(k + 1)));
+      itrf |= cdm.objects.back().ref_frame.rfind("ITRF", 0) == 0;
+    }
+    cdm.frame_note = itrf ? "ITRF states taken into the inertial frame aligned with ITRF at TCA "
+                            "(v_inertial = v_ITRF + omega x r, omega = 7.292115e-5 rad/s)"
+                          : "inertial states (EME2000/GCRF/ICRF treated as inertial)";
+    return cdm;
+  }
+
+ private:
+  [[noreturn]] void fail(int line, std::string_view key, const std::string& why) const {
+    std::ostringstream msg;
+    msg << source_ << ":" << line << ": " << key << ": " << why;
+    throw CdmError(msg.str());
+  }
+
+  void split_sections() {
+    Section* current = &header_;
+    header_.first_line = 1;
+    int line_number = 0;
+    std::size_t start = 0;
+    while (start <= text_.size()) {
+      const auto end = text_.find('\n', start);
+      const std::string_view raw =
+          text_.substr(start, end == std::string_view::npos ? text_.npos : end - start);
+      ++line_number;
+      start = end == std::string_view::npos ? text_.size() + 1 : end + 1;
+      const std::string_view line = trim(raw);
+      if (line.empty()) continue;
+      last_line_ = line_number;
+      if (line.rfind("COMMENT", 0) == 0) {
+        read_comment(line, line_number);
+        continue;
+      }
+      const auto eq = line.find('=');
+      if (eq == std::string_view::npos) fail(line_number, line, "not a KEY = VALUE line");
+      const std::string key(trim(line.substr(0, eq)));
+      std::string_view value = trim(line.substr(eq + 1));
+      std::string unit;
+      if (!value.empty() && value.back() == ']') {
+        const auto open = value.rfind('[');
+        if (open == std::string_view::npos) fail(line_number, key, "unit without '['");
+        unit = std::string(trim(value.substr(open + 1, value.size() - open - 2)));
+        value = trim(value.substr(0, open));
+      }
+      if (key == "OBJECT") {
+        objects_.emplace_back();
+        current = &objects_.back();
+        current->first_line = line_number;
+      }
+      const bool user_defined = key.rfind("USER_DEFINED_", 0) == 0;
+      const auto& allowed = current == &header_ ? header_keywords() : object_keywords();
+      if (!user_defined && !allowed.count(key)) {
+        const bool elsewhere = (current == &header_ ? object_keywords() : header_keywords()).count(key) > 0;
+        fail(line_number, key,
+             elsewhere ? std::string("keyword not allowed ") +
+                             (current == &header_ ? "before OBJECT = OBJECT1" : "inside an object's section")
+                       : "unknown keyword");
+      }
+      if (value.empty()) fail(line_number, key, "no value");
+      auto [it, inserted] = current->entries.emplace(key, Entry{std::string(value), unit, line_number});
+      // The drag/SRP/thrust entries have the same names in the RTN and the alternative XYZ covariance.
+      static const std::set<std::string, std::less<>> kShared = {"CDRG_DRG", "CSRP_DRG", "CSRP_SRP",
+                                                                 "CTHR_DRG", "CTHR_SRP", "CTHR_THR"};
+      if (!inserted && kShared.count(key)) {
+        number(Entry{std::string(value), unit, line_number}, key, {}, /*check_unit=*/false);
+      } else if (!inserted) {
+        fail(line_number, key,
+             "given twice in this section (first on line " + std::to_string(it->second.line) + ")");
+      }
+    }
+  }
+
+  // `COMMENT HBR = 10 [m]` (or without a unit): the hard-body radius CARA puts in a comment.
+  void read_comment(std::string_view line, int line_number) {
+    std::string_view rest = trim(line.substr(7));
+    if (rest.rfind("HBR", 0) != 0) return;
+    rest = trim(rest.substr(3));
+    if (rest.empty() || rest.front() != '=') return;
+    rest = trim(rest.substr(1));
+    std::string unit;
+    if (!rest.empty() && rest.back() == ']') {
+      const auto open = rest.rfind('[');
+      if (open != std::string_view::npos) {
+        unit = std::string(trim(rest.substr(open + 1, rest.size() - open - 2)));
+        rest = trim(rest.substr(0, open));
+      }
+    }
+    const Entry e{std::string(rest), unit, line_number};
+    comment_hbr_ = number(e, "COMMENT HBR", {"m"});
+    if (!(*comment_hbr_ > 0.0)) fail(line_number, "COMMENT HBR", "must be positive");
+  }
+
+  const Entry* find(const Section& s, std::string_view key) const {
+    const auto it = s.entries.find(key);
+    return it == s.entries.end() ? nullptr : &it->second;
+  }
+
+  const Entry& required(const Section& s, std::string_view key, const std::string& owner) const {
+    const Entry* e = find(s, key);
+    if (!e) {
+      const int line =
+          &s == &header_ ? (objects_.empty() ? last_line_ : objects_.front().first_line) : s.first_line;
+      fail(line, owner.empty() ? std::string(key) : owner + " " + std::string(key),
+           "missing" + std::string(&s == &header_ ? " from the header" : " from this object's section"));
+    }
+    return *e;
+  }
+
+  // A finite number; when the line gives a unit it must be one of `units` (empty: dimensionless).
+  double number(const Entry& e, std::string_view key, std::initializer_list<const char*> units,
+                bool check_unit = true) const {
+    double value = 0.0;
+    try {
+      value = parse_finite_double(e.value, "value");
+    } catch (const std::invalid_argument&) {
+      fail(e.line, key, "'" + e.value + "' is not a finite number");
+    }
+    if (check_unit && !e.unit.empty()) {
+      bool ok = false;
+      std::string expected;
+      for (const char* u : units) {
+        ok |= e.unit == u;
+        expected += (expected.empty() ? "" : " or ") + std::string("[") + u + "]";
+      }
+      if (!ok) fail(e.line, key, "unit [" + e.unit + "], expected " + (expected.empty() ? "none" : expected));
+    }
+    return value;
+  }
+
+  double date(const Entry& e, std::string_view key) const {
+    try {
+      return parse_utc_to_mjd2000(e.value);
+    } catch (const std::invalid_argument& err) {
+      fail(e.line, key, err.what());
+    }
+  }
+
+  CdmObject object(const Section& s, const std::string& label) const {
+    CdmObject o;
+    o.label = required(s, "OBJECT", label).value;
+    if (o.label != label) fail(s.first_line, "OBJECT", "expected " + label + ", got '" + o.label + "'");
+    if (const Entry* e = find(s, "OBJECT_DESIGNATOR")) o.designator = e->value;
+    if (const Entry* e = find(s, "OBJECT_NAME")) o.name = e->value;
+    if (const Entry* e = find(s, "ORBIT_CENTER"); e && e->value != "EARTH") {
+      fail(e->line, "ORBIT_CENTER", "only EARTH is supported, got '" + e->value + "'");
+    }
+    const Entry& frame = required(s, "REF_FRAME", label);
+    o.ref_frame = frame.value;
+    const bool inertial = o.ref_frame == "EME2000" || o.ref_frame == "GCRF" || o.ref_frame == "ICRF";
+    const bool itrf = o.ref_frame.rfind("ITRF", 0) == 0;
+    if (!inertial && !itrf) {
+      fail(frame.line, label + " REF_FRAME",
+           "frame '" + o.ref_frame +
+               "' is not supported (EME2000, GCRF, ICRF are used as inertial; ITRF* is converted)");
+    }
+    Vec6 x;
+    for (int k = 0; k < 6; ++k) {
+      const Entry& e = required(s, kStateKeys[static_cast<std::size_t>(k)], label);
+      x[k] = 1e3 * number(e, label + " " + kStateKeys[static_cast<std::size_t>(k)], {k < 3 ? "km" : "km/s"});
+    }
+    o.state = CartesianState::from_vector(x);
+    if (itrf) {
+      // The inertial frame that coincides with ITRF at TCA: positions are unchanged, velocities gain
+      // the Earth's rotation. A rotation common to both objects changes no relative quantity.
+      const Vec3 omega(0.0, 0.0, 7.292115e-5);
+      o.state.velocity_mps += omega.cross(o.state.position_m);
+    }
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        const std::string key = std::string("C") + kRtnAxes[static_cast<std::size_t>(i)] + "_" +
+                                kRtnAxes[static_cast<std::size_t>(j)];
+        const int velocities = (i >= 3) + (j >= 3);
+        const char* unit = velocities == 0 ? "m**2" : velocities == 1 ? "m**2/s" : "m**2/s**2";
+        const double v = number(required(s, key, label), label + " " + key, {unit});
+        o.covariance_rtn(i, j) = o.covariance_rtn(j, i) = v;
+      }
+    }
+    // Every covariance entry must be a number, also those beyond the 6x6 block used here (whose
+    // units mix kg and m and are not checked).
+    for (const auto& [key, e] : s.entries) {
+      if (covariance_keywords().count(key)) number(e, label + " " + key, {}, /*check_unit=*/false);
+    }
+    if (const Entry* e = find(s, "HBR")) {
+      o.hbr_m = number(*e, label + " HBR", {"m"});
+      if (!(*o.hbr_m > 0.0)) fail(e->line, label + " HBR", "must be positive");
+    }
+    return o;
+  }
+
+  std::string_view text_;
+  std::string source_;
+  Section header_;
+  std::vector<Section> objects_;
+  std::optional<double> comment_hbr_;
+  int last_line_ = 0;
+};
+
+}  // namespace
+
+std::optional<double> Cdm::hbr_m(std::optional<double> override_m) const {
+  if (override_m) return override_m;
+  std::optional<double> sum;
+  for (const CdmObject& o : objects) {
+    if (o.hbr_m) sum = sum.value_or(0.0) + *o.hbr_m;
+  }
+  if (sum) return sum;
+  return comment_hbr_m;
+}
+
+Cdm parse_cdm(std::string_view text, const std::string& source) { return Parser(text, source).parse(); }
+
+Cdm read_cdm_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CdmError(path + ": cannot open the file");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return parse_cdm(buffer.str(), path);
+}
+
+}  // namespace cambench

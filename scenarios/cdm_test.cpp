@@ -1,0 +1,165 @@
+#include "cambench/scenarios/cdm.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+
+#include "cambench/core/collision_probability.h"
+#include "cambench/core/frames.h"
+
+namespace cambench {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path data_dir() { return fs::path(CAMBENCH_SHARED_DIR) / "data" / "cdm"; }
+
+const std::set<std::string> kMalformed = {
+    "CDM-missing-TCA.txt", "CDM-wrong-key-word.txt", "CDM-missing-object2-state-vector.txt",
+    "CDM-covariance-wrong-entry-format.txt", "CDMExample1InvalidTca.txt"};
+
+std::string error_of(const fs::path& file) {
+  try {
+    read_cdm_file(file.string());
+  } catch (const CdmError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(CdmTest, EveryValidExampleAndEveryCaraMessageParses) {
+  int parsed = 0;
+  for (const char* folder : {"ccsds-examples", "cara"}) {
+    for (const fs::directory_entry& entry : fs::directory_iterator(data_dir() / folder)) {
+      if (kMalformed.count(entry.path().filename().string())) continue;
+      SCOPED_TRACE(entry.path().string());
+      const Cdm cdm = read_cdm_file(entry.path().string());
+      ASSERT_EQ(cdm.objects.size(), 2u);
+      for (const CdmObject& o : cdm.objects) {
+        EXPECT_GT(o.state.position_m.norm(), 6.3e6);
+        EXPECT_GT(o.covariance_rtn(0, 0), 0.0);
+      }
+      ++parsed;
+    }
+  }
+  EXPECT_EQ(parsed, 23 + 53);
+}
+
+TEST(CdmTest, MalformedExamplesNameFileLineAndKey) {
+  const fs::path dir = data_dir() / "ccsds-examples";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"CDM-missing-TCA.txt", ":6: TCA: missing from the header"},  // line 6 ends the header
+      {"CDM-wrong-key-word.txt", ":6: WRONG_KEYWORD: unknown keyword"},
+      {"CDM-missing-object2-state-vector.txt", ": OBJECT2 X: missing from this object's section"},
+      {"CDM-covariance-wrong-entry-format.txt",
+       ":65: OBJECT2 CRDOT_T: '-4.152E-02 this-is-not-a-number' is not"},
+      {"CDMExample1InvalidTca.txt",
+       ":5: TCA: '2010-04-31T22:37:52.618' is not a UTC epoch: day 31 does not exist"},
+  };
+  ASSERT_EQ(cases.size(), kMalformed.size());
+  for (const auto& [file, expected] : cases) {
+    const std::string message = error_of(dir / file);
+    EXPECT_NE(message.find(file), std::string::npos) << message;
+    EXPECT_NE(message.find(expected), std::string::npos) << message;
+  }
+  EXPECT_NE(error_of(dir / "no-such-file.cdm").find("cannot open"), std::string::npos);
+}
+
+TEST(CdmTest, ReadsStatesCovariancesAndEpochs) {
+  const Cdm cdm = read_cdm_file((data_dir() / "ccsds-examples" / "CDMExample1.txt").string());
+  EXPECT_EQ(cdm.version, "1.0");
+  EXPECT_EQ(cdm.message_id, "201113719185");
+  EXPECT_EQ(cdm.tca_utc, "2010-03-13T22:37:52.618");
+  EXPECT_NEAR(cdm.tca_mjd2000, 3724.0 + (22 * 3600 + 37 * 60 + 52.618) / 86400.0, 1e-11);
+  EXPECT_EQ(cdm.miss_distance_m, 715.0);
+  const CdmObject& o1 = cdm.objects[0];
+  EXPECT_EQ(o1.label, "OBJECT1");
+  EXPECT_EQ(o1.name, "SATELLITE A");
+  EXPECT_EQ(o1.ref_frame, "EME2000");
+  EXPECT_DOUBLE_EQ(o1.state.position_m.x(), 2570097.065);
+  EXPECT_DOUBLE_EQ(o1.state.velocity_mps.z(), -3526.774282);
+  EXPECT_DOUBLE_EQ(o1.covariance_rtn(0, 0), 41.42);
+  EXPECT_DOUBLE_EQ(o1.covariance_rtn(1, 0), -8.579);
+  EXPECT_DOUBLE_EQ(o1.covariance_rtn(0, 1), -8.579);
+  EXPECT_DOUBLE_EQ(o1.covariance_rtn(5, 5), 5.529e-5);
+  EXPECT_DOUBLE_EQ(cdm.objects[1].covariance_rtn(2, 1), -758.88);
+  EXPECT_FALSE(cdm.hbr_m().has_value());
+  EXPECT_EQ(cdm.hbr_m(12.0), 12.0);
+}
+
+TEST(CdmTest, HardBodyRadiusSources) {
+  const Cdm v2 = read_cdm_file((data_dir() / "ccsds-examples" / "CDMExample_issue_940.txt").string());
+  EXPECT_EQ(v2.version, "2.0");
+  EXPECT_EQ(v2.hbr_m(), 2.5);
+  const Cdm alfano = read_cdm_file((data_dir() / "ccsds-examples" / "AlfanoTestCase01.cdm").string());
+  EXPECT_EQ(alfano.hbr_m(), 15.0);
+  const Cdm cara = read_cdm_file(
+      (data_dir() / "cara" / "000020580_conj_000022015_20210315_212955_20210313_065123.cdm").string());
+  EXPECT_EQ(cara.hbr_m(), 10.0);
+}
+
+TEST(CdmTest, ItrfStatesGainTheEarthsRotation) {
+  const Cdm cdm = read_cdm_file((data_dir() / "ccsds-examples" / "ION_SCV8_vs_STARLINK_1233.txt").string());
+  EXPECT_EQ(cdm.objects[0].ref_frame, "ITRF");
+  EXPECT_NE(cdm.frame_note.find("omega x r"), std::string::npos);
+  // Inertial speed of a LEO object exceeds its Earth-fixed speed in a prograde orbit.
+  const CartesianState& s = cdm.objects[0].state;
+  EXPECT_GT(s.velocity_mps.norm(), 7000.0);
+  // The orbit it implies is a LEO orbit (specific energy of a ~6,900 km semi-major axis).
+  const double mu = 3.986004418e14;
+  const double a = 1.0 / (2.0 / s.position_m.norm() - s.velocity_mps.squaredNorm() / mu);
+  EXPECT_NEAR(a, 6.91e6, 0.05e6);
+}
+
+TEST(CdmTest, BadTextIsRejected) {
+  const std::string header =
+      "CCSDS_CDM_VERS = 1.0\nCREATION_DATE = 2010-03-12T22:31:12.000\nORIGINATOR = X\nMESSAGE_ID = 1\n"
+      "TCA = 2010-03-13T22:37:52.618\n";
+  EXPECT_THROW(parse_cdm(header, "t"), CdmError);  // no objects
+  try {
+    parse_cdm(header + "MISS_DISTANCE = 715 [km]\n", "t.cdm");
+    FAIL();
+  } catch (const CdmError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.cdm:6: MISS_DISTANCE: unit [km], expected [m]"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    parse_cdm(header + "TCA = 2010-03-13T22:37:52.618\n", "t.cdm");
+    FAIL();
+  } catch (const CdmError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.cdm:6: TCA: given twice"), std::string::npos) << e.what();
+  }
+  try {
+    parse_cdm("CCSDS_CDM_VERS = 3.0\n", "t.cdm");
+    FAIL();
+  } catch (const CdmError& e) {
+    EXPECT_NE(std::string(e.what()).find("version '3.0'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_cdm(header + "X = 1 [km]\n", "t"), CdmError);  // object keyword in the header
+  EXPECT_THROW(parse_cdm(header + "this line has no equals sign\n", "t"), CdmError);
+}
+
+// ../shared/reference/README.md: CARA's 2-D Pc of three real conjunctions, end to end.
+TEST(CdmTest, CaraConjunctionsEndToEnd) {
+  const std::vector<std::pair<std::string, double>> cases = {
+      {"000020580_conj_000022015_20210315_212955_20210313_065123.cdm", 6.1147913740654714e-4},
+      {"000025994_conj_000037558_20210324_151047_20210323_154356.cdm", 2.1172782261112858e-2},
+      {"000028485_conj_000044777_20220407_231108_20220406_140506.cdm", 2.3236846704222935e-3},
+  };
+  for (const auto& [file, reference] : cases) {
+    const Cdm cdm = read_cdm_file((data_dir() / "cara" / file).string());
+    const CdmObject& a = cdm.objects[0];
+    const CdmObject& b = cdm.objects[1];
+    const Encounter e = encounter_from_states(
+        a.state, covariance_rtn_to_inertial(a.covariance_rtn.topLeftCorner<3, 3>(), a.state), b.state,
+        covariance_rtn_to_inertial(b.covariance_rtn.topLeftCorner<3, 3>(), b.state), *cdm.hbr_m());
+    const PcResult r = pc_circle(e.plane);
+    EXPECT_EQ(r.status, PcStatus::kOk) << file;
+    EXPECT_NEAR(r.pc, reference, 1e-10 * reference) << file;
+  }
+}
+
+}  // namespace
+}  // namespace cambench

@@ -1,0 +1,56 @@
+// Reader of CCSDS Conjunction Data Messages in KVN form, versions 1.0 and 2.0 (CCSDS 508.0).
+//
+// Keeps what collision probability and scenario import need: TCA, both objects' states and their
+// RTN position/velocity covariance (the 6x6 block of a 6x6 or larger lower triangle), and the
+// hard-body radius from the v2 `HBR` key or a `COMMENT HBR = x [m]` line. Every keyword is checked
+// against the standard's list, every number and date strictly; an error names file, line and key.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cambench/core/types.h"
+
+namespace cambench {
+
+// "FILE:LINE: KEY: what is wrong".
+class CdmError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CdmObject {
+  std::string label;                   // OBJECT1 or OBJECT2
+  std::string designator;              // OBJECT_DESIGNATOR
+  std::string name;                    // OBJECT_NAME
+  std::string ref_frame;               // as written (EME2000, GCRF, ITRF, ...)
+  CartesianState state;                // inertial, m and m/s (see Cdm::frame_note for ITRF)
+  Mat6 covariance_rtn = Mat6::Zero();  // [R, T, N, R_DOT, T_DOT, N_DOT], SI units
+  std::optional<double> hbr_m;         // the v2 HBR key of this object
+};
+
+struct Cdm {
+  std::string source;   // file name or label given to the parser
+  std::string version;  // CCSDS_CDM_VERS
+  std::string message_id;
+  std::string tca_utc;  // as written
+  double tca_mjd2000 = 0.0;
+  std::optional<double> miss_distance_m;
+  std::optional<double> collision_probability;  // the originator's value, if given
+  std::optional<double> comment_hbr_m;          // from a `COMMENT HBR = x [m]` line
+  std::vector<CdmObject> objects;               // OBJECT1, OBJECT2
+  std::string frame_note;                       // how the states were made inertial, for provenance
+
+  // The combined hard-body radius: `override_m` if given, else the HBR key(s) (one radius for the
+  // pair, or the sum of the two objects'), else the COMMENT value; nothing if none of these exists.
+  std::optional<double> hbr_m(std::optional<double> override_m = std::nullopt) const;
+};
+
+// Throws CdmError (also for a file that cannot be read).
+Cdm read_cdm_file(const std::string& path);
+Cdm parse_cdm(std::string_view text, const std::string& source);
+
+}  // namespace cambench
