@@ -10,9 +10,10 @@ configure_file(cli/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cambench_v
 
 add_library(cambench_cli STATIC
   cli/cli_common.cpp
+  cli/pc_command.cpp
   cli/propagate_command.cpp)
 target_include_directories(cambench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(cambench_cli PUBLIC cambench_core CLI11::CLI11)
+target_link_libraries(cambench_cli PUBLIC cambench_core cambench_scenarios CLI11::CLI11)
 
 add_executable(cambench cli/main.cpp)
 target_link_libraries(cambench PRIVATE cambench_cli)

@@ -329,8 +329,9 @@ PcResult pc_chen_bai(const CartesianState& primary, const Vec3& s1, double radiu
   const double v1n = v1.norm(), v2n = v2.norm();
   if (!(v1n > 0.0)) return invalid("chen-bai: the primary's speed is zero");
   const double nu = v2n / v1n;
-  const double psi = std::atan2(v1.cross(v2).norm(), v1.dot(v2));
-  const double cos_psi = std::cos(psi), sin_psi = std::sin(psi);
+  // cos and sin of the angle between the velocities, without trigonometric calls.
+  const double speeds = v1n * v2n;
+  const double cos_psi = v1.dot(v2) / speeds, sin_psi = v1.cross(v2).norm() / speeds;
   const double d = guarded(v1n * v2n * sin_psi * sin_psi);
   const double t1 = (nu * dr.dot(v1) - cos_psi * dr.dot(v2)) / d;
   const double t2 = (cos_psi * dr.dot(v1) - dr.dot(v2) / nu) / d;

@@ -7,6 +7,7 @@
 
 #include "cambench_version.h"
 #include "cli_common.h"
+#include "pc_command.h"
 #include "propagate_command.h"
 
 namespace {
@@ -22,6 +23,7 @@ int run(int argc, char** argv) {
 
   std::map<std::string, std::function<int()>> commands;
   commands["propagate"] = add_propagate_command(app);
+  commands["pc"] = add_pc_command(app);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,145 @@
+#include "pc_command.h"
+
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cambench/core/collision_probability.h"
+#include "cambench/core/format.h"
+#include "cambench/core/frames.h"
+#include "cambench/core/spec_string.h"
+#include "cambench/scenarios/cdm.h"
+#include "cli_common.h"
+
+namespace cambench::cli {
+namespace {
+
+const std::vector<std::string>& method_ids() {
+  static const std::vector<std::string> ids = {"circle", "square-equal-area", "square-circumscribing",
+                                               "chan",   "monte-carlo",       "chen-bai"};
+  return ids;
+}
+
+struct PcArgs {
+  std::vector<std::string> cdm_files;
+  std::string hbr;
+  std::string encounter_plane;
+  std::vector<std::string> methods;
+  std::string samples = "10000000";
+  std::string seed = "1";
+};
+
+// One conjunction to evaluate: its plane and, from a CDM, the states for chen-bai.
+struct Conjunction {
+  std::string source;
+  EncounterPlane plane;
+  std::optional<Cdm> cdm;
+};
+
+PcResult evaluate(const std::string& method, const Conjunction& c, const MonteCarloOptions& mc) {
+  if (method == "circle") return pc_circle(c.plane);
+  if (method == "square-equal-area") return pc_square_equal_area(c.plane);
+  if (method == "square-circumscribing") return pc_square_circumscribing(c.plane);
+  if (method == "chan") return pc_chan(c.plane);
+  if (method == "monte-carlo") return pc_monte_carlo(c.plane, mc);
+  // chen-bai: Space Navigator's sigmas (N, T, W) are the RTN diagonal's (R, T, N) square roots; the
+  // pair's hard-body radius is carried as the first object's.
+  if (!c.cdm) {
+    PcResult r;
+    r.message = "chen-bai needs both objects' states: give --cdm";
+    return r;
+  }
+  const CdmObject& a = c.cdm->objects[0];
+  const CdmObject& b = c.cdm->objects[1];
+  const auto sigmas = [](const CdmObject& o) {
+    return Vec3(o.covariance_rtn.diagonal().head<3>().cwiseSqrt());
+  };
+  return pc_chen_bai(a.state, sigmas(a), c.plane.hbr_m, b.state, sigmas(b), 0.0);
+}
+
+int run_pc(const PcArgs& args) {
+  const bool from_cdm = !args.cdm_files.empty();
+  if (from_cdm == !args.encounter_plane.empty()) {
+    throw UsageError("give either --cdm FILE... or --encounter-plane xm,ym,sx,sy,R");
+  }
+  if (!from_cdm && !args.hbr.empty())
+    throw UsageError("--hbr goes with --cdm; the encounter plane carries R");
+  std::vector<std::string> methods = args.methods.empty() ? std::vector<std::string>{"circle"} : args.methods;
+  for (const std::string& m : methods) {
+    if (std::find(method_ids().begin(), method_ids().end(), m) == method_ids().end()) {
+      throw UsageError("--method: unknown method '" + m + "' (valid: " + join_names(method_ids()) + ")");
+    }
+  }
+  MonteCarloOptions mc;
+  mc.samples = parse_whole_number(args.samples, "--samples");
+  if (mc.samples <= 0) throw UsageError("--samples: must be positive");
+  const long long seed = parse_whole_number(args.seed, "--seed");
+  if (seed < 0) throw UsageError("--seed: must not be negative");
+  mc.seed = static_cast<std::uint64_t>(seed);
+  std::optional<double> hbr_override;
+  if (!args.hbr.empty()) {
+    hbr_override = parse_number(args.hbr, "--hbr");
+    if (!(*hbr_override > 0.0)) throw UsageError("--hbr: must be positive");
+  }
+
+  std::vector<Conjunction> conjunctions;
+  if (from_cdm) {
+    for (const std::string& file : args.cdm_files) {
+      Cdm cdm = read_cdm_file(file);  // CdmError: a failure naming file, line and key
+      const std::optional<double> hbr = cdm.hbr_m(hbr_override);
+      if (!hbr)
+        throw UsageError(file + ": no hard-body radius (no HBR key, no COMMENT HBR line): give --hbr");
+      const CdmObject& a = cdm.objects[0];
+      const CdmObject& b = cdm.objects[1];
+      const Encounter e = encounter_from_states(
+          a.state, covariance_rtn_to_inertial(a.covariance_rtn.topLeftCorner<3, 3>(), a.state), b.state,
+          covariance_rtn_to_inertial(b.covariance_rtn.topLeftCorner<3, 3>(), b.state), *hbr);
+      conjunctions.push_back({file, e.plane, std::move(cdm)});
+    }
+  } else {
+    const std::vector<double> v =
+        parse_number_list(args.encounter_plane, "--encounter-plane", {"xm", "ym", "sx", "sy", "R"});
+    if (!(v[2] > 0.0 && v[3] > 0.0)) throw UsageError("--encounter-plane: sigmas must be positive");
+    if (!(v[4] > 0.0)) throw UsageError("--encounter-plane: R must be positive");
+    conjunctions.push_back(
+        {"encounter-plane", EncounterPlane::from_sigmas(v[0], v[1], v[2], v[3], v[4]), {}});
+  }
+
+  // Built in memory and written only when every conjunction could be evaluated.
+  std::string csv = "source,method,hbr_m,miss_m,pc,status\n";
+  for (const Conjunction& c : conjunctions) {
+    for (const std::string& method : methods) {
+      const PcResult r = evaluate(method, c, mc);
+      if (!r.message.empty())
+        std::cerr << "cambench pc: " << c.source << ": " << method << ": " << r.message << "\n";
+      csv += csv_field(c.source) + "," + method + "," + format_double(c.plane.hbr_m) + "," +
+             format_double(c.plane.miss_m()) + "," + format_double(r.pc) + "," +
+             std::string(to_string(r.status)) + "\n";
+    }
+  }
+  std::cout << csv << std::flush;
+  return std::cout ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+std::function<int()> add_pc_command(CLI::App& app) {
+  auto args = std::make_shared<PcArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "pc",
+      "Collision probability of CDMs or of an encounter plane; CSV source,method,hbr_m,miss_m,pc,status");
+  cmd->add_option("--cdm", args->cdm_files, "CCSDS CDM (KVN, v1.0 or v2.0); several allowed");
+  cmd->add_option("--hbr", args->hbr, "Hard-body radius in m (overrides the CDM's HBR)");
+  cmd->add_option("--encounter-plane", args->encounter_plane,
+                  "Miss xm,ym and sigmas sx,sy along the same axes, radius R (m)");
+  cmd->add_option("--method", args->methods,
+                  "circle (default), square-equal-area, square-circumscribing, chan, monte-carlo, chen-bai; "
+                  "repeatable");
+  cmd->add_option("--samples", args->samples, "monte-carlo samples")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "monte-carlo seed")->capture_default_str();
+  return [args] { return run_pc(*args); };
+}
+
+}  // namespace cambench::cli
