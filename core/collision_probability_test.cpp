@@ -8,6 +8,7 @@
 
 #include "cambench/core/kepler.h"
 #include "cambench/core/propagator.h"
+#include "cambench/core/random.h"
 
 namespace cambench {
 namespace {
@@ -76,6 +77,27 @@ TEST(CollisionProbabilityTest, CircumscribingSquareBoundsTheCircle) {
     const double circle = pc_circle(plane).pc;
     EXPECT_GE(pc_square_circumscribing(plane).pc, circle) << c.name;
     EXPECT_GE(circle, 0.0);
+  }
+}
+
+// The circumscribing square contains the disk: its Pc bounds the circle's, on random planes too.
+TEST(CollisionProbabilityTest, CircumscribingSquareBoundsTheCircleOnRandomPlanes) {
+  Random rng(99);
+  for (int trial = 0; trial < 500; ++trial) {
+    const double sx = std::exp(rng.uniform() * 8.0), sy = std::exp(rng.uniform() * 8.0);
+    const double angle = rng.uniform() * kPi;
+    const double c = std::cos(angle), s = std::sin(angle);
+    EncounterPlane p;
+    p.miss_x_m = (rng.uniform() - 0.5) * 10.0 * sx;
+    p.miss_y_m = (rng.uniform() - 0.5) * 10.0 * sy;
+    p.cov_xx_m2 = c * c * sx * sx + s * s * sy * sy;
+    p.cov_yy_m2 = s * s * sx * sx + c * c * sy * sy;
+    p.cov_xy_m2 = c * s * (sx * sx - sy * sy);
+    p.hbr_m = std::exp(rng.uniform() * 6.0);
+    const double circle = pc_circle(p).pc;
+    EXPECT_GE(circle, 0.0);
+    EXPECT_LE(circle, 1.0);
+    EXPECT_GE(pc_square_circumscribing(p).pc, circle * (1.0 - 1e-12)) << trial;
   }
 }
 

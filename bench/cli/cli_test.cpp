@@ -176,6 +176,13 @@ TEST(CliTest, PcBadInputNamesTheProblem) {
     EXPECT_EQ(r.exit_code, c.exit_code) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << args << "\nstderr: " << r.err;
   }
+  // Every malformed example: a failure (exit 1) naming the file.
+  for (const char* bad : {"CDM-missing-TCA.txt", "CDM-wrong-key-word.txt", "CDM-missing-object2-state-vector.txt",
+                          "CDM-covariance-wrong-entry-format.txt", "CDMExample1InvalidTca.txt"}) {
+    const Result r = run("pc --hbr 10 --cdm " + examples + bad);
+    EXPECT_EQ(r.exit_code, 1) << bad;
+    EXPECT_NE(r.err.find(std::string(bad) + ":"), std::string::npos) << r.err;
+  }
   // A malformed CDM among good ones: a failure naming file, line and key, and no partial table.
   const Result r =
       run("pc --hbr 10 --cdm " + examples + "CDMExample1.txt --cdm " + examples + "CDM-wrong-key-word.txt");
