@@ -181,6 +181,14 @@ const std::set<std::string, std::less<>>& object_keywords() {
 constexpr std::array<const char*, 6> kRtnAxes = {"R", "T", "N", "RDOT", "TDOT", "NDOT"};
 constexpr std::array<const char*, 6> kStateKeys = {"X", "Y", "Z", "X_DOT", "Y_DOT", "Z_DOT"};
 
+// "OBJECT2 CR_R": the key as an error message names it.
+std::string qualified(const std::string& label, std::string_view key) {
+  std::string out = label;
+  out += ' ';
+  out += key;
+  return out;
+}
+
 std::string_view trim(std::string_view s) {
   const auto first = s.find_first_not_of(" \t\r");
   if (first == std::string_view::npos) return {};
@@ -391,7 +399,8 @@ class Parser {
     Vec6 x;
     for (int k = 0; k < 6; ++k) {
       const Entry& e = required(s, kStateKeys[static_cast<std::size_t>(k)], label);
-      x[k] = 1e3 * number(e, label + " " + kStateKeys[static_cast<std::size_t>(k)], {k < 3 ? "km" : "km/s"});
+      x[k] =
+          1e3 * number(e, qualified(label, kStateKeys[static_cast<std::size_t>(k)]), {k < 3 ? "km" : "km/s"});
     }
     o.state = CartesianState::from_vector(x);
     if (itrf) {
@@ -406,14 +415,14 @@ class Parser {
                                 kRtnAxes[static_cast<std::size_t>(j)];
         const int velocities = (i >= 3) + (j >= 3);
         const char* unit = velocities == 0 ? "m**2" : velocities == 1 ? "m**2/s" : "m**2/s**2";
-        const double v = number(required(s, key, label), label + " " + key, {unit});
+        const double v = number(required(s, key, label), qualified(label, key), {unit});
         o.covariance_rtn(i, j) = o.covariance_rtn(j, i) = v;
       }
     }
     // Every covariance entry must be a number, also those beyond the 6x6 block used here (whose
     // units mix kg and m and are not checked).
     for (const auto& [key, e] : s.entries) {
-      if (covariance_keywords().count(key)) number(e, label + " " + key, {}, /*check_unit=*/false);
+      if (covariance_keywords().count(key)) number(e, qualified(label, key), {}, /*check_unit=*/false);
     }
     if (const Entry* e = find(s, "HBR")) {
       o.hbr_m = number(*e, label + " HBR", {"m"});

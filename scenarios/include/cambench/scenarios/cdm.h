@@ -23,13 +23,13 @@ class CdmError : public std::runtime_error {
 };
 
 struct CdmObject {
+  Mat6 covariance_rtn = Mat6::Zero();  // [R, T, N, R_DOT, T_DOT, N_DOT], SI units
+  CartesianState state;                // inertial, m and m/s (see Cdm::frame_note for ITRF)
+  std::optional<double> hbr_m;         // the v2 HBR key of this object
   std::string label;                   // OBJECT1 or OBJECT2
   std::string designator;              // OBJECT_DESIGNATOR
   std::string name;                    // OBJECT_NAME
   std::string ref_frame;               // as written (EME2000, GCRF, ITRF, ...)
-  CartesianState state;                // inertial, m and m/s (see Cdm::frame_note for ITRF)
-  Mat6 covariance_rtn = Mat6::Zero();  // [R, T, N, R_DOT, T_DOT, N_DOT], SI units
-  std::optional<double> hbr_m;         // the v2 HBR key of this object
 };
 
 struct Cdm {
