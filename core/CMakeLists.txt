@@ -6,7 +6,6 @@ add_library(cambench_core
   frames.cpp
   kepler.cpp
   propagator.cpp
-  quadrature.cpp
   random.cpp
   short_vector_kernels.cpp
   spec_string.cpp

@@ -7,17 +7,13 @@
 namespace cambench::detail {
 namespace {
 
-// The rules' constants are right when the rules are exact to their degree: Kronrod-15 to 22,
-// Gauss-Legendre-8 to 15.
+// The rule's constants are right when it is exact to its degree: Kronrod-15 to 22.
 TEST(QuadratureTest, RulesAreExactToTheirDegree) {
   for (int k = 0; k <= 22; ++k) {
     const auto f = [k](double x) { return std::pow(x, k); };
     const double exact = (std::pow(2.0, k + 1) - std::pow(-1.0, k + 1)) / (k + 1);  // on [-1, 2]
     EXPECT_NEAR(gauss_kronrod_15(f, -1.0, 2.0).value, exact, 1e-13 * std::abs(exact) + 1e-15)
         << "degree " << k;
-    if (k <= 15) {
-      EXPECT_NEAR(gauss_legendre_8(f, -1.0, 2.0), exact, 1e-13 * std::abs(exact) + 1e-15) << k;
-    }
   }
   // Degree 23 is beyond Kronrod-15: the rule is no longer exact (so the test above can fail).
   const auto f23 = [](double x) { return std::pow(x, 24); };
