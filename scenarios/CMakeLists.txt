@@ -1,5 +1,6 @@
 add_library(cambench_scenarios
   cdm.cpp
+  space_navigator.cpp
 )
 add_library(cambench::scenarios ALIAS cambench_scenarios)
 target_include_directories(cambench_scenarios PUBLIC
@@ -10,6 +11,6 @@ set_target_properties(cambench_scenarios PROPERTIES POSITION_INDEPENDENT_CODE ON
 
 if(CAMBENCH_BUILD_TESTS)
   cambench_add_test(cambench_scenarios_test
-    SOURCES cdm_test.cpp
+    SOURCES cdm_test.cpp space_navigator_test.cpp
     LIBS cambench_scenarios)
 endif()
