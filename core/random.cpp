@@ -17,6 +17,15 @@ std::uint64_t splitmix64(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 
+std::uint64_t derive_seed(std::uint64_t master_seed, std::uint64_t index, std::uint64_t purpose) {
+  std::uint64_t state = master_seed;
+  std::uint64_t mixed = splitmix64(state);
+  state = mixed ^ index;
+  mixed = splitmix64(state);
+  state = mixed ^ purpose;
+  return splitmix64(state);
+}
+
 Random::Random(std::uint64_t seed) {
   for (std::uint64_t& word : s_) word = splitmix64(seed);
 }

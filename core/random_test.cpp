@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 namespace cambench {
 namespace {
@@ -11,6 +12,27 @@ TEST(RandomTest, SplitMix64MatchesItsPublishedSequence) {
   std::uint64_t state = 0;
   EXPECT_EQ(splitmix64(state), 0xe220a8397b1dcdafULL);
   EXPECT_EQ(splitmix64(state), 0x6e789e6aa1b965f4ULL);
+}
+
+TEST(RandomTest, DerivedSeedsAreDistinctAndStable) {
+  std::set<std::uint64_t> seeds;
+  for (std::uint64_t index = 0; index < 1000; ++index) {
+    for (std::uint64_t purpose = 0; purpose < 4; ++purpose) seeds.insert(derive_seed(42, index, purpose));
+  }
+  EXPECT_EQ(seeds.size(), 4000u);
+  EXPECT_EQ(derive_seed(42, 7, 1), derive_seed(42, 7, 1));
+  EXPECT_NE(derive_seed(42, 7, 1), derive_seed(43, 7, 1));
+  // Neighbouring streams are uncorrelated: the first uniforms of streams k and k + 1.
+  double sum_xy = 0, sum_x = 0, sum_y = 0, sum_x2 = 0, sum_y2 = 0;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    const double x = Random(derive_seed(1, k, 0)).uniform(), y = Random(derive_seed(1, k + 1, 0)).uniform();
+    sum_x += x, sum_y += y, sum_xy += x * y, sum_x2 += x * x, sum_y2 += y * y;
+  }
+  const double cov = sum_xy / n - sum_x / n * sum_y / n;
+  const double corr =
+      cov / std::sqrt((sum_x2 / n - sum_x * sum_x / n / n) * (sum_y2 / n - sum_y * sum_y / n / n));
+  EXPECT_LT(std::abs(corr), 5.0 / std::sqrt(n));  // 5 standard errors
 }
 
 TEST(RandomTest, SameSeedSameStreamDifferentSeedDifferent) {

@@ -10,6 +10,11 @@ namespace cambench {
 // SplitMix64: a bijective mixing of a 64-bit counter, used to seed and to derive streams.
 std::uint64_t splitmix64(std::uint64_t& state);
 
+// The seed of an independent stream for (master seed, item index, purpose): each part passes through
+// SplitMix64's mixing, so neighbouring indices or purposes give unrelated streams, and the stream of
+// item k does not depend on how many items there are or which thread draws it.
+std::uint64_t derive_seed(std::uint64_t master_seed, std::uint64_t index, std::uint64_t purpose);
+
 class Random {
  public:
   explicit Random(std::uint64_t seed);
