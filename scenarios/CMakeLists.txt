@@ -1,6 +1,7 @@
 add_library(cambench_scenarios
   cdm.cpp
   space_navigator.cpp
+  text_file.cpp
 )
 add_library(cambench::scenarios ALIAS cambench_scenarios)
 target_include_directories(cambench_scenarios PUBLIC

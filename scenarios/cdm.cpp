@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "cambench/core/spec_string.h"
 #include "cambench/core/time.h"
+#include "text_file.h"
 
 namespace cambench {
 namespace {
@@ -189,10 +189,14 @@ std::string qualified(const std::string& label, std::string_view key) {
   return out;
 }
 
-std::string_view trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t\r");
-  if (first == std::string_view::npos) return {};
-  return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
+// Splits "value [unit]" into value and unit; false for a ']' without its '['.
+bool split_unit(std::string_view* value, std::string* unit) {
+  if (value->empty() || value->back() != ']') return true;
+  const auto open = value->rfind('[');
+  if (open == std::string_view::npos) return false;
+  *unit = std::string(detail::trim_line(value->substr(open + 1, value->size() - open - 2)));
+  *value = detail::trim_line(value->substr(0, open));
+  return true;
 }
 
 struct Entry {
@@ -267,7 +271,7 @@ class Parser {
           text_.substr(start, end == std::string_view::npos ? text_.npos : end - start);
       ++line_number;
       start = end == std::string_view::npos ? text_.size() + 1 : end + 1;
-      const std::string_view line = trim(raw);
+      const std::string_view line = detail::trim_line(raw);
       if (line.empty()) continue;
       last_line_ = line_number;
       if (line.rfind("COMMENT", 0) == 0) {
@@ -276,15 +280,10 @@ class Parser {
       }
       const auto eq = line.find('=');
       if (eq == std::string_view::npos) fail(line_number, line, "not a KEY = VALUE line");
-      const std::string key(trim(line.substr(0, eq)));
-      std::string_view value = trim(line.substr(eq + 1));
+      const std::string key(detail::trim_line(line.substr(0, eq)));
+      std::string_view value = detail::trim_line(line.substr(eq + 1));
       std::string unit;
-      if (!value.empty() && value.back() == ']') {
-        const auto open = value.rfind('[');
-        if (open == std::string_view::npos) fail(line_number, key, "unit without '['");
-        unit = std::string(trim(value.substr(open + 1, value.size() - open - 2)));
-        value = trim(value.substr(0, open));
-      }
+      if (!split_unit(&value, &unit)) fail(line_number, key, "unit without '['");
       if (key == "OBJECT") {
         objects_.emplace_back();
         current = &objects_.back();
@@ -315,19 +314,13 @@ class Parser {
 
   // `COMMENT HBR = 10 [m]` (or without a unit): the hard-body radius CARA puts in a comment.
   void read_comment(std::string_view line, int line_number) {
-    std::string_view rest = trim(line.substr(7));
+    std::string_view rest = detail::trim_line(line.substr(7));
     if (rest.rfind("HBR", 0) != 0) return;
-    rest = trim(rest.substr(3));
+    rest = detail::trim_line(rest.substr(3));
     if (rest.empty() || rest.front() != '=') return;
-    rest = trim(rest.substr(1));
+    rest = detail::trim_line(rest.substr(1));
     std::string unit;
-    if (!rest.empty() && rest.back() == ']') {
-      const auto open = rest.rfind('[');
-      if (open != std::string_view::npos) {
-        unit = std::string(trim(rest.substr(open + 1, rest.size() - open - 2)));
-        rest = trim(rest.substr(0, open));
-      }
-    }
+    if (!split_unit(&rest, &unit)) fail(line_number, "COMMENT HBR", "unit without '['");
     const Entry e{std::string(rest), unit, line_number};
     comment_hbr_ = number(e, "COMMENT HBR", {"m"});
     if (!(*comment_hbr_ > 0.0)) fail(line_number, "COMMENT HBR", "must be positive");
@@ -454,11 +447,9 @@ std::optional<double> Cdm::hbr_m(std::optional<double> override_m) const {
 Cdm parse_cdm(std::string_view text, const std::string& source) { return Parser(text, source).parse(); }
 
 Cdm read_cdm_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CdmError(path + ": cannot open the file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_cdm(buffer.str(), path);
+  const std::optional<std::string> text = detail::read_text_file(path);
+  if (!text) throw CdmError(path + ": cannot open the file");
+  return parse_cdm(*text, path);
 }
 
 }  // namespace cambench

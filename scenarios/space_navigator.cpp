@@ -1,18 +1,10 @@
 #include "cambench/scenarios/space_navigator.h"
 
-#include <fstream>
-#include <sstream>
-
 #include "cambench/core/spec_string.h"
+#include "text_file.h"
 
 namespace cambench {
 namespace {
-
-std::string_view trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t\r");
-  if (first == std::string_view::npos) return {};
-  return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
-}
 
 class Reader {
  public:
@@ -20,7 +12,8 @@ class Reader {
     std::size_t start = 0;
     while (start <= text.size()) {
       const auto end = text.find('\n', start);
-      lines_.push_back(trim(text.substr(start, end == std::string_view::npos ? text.npos : end - start)));
+      lines_.push_back(
+          detail::trim_line(text.substr(start, end == std::string_view::npos ? text.npos : end - start)));
       if (end == std::string_view::npos) break;
       start = end + 1;
     }
@@ -71,7 +64,8 @@ class Reader {
     std::size_t start = 0;
     while (true) {
       const auto comma = text.find(',', start);
-      fields.push_back(trim(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start)));
+      fields.push_back(
+          detail::trim_line(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start)));
       if (comma == std::string_view::npos) break;
       start = comma + 1;
     }
@@ -128,11 +122,9 @@ SpaceNavigatorFile parse_space_navigator(std::string_view text, const std::strin
 }
 
 SpaceNavigatorFile read_space_navigator_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SpaceNavigatorError(path + ": cannot open the file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_space_navigator(buffer.str(), path);
+  const std::optional<std::string> text = detail::read_text_file(path);
+  if (!text) throw SpaceNavigatorError(path + ": cannot open the file");
+  return parse_space_navigator(*text, path);
 }
 
 }  // namespace cambench
