@@ -242,10 +242,16 @@ class Parser {
       fail(last_line_, "OBJECT",
            "expected sections OBJECT1 and OBJECT2, found " + std::to_string(objects_.size()));
     }
-    bool itrf = false;
     for (std::size_t k = 0; k < objects_.size(); ++k) {
       cdm.objects.push_back(object(objects_[k], "OBJECT" + std::to_string(k + 1)));
-      itrf |= cdm.objects.back().ref_frame.rfind("ITRF", 0) == 0;
+    }
+    const auto is_itrf = [](const CdmObject& o) { return o.ref_frame.rfind("ITRF", 0) == 0; };
+    const bool itrf = is_itrf(cdm.objects[0]);
+    if (itrf != is_itrf(cdm.objects[1])) {
+      // The ITRF-aligned inertial frame is not EME2000: mixing them would misplace one object.
+      fail(objects_[1].entries.at("REF_FRAME").line, "OBJECT2 REF_FRAME",
+           "'" + cdm.objects[1].ref_frame + "' while OBJECT1 is in '" + cdm.objects[0].ref_frame +
+               "': objects in an Earth-fixed and an inertial frame are not supported");
     }
     cdm.frame_note = itrf ? "ITRF states taken into the inertial frame aligned with ITRF at TCA "
                             "(v_inertial = v_ITRF + omega x r, omega = 7.292115e-5 rad/s)"

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "cambench/core/collision_probability.h"
 #include "cambench/core/frames.h"
@@ -110,6 +112,24 @@ TEST(CdmTest, ItrfStatesGainTheEarthsRotation) {
   const double mu = 3.986004418e14;
   const double a = 1.0 / (2.0 / s.position_m.norm() - s.velocity_mps.squaredNorm() / mu);
   EXPECT_NEAR(a, 6.91e6, 0.05e6);
+}
+
+TEST(CdmTest, MixedEarthFixedAndInertialFramesAreRejected) {
+  std::ifstream in((data_dir() / "ccsds-examples" / "CDMExample1.txt").string(), std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string mixed = text.str();
+  const auto second = mixed.find("REF_FRAME", mixed.find("OBJECT2"));
+  mixed.replace(mixed.find("EME2000", second), 7, "ITRF   ");
+  try {
+    parse_cdm(mixed, "mixed.cdm");
+    FAIL();
+  } catch (const CdmError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("mixed.cdm:51: OBJECT2 REF_FRAME: 'ITRF' while OBJECT1 is in 'EME2000'"),
+        std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(CdmTest, BadTextIsRejected) {
