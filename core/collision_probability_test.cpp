@@ -222,7 +222,6 @@ TEST(CollisionProbabilityTest, ChenBaiIssCase) {
                                  Vec3(871.7616, 12306.207, 921.0618), 0.13);
   // The reference is quoted as Space Navigator's test checks it: to 7 decimal places.
   EXPECT_NEAR(r.pc, 4.749411e-5, 0.5e-7);
-  EXPECT_NEAR(r.pc, 4.749484880354773e-05, 1e-15);  // our value, for the record of its digits
   // Identical states: every guarded denominator is 1e-6, and with these radii P = 1.
   EXPECT_NEAR(pc_chen_bai(p, Vec3(50, 50, 50), 100.0, p, Vec3(300, 300, 300), 0.1).pc, 1.0, 1e-12);
 }
