@@ -161,11 +161,12 @@ struct Propagator::Impl {
     const Impl& self = *static_cast<const Impl*>(user_data);
     const double* x = N_VGetArrayPointer(y);
     const double surface2 = self.model.constants().radius_m * self.model.constants().radius_m;
-    for (int k = 0; k < self.n; ++k)
+    const int impacts = self.impact_root_count();
+    for (int k = 0; k < impacts; ++k)
       gout[k] = Eigen::Map<const Vec3>(x + kStateSize * k).squaredNorm() - surface2;
     if (self.primary < 0) return 0;
     const Eigen::Map<const Vec3> rp(x + kStateSize * self.primary), vp(x + kStateSize * self.primary + 3);
-    int out = self.n;
+    int out = impacts;
     for (int k = 0; k < self.n; ++k) {
       if (k == self.primary) continue;
       const Eigen::Map<const Vec3> r(x + kStateSize * k), v(x + kStateSize * k + 3);
@@ -249,13 +250,16 @@ struct Propagator::Impl {
     ++reinits;
   }
 
-  int root_count() const { return n + (primary >= 0 ? n - 1 : 0); }
+  int impact_root_count() const { return options.detect_surface_impact ? n : 0; }
+  int root_count() const { return impact_root_count() + (primary >= 0 ? n - 1 : 0); }
 
   void arm_roots() {
     const int count = root_count();
-    check(CVodeRootInit(cvode.get(), count, &Impl::roots), "RootInit");
+    check(CVodeRootInit(cvode.get(), count, count > 0 ? &Impl::roots : nullptr), "RootInit");
+    if (count == 0) return;
     std::vector<int> direction_of(static_cast<std::size_t>(count), 1);  // minima of distance
-    std::fill(direction_of.begin(), direction_of.begin() + n, -1);      // going below the surface
+    std::fill(direction_of.begin(), direction_of.begin() + impact_root_count(),
+              -1);  // going below the surface
     check(CVodeSetRootDirection(cvode.get(), direction_of.data()), "SetRootDirection");
     check(CVodeSetNoInactiveRootWarn(cvode.get()), "SetNoInactiveRootWarn");
   }
@@ -263,6 +267,7 @@ struct Propagator::Impl {
   // With `at_surface`, that object has just reached the surface (an impact root): report it even
   // though round-off may leave it a hair above.
   void check_above_surface(int at_surface = -1) const {
+    if (!options.detect_surface_impact) return;
     const double surface = model.constants().radius_m;
     for (int k = 0; k < n; ++k) {
       const double r = states[k].position_m.norm();
@@ -280,7 +285,7 @@ struct Propagator::Impl {
   void record_roots(double t_root, std::vector<ClosestApproach>* events) {
     std::vector<int> found(static_cast<std::size_t>(root_count()), 0);
     check(CVodeGetRootInfo(cvode.get(), found.data()), "GetRootInfo");
-    for (int k = 0; k < n; ++k) {
+    for (int k = 0; k < impact_root_count(); ++k) {
       if (found[static_cast<std::size_t>(k)] != 0) {
         t = t_root;
         load_states();
@@ -290,7 +295,7 @@ struct Propagator::Impl {
     if (primary < 0 || events == nullptr) return;
     const double* x = data();
     const Eigen::Map<const Vec3> rp(x + kStateSize * primary), vp(x + kStateSize * primary + 3);
-    int slot = n;
+    int slot = impact_root_count();
     for (int k = 0; k < n; ++k) {
       if (k == primary) continue;
       if (found[static_cast<std::size_t>(slot++)] > 0) {

@@ -288,6 +288,19 @@ TEST(PropagatorTest, FallingIntoTheEarthIsAnError) {
                PropagationError);
 }
 
+TEST(PropagatorTest, PointMassEarthHasNoSurface) {
+  // The orbit of FallingIntoTheEarthIsAnError, with impacts off: it passes its perigee inside the Earth
+  // and comes back out, as under Space Navigator's dynamics, matching Kepler.
+  const KeplerianElements el{6.5e6, 0.065, 0.5, 0.0, 0.0, kPi * 0.9};
+  PropagatorOptions o;
+  o.detect_surface_impact = false;
+  Propagator p(ForceModel(egm96()), 0.0, {elements_to_state(el, mu())}, o);
+  p.watch_closest_approaches(0);
+  p.propagate_to(kDay);
+  const CartesianState expected = elements_to_state(kepler_advance(el, mu(), kDay), mu());
+  EXPECT_LT((p.state(0).position_m - expected.position_m).norm(), 1.0);
+}
+
 TEST(PropagatorTest, TinyStepsAreExact) {
   const CartesianState s0 = elements_to_state({7.0e6, 0.01, 0.5, 0.0, 0.0, 0.0}, mu());
   Propagator p(ForceModel(egm96()), 0.0, {s0});

@@ -36,6 +36,9 @@ struct PropagatorOptions {
   // CVODE's vector kernels: the short-vector ones (same arithmetic, less dispatch) or, as a baseline
   // for benchmarks, NVECTOR_SERIAL's own.
   bool short_vector_kernels = true;
+  // Reaching the Earth's surface ends the propagation with a PropagationError. Off for dynamics that
+  // treat the Earth as a point (Space Navigator's scenarios have debris with perigees inside it).
+  bool detect_surface_impact = true;
 
   // Options with this rtol and absolute tolerances scaled with it as in the defaults
   // (rtol x 1e4 m, rtol x 10 m/s).
