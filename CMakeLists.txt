@@ -28,7 +28,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunnonlinsolfixedpoint sunnonlinsolnewton
              sunlinsoldense sunmatrixdense)
-find_package(CLI11 QUIET CONFIG)  # header-only; Debian's package ships a config, older ones may not
+find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 if(CAMBENCH_BUILD_TESTS)

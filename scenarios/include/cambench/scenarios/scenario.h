@@ -1,0 +1,71 @@
+// A scenario: the objects of one conjunction episode at its epoch, the window, the dynamics and where
+// it came from; and the bank, one scenario per JSON line (SPEC §11, schema cambench.scenario/1).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "cambench/core/types.h"
+
+namespace cambench {
+
+struct ScenarioObject {
+  std::string name;
+  CartesianState state;  // at the scenario epoch (t = 0), inertial, SI
+  double radius_m = 0.0;
+  double fuel_mps = 0.0;               // the protected object's delta-v budget; 0 for debris
+  std::optional<Mat6> covariance_rtn;  // RTN position/velocity covariance, when the source has one
+};
+
+struct ScenarioSource {
+  std::string kind;                                        // "generated", "cdm" or "space-navigator"
+  std::string file;                                        // cdm, space-navigator: the file read
+  std::string message_id;                                  // cdm
+  std::string generator;                                   // generated: generator name and version
+  std::uint64_t seed = 0;                                  // generated
+  std::int64_t index = 0;                                  // generated: index in the bank
+  std::vector<std::pair<std::string, double>> parameters;  // generated: the generator's parameters
+};
+
+struct Scenario {
+  std::string id;
+  double epoch_mjd2000 = 0.0;       // absolute time of t = 0
+  double duration_s = 0.0;          // the window is [0, duration_s]
+  std::string force_model = "j2";   // a ForceModel spec string
+  std::string constants = "egm96";  // a named constants set
+  double mu_m3ps2 = 0.0;            // the gravitational parameter used (a source may override the set's)
+  // Whether reaching the Earth's surface ends a propagation (PropagatorOptions::detect_surface_impact).
+  // Space Navigator's dynamics treat the Earth as a point, and 16 of its published debris have
+  // perigees inside it; their scenarios say false, and only then may a perigee lie below the surface.
+  bool surface_impacts = true;
+  std::optional<double> hbr_m;          // combined hard-body radius, when the source gives one
+  std::vector<ScenarioObject> objects;  // objects[0] is the protected object
+  ScenarioSource source;
+};
+
+// "FILE:LINE: FIELD: what is wrong".
+class BankError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr std::string_view kScenarioSchema = "cambench.scenario/1";
+
+// One JSON object on one line (no newline). Numbers are written in their shortest exact form and the
+// fields in a fixed order, so reading and writing a line again gives the same bytes.
+std::string scenario_to_json_line(const Scenario& scenario);
+// Validates every field: schema, finite numbers, the force model and constants, positive radii and
+// window, closed orbits with perigee above the surface (when surface_impacts), elements agreeing with
+// the state.
+Scenario scenario_from_json_line(std::string_view line, const std::string& file, int line_number);
+
+std::vector<Scenario> read_bank(const std::string& path);
+// Writes to PATH.tmp and renames, so a failure never leaves a half-written bank.
+void write_bank(const std::string& path, const std::vector<Scenario>& scenarios);
+
+}  // namespace cambench

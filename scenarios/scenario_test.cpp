@@ -1,0 +1,171 @@
+#include "cambench/scenarios/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cambench/core/kepler.h"
+#include "cambench/scenarios/importers.h"
+#include "cambench/scenarios/space_navigator.h"
+
+namespace cambench {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path sn_dir() { return fs::path(CAMBENCH_SHARED_DIR) / "data" / "space-navigator"; }
+
+std::vector<Scenario> space_navigator_bank() {
+  std::vector<Scenario> bank;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(sn_dir())) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  bank.reserve(files.size());
+  for (const fs::path& p : files)
+    bank.push_back(scenario_from_space_navigator(read_space_navigator_file(p.string())));
+  return bank;
+}
+
+Scenario generated_example() {
+  Scenario s;
+  s.id = "gen-7-000003";
+  s.epoch_mjd2000 = 8766.25;
+  s.duration_s = 86400.0;
+  s.mu_m3ps2 = 3.986004418e14;
+  s.objects.push_back(
+      {"PROTECTED", elements_to_state({7.1e6, 0.001, 0.9, 0.1, 0.2, 0.3}, s.mu_m3ps2), 12.5, 10.0, {}});
+  Mat6 cov = Mat6::Identity() * 100.0;
+  cov(1, 0) = cov(0, 1) = 12.25;
+  s.objects.push_back(
+      {"DEBRIS0", elements_to_state({7.2e6, 0.002, 2.0, 1.1, 0.2, 3.3}, s.mu_m3ps2), 0.3, 0.0, cov});
+  s.hbr_m = 12.8;
+  s.source.kind = "generated";
+  s.source.generator = "cambench.retrograde/1";
+  s.source.seed = 18446744073709551615ULL;
+  s.source.index = 3;
+  s.source.parameters = {{"n_debris", 1}, {"window_days", 1}, {"pos_sigma_m", 0}};
+  return s;
+}
+
+TEST(ScenarioTest, LinesRoundTripByteForByte) {
+  std::vector<Scenario> bank = space_navigator_bank();
+  bank.push_back(generated_example());
+  for (const Scenario& s : bank) {
+    const std::string line = scenario_to_json_line(s);
+    EXPECT_EQ(line.find('\n'), std::string::npos);
+    EXPECT_EQ(line.rfind("{\"schema\":\"cambench.scenario/1\"", 0), 0u) << line.substr(0, 60);
+    const Scenario back = scenario_from_json_line(line, "bank.jsonl", 1);
+    EXPECT_EQ(scenario_to_json_line(back), line) << s.id;
+    EXPECT_EQ(back.objects.size(), s.objects.size());
+    EXPECT_EQ(back.objects[0].state.position_m, s.objects[0].state.position_m);
+  }
+  const Scenario g = scenario_from_json_line(scenario_to_json_line(generated_example()), "b", 1);
+  EXPECT_EQ(g.source.seed, 18446744073709551615ULL);
+  EXPECT_EQ(g.source.parameters[1].first, "window_days");
+  ASSERT_TRUE(g.objects[1].covariance_rtn.has_value());
+  EXPECT_EQ((*g.objects[1].covariance_rtn)(0, 1), 12.25);
+  EXPECT_EQ(g.hbr_m, 12.8);
+}
+
+TEST(ScenarioTest, BankFilesAreWrittenWholeAndReadBack) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "cambench_bank_test";
+  fs::create_directories(dir);
+  const std::string path = (dir / "bank.jsonl").string();
+  const std::vector<Scenario> bank = space_navigator_bank();
+  write_bank(path, bank);
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  const std::vector<Scenario> back = read_bank(path);
+  ASSERT_EQ(back.size(), bank.size());
+  write_bank((dir / "again.jsonl").string(), back);
+  std::ifstream a(path), b(dir / "again.jsonl");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}),
+            std::string(std::istreambuf_iterator<char>(b), {}));
+  EXPECT_THROW(read_bank((dir / "missing.jsonl").string()), BankError);
+  EXPECT_THROW(write_bank((dir / "no-such-dir" / "b.jsonl").string(), bank), BankError);
+}
+
+// Each bad field is reported with the bank's file, the line and the field's path.
+TEST(ScenarioTest, BadLinesNameLineAndField) {
+  const std::string good = scenario_to_json_line(generated_example());
+  const auto message = [](const std::string& line) {
+    try {
+      scenario_from_json_line(line, "bank.jsonl", 7);
+    } catch (const BankError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const auto replaced = [&good](const std::string& from, const std::string& to) {
+    std::string s = good;
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{not json", "bank.jsonl:7: line: not valid JSON"},
+      {replaced("cambench.scenario/1", "cambench.scenario/9"),
+       "bank.jsonl:7: schema: 'cambench.scenario/9' is not"},
+      {replaced("\"radius_m\":0.3", "\"radius_m\":-0.3"),
+       "bank.jsonl:7: objects[1].radius_m: must be positive"},
+      {replaced("\"radius_m\":12.5", "\"radius_m\":null"),
+       "bank.jsonl:7: objects[0].radius_m: expected a number"},
+      {replaced("\"end_s\":86400.0", "\"end_s\":0.0"), "bank.jsonl:7: window.end_s: must be after"},
+      {replaced("\"force_model\":\"j2\"", "\"force_model\":\"j9\""),
+       "bank.jsonl:7: force_model: unknown force model term 'j9'"},
+      {replaced("\"constants\":\"egm96\"", "\"constants\":\"moon\""),
+       "bank.jsonl:7: constants: unknown constants set"},
+      {replaced("\"role\":\"debris\"", "\"role\":\"protected\""),
+       "bank.jsonl:7: objects[1].role: expected 'debris'"},
+      {replaced("\"a_m\":7100000.0", "\"a_m\":7100100.0"),
+       "bank.jsonl:7: objects[0].elements: disagree with the state"},
+      {replaced("\"kind\":\"generated\"", "\"kind\":\"tle\""), "bank.jsonl:7: source.kind: 'tle' is not"},
+      {replaced("\"id\":\"gen-7-000003\",", ""), "bank.jsonl:7: id: missing"},
+  };
+  for (const auto& [line, expected] : cases) {
+    EXPECT_NE(message(line).find(expected), std::string::npos) << message(line);
+  }
+  // A state below the surface, and one that does not close: named by the state's path.
+  Scenario low = generated_example();
+  low.objects[1].state = elements_to_state({6.5e6, 0.05, 0.3, 0, 0, 0}, low.mu_m3ps2);
+  EXPECT_NE(message(scenario_to_json_line(low)).find("objects[1].state: perigee radius"), std::string::npos)
+      << message(scenario_to_json_line(low));
+  low.surface_impacts = false;  // a point-mass Earth: allowed, as Space Navigator's debris need
+  EXPECT_EQ(message(scenario_to_json_line(low)), "no error");
+  EXPECT_NE(message(replaced("\"surface_impacts\":true", "\"surface_impacts\":1"))
+                .find("surface_impacts: expected true"),
+            std::string::npos);
+  std::string escaping = good;
+  const auto v = escaping.find("\"v_mps\":[") + 9;
+  escaping.replace(v, escaping.find(',', v) - v, "20000.0");
+  EXPECT_NE(message(escaping).find("objects[0].state: specific energy"), std::string::npos)
+      << message(escaping);
+}
+
+// The importer carries each object from its own epoch to the window's start: taken back to that
+// epoch, the state is the file's elements' state.
+TEST(ScenarioTest, SpaceNavigatorImportKeepsEveryObjectsElements) {
+  for (const auto& entry : fs::directory_iterator(sn_dir())) {
+    const SpaceNavigatorFile f = read_space_navigator_file(entry.path().string());
+    const Scenario s = scenario_from_space_navigator(f);
+    EXPECT_EQ(s.id, entry.path().stem().string());
+    EXPECT_EQ(s.epoch_mjd2000, f.start_mjd2000);
+    EXPECT_DOUBLE_EQ(s.duration_s, (f.end_mjd2000 - f.start_mjd2000) * 86400.0);
+    EXPECT_EQ(s.force_model, "two-body");
+    EXPECT_FALSE(s.surface_impacts);
+    ASSERT_EQ(s.objects.size(), f.objects.size());
+    for (std::size_t k = 0; k < f.objects.size(); ++k) {
+      const SpaceNavigatorObject& o = f.objects[k];
+      const CartesianState at_own_epoch =
+          kepler_propagate(s.objects[k].state, s.mu_m3ps2, (o.epoch_mjd2000 - f.start_mjd2000) * 86400.0);
+      const CartesianState expected = elements_to_state(o.elements, o.mu_central_m3ps2);
+      EXPECT_LT((at_own_epoch.position_m - expected.position_m).norm(), 1e-5)
+          << entry.path() << " " << o.name;
+      EXPECT_EQ(s.objects[k].radius_m, o.radius_m);
+      EXPECT_EQ(s.objects[k].fuel_mps, o.fuel_mps);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cambench
