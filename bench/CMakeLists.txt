@@ -10,6 +10,7 @@ configure_file(cli/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cambench_v
 
 add_library(cambench_cli STATIC
   cli/cli_common.cpp
+  cli/import_command.cpp
   cli/pc_command.cpp
   cli/propagate_command.cpp)
 target_include_directories(cambench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -157,6 +158,37 @@ TEST(CliTest, PcOfAnEncounterPlaneAndOfCdms) {
   EXPECT_NE(overridden.out.find(",chen-bai,20,"), std::string::npos) << overridden.out;
 }
 
+TEST(CliTest, ImportSpaceNavigatorFiles) {
+  const std::string dir = std::string(CAMBENCH_SHARED_DIR) + "/data/space-navigator/";
+  const std::string out = ::testing::TempDir() + "cambench_import_test.jsonl";
+  std::remove(out.c_str());
+  const Result r =
+      run("import --format space-navigator " + dir + "collision.env " + dir + "collision_0.env --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out);
+  std::string first, second, third;
+  std::getline(in, first);
+  std::getline(in, second);
+  EXPECT_FALSE(std::getline(in, third));
+  EXPECT_NE(first.find("\"id\":\"collision\""), std::string::npos) << first.substr(0, 80);
+  EXPECT_NE(second.find("\"id\":\"collision_0\""), std::string::npos);
+  // A malformed file: failure naming it, and no bank written.
+  const std::string bad = ::testing::TempDir() + "cambench_bad.env";
+  {
+    std::ofstream b(bad);
+    b << "6599.95, 6600.05\nosc\nPROTECTED\n6600\n7800000, 0.001, nan, 0, 0, 0\n1, 0.1, 100, 100\n10\n";
+  }
+  const std::string out2 = ::testing::TempDir() + "cambench_import_bad.jsonl";
+  std::remove(out2.c_str());
+  const Result f = run("import --format space-navigator " + bad + " --out " + out2);
+  EXPECT_EQ(f.exit_code, 1);
+  EXPECT_NE(f.err.find("cambench_bad.env:5: i: 'nan' is not a finite number"), std::string::npos) << f.err;
+  EXPECT_FALSE(std::ifstream(out2).good());
+  const Result u = run("import --format tle " + bad + " --out " + out2);
+  EXPECT_EQ(u.exit_code, 2);
+  EXPECT_NE(u.err.find("'tle' is not an import format (valid: space-navigator)"), std::string::npos) << u.err;
+}
+
 TEST(CliTest, PcBadInputNamesTheProblem) {
   const std::string examples = std::string(CAMBENCH_SHARED_DIR) + "/data/cdm/ccsds-examples/";
   const std::vector<BadInput> cases = {
@@ -177,8 +209,9 @@ TEST(CliTest, PcBadInputNamesTheProblem) {
     EXPECT_NE(r.err.find(c.message), std::string::npos) << args << "\nstderr: " << r.err;
   }
   // Every malformed example: a failure (exit 1) naming the file.
-  for (const char* bad : {"CDM-missing-TCA.txt", "CDM-wrong-key-word.txt", "CDM-missing-object2-state-vector.txt",
-                          "CDM-covariance-wrong-entry-format.txt", "CDMExample1InvalidTca.txt"}) {
+  for (const char* bad :
+       {"CDM-missing-TCA.txt", "CDM-wrong-key-word.txt", "CDM-missing-object2-state-vector.txt",
+        "CDM-covariance-wrong-entry-format.txt", "CDMExample1InvalidTca.txt"}) {
     const Result r = run("pc --hbr 10 --cdm " + examples + bad);
     EXPECT_EQ(r.exit_code, 1) << bad;
     EXPECT_NE(r.err.find(std::string(bad) + ":"), std::string::npos) << r.err;

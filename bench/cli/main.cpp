@@ -7,6 +7,7 @@
 
 #include "cambench_version.h"
 #include "cli_common.h"
+#include "import_command.h"
 #include "pc_command.h"
 #include "propagate_command.h"
 
@@ -24,6 +25,7 @@ int run(int argc, char** argv) {
   std::map<std::string, std::function<int()>> commands;
   commands["propagate"] = add_propagate_command(app);
   commands["pc"] = add_pc_command(app);
+  commands["import"] = add_import_command(app);
 
   try {
     app.parse(argc, argv);
