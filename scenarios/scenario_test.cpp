@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
+#include "cambench/core/constants.h"
 #include "cambench/core/kepler.h"
+#include "cambench/core/propagator.h"
 #include "cambench/scenarios/importers.h"
 #include "cambench/scenarios/space_navigator.h"
 
@@ -163,6 +166,32 @@ TEST(ScenarioTest, SpaceNavigatorImportKeepsEveryObjectsElements) {
           << entry.path() << " " << o.name;
       EXPECT_EQ(s.objects[k].radius_m, o.radius_m);
       EXPECT_EQ(s.objects[k].fuel_mps, o.fuel_mps);
+    }
+  }
+}
+
+// Physics check of the import: in Space Navigator's generated files each debris's epoch is its
+// collision time, so screening the imported scenario finds each debris there, passing close by.
+TEST(ScenarioTest, ImportedSpaceNavigatorDebrisMeetTheProtectedObjectAtTheirEpochs) {
+  for (int n : {0, 5, 13}) {
+    const fs::path file = sn_dir() / ("collision_" + std::to_string(n) + ".env");
+    const SpaceNavigatorFile f = read_space_navigator_file(file.string());
+    const Scenario s = scenario_from_space_navigator(f);
+    Constants c = constants_by_name(s.constants);
+    c.mu_m3ps2 = s.mu_m3ps2;
+    std::vector<CartesianState> states;
+    for (const ScenarioObject& o : s.objects) states.push_back(o.state);
+    PropagatorOptions options;
+    options.detect_surface_impact = s.surface_impacts;
+    const std::vector<ClosestApproach> found =
+        find_conjunctions(ForceModel::parse(s.force_model, c), 0.0, states, s.duration_s, 0, {}, options);
+    for (std::size_t k = 1; k < f.objects.size(); ++k) {
+      const double tc = (f.objects[k].epoch_mjd2000 - f.start_mjd2000) * 86400.0;
+      const auto hit = std::find_if(found.begin(), found.end(), [&](const ClosestApproach& ca) {
+        return ca.object == static_cast<int>(k) && std::abs(ca.tca_s - tc) < 60.0;
+      });
+      ASSERT_NE(hit, found.end()) << file << " " << f.objects[k].name;
+      EXPECT_LT(hit->miss_m, 2000.0) << file << " " << f.objects[k].name;
     }
   }
 }
