@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -279,6 +280,16 @@ std::vector<Scenario> read_bank(const std::string& path) {
 void write_bank(const std::string& path, const std::vector<Scenario>& scenarios) {
   std::string text;
   for (const Scenario& s : scenarios) text += scenario_to_json_line(s) + "\n";
+  // A device or pipe (/dev/stdout, a FIFO) is written in place: renaming onto it would replace it.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+    out.flush();
+    if (!out) throw BankError(path + ": writing failed");
+    return;
+  }
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

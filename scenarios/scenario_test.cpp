@@ -85,6 +85,9 @@ TEST(ScenarioTest, BankFilesAreWrittenWholeAndReadBack) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}),
             std::string(std::istreambuf_iterator<char>(b), {}));
   EXPECT_THROW(read_bank((dir / "missing.jsonl").string()), BankError);
+  // A device is written in place, never replaced by a rename.
+  write_bank("/dev/null", bank);
+  EXPECT_FALSE(fs::is_regular_file("/dev/null"));
   EXPECT_THROW(write_bank((dir / "no-such-dir" / "b.jsonl").string(), bank), BankError);
 }
 
