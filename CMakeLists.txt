@@ -29,6 +29,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunnonlinsolfixedpoint sunnonlinsolnewton
              sunlinsoldense sunmatrixdense)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 if(CAMBENCH_BUILD_TESTS)
