@@ -10,6 +10,7 @@ configure_file(cli/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cambench_v
 
 add_library(cambench_cli STATIC
   cli/cli_common.cpp
+  cli/generate_command.cpp
   cli/import_command.cpp
   cli/pc_command.cpp
   cli/propagate_command.cpp)
@@ -35,8 +36,8 @@ endif()
 
 if(CAMBENCH_BUILD_BENCHMARKS)
   add_executable(cambench_micro_bench micro/bench_main.cpp micro/propagation_bench.cpp
-                 micro/collision_probability_bench.cpp)
-  target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing benchmark::benchmark
+                 micro/collision_probability_bench.cpp micro/generator_bench.cpp)
+  target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing cambench_scenarios benchmark::benchmark
                         SUNDIALS::cvode)
 endif()
 

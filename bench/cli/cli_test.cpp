@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -156,6 +157,24 @@ TEST(CliTest, PcOfAnEncounterPlaneAndOfCdms) {
   const Result overridden = run("pc --cdm " + cara + " --hbr 20 --method chen-bai");
   EXPECT_EQ(overridden.exit_code, 0);
   EXPECT_NE(overridden.out.find(",chen-bai,20,"), std::string::npos) << overridden.out;
+}
+
+TEST(CliTest, GenerateIsDeterministicAndChecksItsParameters) {
+  const std::string a = ::testing::TempDir() + "cambench_gen_a.jsonl",
+                    b = ::testing::TempDir() + "cambench_gen_b.jsonl";
+  ASSERT_EQ(run("generate --count 6 --seed 9 --param n_debris=2 --out " + a).exit_code, 0);
+  ASSERT_EQ(run("generate --count 6 --seed 9 --param n_debris=2 --threads 2 --out " + b).exit_code, 0);
+  std::ifstream fa(a), fb(b);
+  const std::string ta((std::istreambuf_iterator<char>(fa)), {}),
+      tb((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_EQ(ta, tb);
+  EXPECT_EQ(std::count(ta.begin(), ta.end(), '\n'), 6);
+  const Result bad = run("generate --count 2 --seed 1 --param colour=red --out " + a);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("unknown generator parameter 'colour' (valid: n_debris"), std::string::npos)
+      << bad.err;
+  EXPECT_EQ(run("generate --count 0 --seed 1 --out " + a).exit_code, 2);
+  EXPECT_EQ(run("generate --count 2 --seed 1 --param window_days=-1 --out " + a).exit_code, 2);
 }
 
 TEST(CliTest, ImportSpaceNavigatorFiles) {

@@ -7,6 +7,7 @@
 
 #include "cambench_version.h"
 #include "cli_common.h"
+#include "generate_command.h"
 #include "import_command.h"
 #include "pc_command.h"
 #include "propagate_command.h"
@@ -23,6 +24,7 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::map<std::string, std::function<int()>> commands;
+  commands["generate"] = add_generate_command(app);
   commands["propagate"] = add_propagate_command(app);
   commands["pc"] = add_pc_command(app);
   commands["import"] = add_import_command(app);

@@ -1,0 +1,69 @@
+#include "generate_command.h"
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cambench/scenarios/generator.h"
+#include "cambench/scenarios/scenario.h"
+#include "cli_common.h"
+
+namespace cambench::cli {
+namespace {
+
+struct GenerateArgs {
+  std::string count;
+  std::string seed;
+  std::vector<std::string> params;
+  std::string out;
+  std::string threads = "1";
+};
+
+int run_generate(const GenerateArgs& args) {
+  const long long count = parse_whole_number(args.count, "--count");
+  if (count < 1) throw UsageError("--count: must be at least 1");
+  const long long seed = parse_whole_number(args.seed, "--seed");
+  if (seed < 0) throw UsageError("--seed: must not be negative");
+  const long long threads = parse_whole_number(args.threads, "--threads");
+  if (threads < 1 || threads > 256) throw UsageError("--threads: must be in 1..256");
+  GeneratorOptions options;
+  for (const std::string& p : args.params) {
+    const auto eq = p.find('=');
+    if (eq == std::string::npos) throw UsageError("--param: '" + p + "' is not key=value");
+    try {
+      options.set(p.substr(0, eq), p.substr(eq + 1));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--param: ") + e.what());
+    }
+  }
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError("--param: " + why);
+  const std::vector<Scenario> bank =
+      generate_bank(options, static_cast<std::uint64_t>(seed), count, static_cast<int>(threads));
+  write_bank(args.out, bank);
+  std::cerr << "cambench generate: wrote " << bank.size() << " scenario(s) to " << args.out << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> add_generate_command(CLI::App& app) {
+  auto args = std::make_shared<GenerateArgs>();
+  CLI::App* cmd = app.add_subcommand("generate", "Generate a seeded scenario bank (JSON Lines), SPEC §10");
+  cmd->add_option("--count", args->count, "Number of scenarios")->required();
+  cmd->add_option("--seed", args->seed, "Master seed")->required();
+  cmd->add_option(
+      "--param", args->params, "Generator parameter key=value (repeatable): " + [] {
+        std::string names;
+        for (const std::string& n : GeneratorOptions::parameter_names())
+          names += (names.empty() ? "" : ", ") + n;
+        return names;
+      }());
+  cmd->add_option("--threads", args->threads, "Worker threads (the bank is the same for any count)")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "Bank to write; written whole or not at all")->required();
+  return [args] { return run_generate(*args); };
+}
+
+}  // namespace cambench::cli
