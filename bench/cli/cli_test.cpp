@@ -1,6 +1,7 @@
 // The cambench executable end to end: exit codes, messages and CSV output.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -22,7 +23,10 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "cambench_cli_test_stderr.txt";
+  // One file per process and call: ctest runs these tests in parallel processes.
+  static int calls = 0;
+  const std::string err_file = ::testing::TempDir() + "cambench_cli_test_stderr_" + std::to_string(getpid()) +
+                               "_" + std::to_string(calls++) + ".txt";
   const std::string command = std::string(CAMBENCH_EXE) + " " + args + " 2>" + err_file;
   Result r;
   FILE* pipe = popen(command.c_str(), "r");
@@ -36,6 +40,7 @@ Result run(const std::string& args) {
     while ((n = fread(buffer.data(), 1, buffer.size(), f)) > 0) r.err.append(buffer.data(), n);
     fclose(f);
   }
+  std::remove(err_file.c_str());
   return r;
 }
 
