@@ -2,8 +2,11 @@
 
 #include <filesystem>
 
+#include "cambench/core/constants.h"
+#include "cambench/core/force_model.h"
 #include "cambench/core/format.h"
 #include "cambench/core/kepler.h"
+#include "cambench/core/propagator.h"
 
 namespace cambench {
 
@@ -37,6 +40,42 @@ Scenario scenario_from_space_navigator(const SpaceNavigatorFile& f) {
   }
   s.source.kind = "space-navigator";
   s.source.file = f.source;
+  return s;
+}
+
+Scenario scenario_from_cdm(const Cdm& cdm, const CdmImportOptions& options) {
+  if (!(options.lead_days > 0.0)) throw std::invalid_argument("CDM import: the lead must be positive");
+  const std::optional<double> hbr = cdm.hbr_m(options.hbr_m);
+  if (!hbr) throw CdmError(cdm.source + ": no hard-body radius (no HBR key, no COMMENT HBR line): give one");
+  const Constants& constants = constants_by_name("egm96");
+  const ForceModel model = ForceModel::parse(options.force_model, constants);
+  const double lead_s = options.lead_days * 86400.0;
+  Scenario s;
+  s.id = std::filesystem::path(cdm.source).stem().string();
+  s.epoch_mjd2000 = cdm.tca_mjd2000 - options.lead_days;
+  s.duration_s = 2.0 * lead_s;
+  s.force_model = model.spec();
+  s.constants = constants.name;
+  s.mu_m3ps2 = constants.mu_m3ps2;
+  s.hbr_m = hbr;
+  std::vector<CartesianState> at_tca;
+  for (const CdmObject& o : cdm.objects) at_tca.push_back(o.state);
+  Propagator back(model, lead_s, at_tca);
+  back.propagate_to(0.0);
+  for (std::size_t k = 0; k < cdm.objects.size(); ++k) {
+    const CdmObject& o = cdm.objects[k];
+    ScenarioObject obj;
+    obj.name = o.name.empty() ? o.label : o.name;
+    obj.state = back.state(static_cast<int>(k));
+    obj.radius_m = 0.5 * *hbr;
+    obj.fuel_mps = k == 0 ? options.fuel_mps : 0.0;
+    obj.covariance_rtn = o.covariance_rtn;
+    obj.covariance_epoch_s = lead_s;
+    s.objects.push_back(std::move(obj));
+  }
+  s.source.kind = "cdm";
+  s.source.file = cdm.source;
+  s.source.message_id = cdm.message_id;
   return s;
 }
 

@@ -107,6 +107,7 @@ std::string scenario_to_json_line(const Scenario& s) {
     obj["radius_m"] = o.radius_m;
     obj["fuel_mps"] = o.fuel_mps;
     obj["covariance_rtn"] = o.covariance_rtn ? lower_triangle(*o.covariance_rtn) : Json(nullptr);
+    obj["covariance_epoch_s"] = o.covariance_epoch_s;
     objects.push_back(std::move(obj));
   }
   j["objects"] = std::move(objects);
@@ -233,6 +234,7 @@ Scenario scenario_from_json_line(std::string_view line, const std::string& file,
       }
       obj.covariance_rtn = m;
     }
+    obj.covariance_epoch_s = r.number(o, path, "covariance_epoch_s");
     s.objects.push_back(std::move(obj));
   }
   const Json& source = r.member(j, "", "source");

@@ -173,6 +173,44 @@ TEST(ScenarioTest, SpaceNavigatorImportKeepsEveryObjectsElements) {
   }
 }
 
+// A CARA conjunction as a scenario: carried forward again from the epoch, the two objects meet at the
+// TCA (one lead after the epoch) with the CDM's miss distance, and keep the CDM's covariances.
+TEST(ScenarioTest, CdmImportPutsTheConjunctionOneLeadAfterTheEpoch) {
+  const Cdm cdm = read_cdm_file((fs::path(CAMBENCH_SHARED_DIR) / "data" / "cdm" / "cara" /
+                                 "000020580_conj_000022015_20210315_212955_20210313_065123.cdm")
+                                    .string());
+  const Scenario s = scenario_from_cdm(cdm);
+  EXPECT_EQ(s.source.kind, "cdm");
+  EXPECT_EQ(s.hbr_m, 10.0);
+  EXPECT_NEAR(s.epoch_mjd2000, cdm.tca_mjd2000 - 1.0, 1e-12);
+  EXPECT_EQ(s.duration_s, 2 * 86400.0);
+  ASSERT_EQ(s.objects.size(), 2u);
+  EXPECT_EQ(s.objects[0].fuel_mps, 10.0);
+  EXPECT_EQ(*s.objects[1].covariance_rtn, cdm.objects[1].covariance_rtn);
+  EXPECT_EQ(s.objects[1].covariance_epoch_s, 86400.0);
+  std::vector<CartesianState> states = {s.objects[0].state, s.objects[1].state};
+  Propagator forward(ForceModel::parse(s.force_model), 0.0, states);
+  forward.propagate_to(86400.0);
+  EXPECT_LT((forward.state(0).position_m - cdm.objects[0].state.position_m).norm(), 1.0);
+  EXPECT_LT((forward.state(1).position_m - cdm.objects[1].state.position_m).norm(), 1.0);
+  const std::vector<ClosestApproach> found =
+      find_conjunctions(ForceModel::parse(s.force_model), 0.0, states, s.duration_s);
+  const auto tca = std::find_if(found.begin(), found.end(),
+                                [](const ClosestApproach& c) { return std::abs(c.tca_s - 86400.0) < 1.0; });
+  ASSERT_NE(tca, found.end());
+  EXPECT_NEAR(tca->miss_m, *cdm.miss_distance_m, 1.0);  // the CDM quotes the miss in whole metres
+  // And it is a valid bank line.
+  EXPECT_EQ(scenario_to_json_line(scenario_from_json_line(scenario_to_json_line(s), "b", 1)),
+            scenario_to_json_line(s));
+  // Without any HBR the import asks for one.
+  const Cdm no_hbr = read_cdm_file(
+      (fs::path(CAMBENCH_SHARED_DIR) / "data" / "cdm" / "ccsds-examples" / "CDMExample1.txt").string());
+  EXPECT_THROW(scenario_from_cdm(no_hbr), CdmError);
+  CdmImportOptions with_hbr;
+  with_hbr.hbr_m = 5.0;
+  EXPECT_EQ(scenario_from_cdm(no_hbr, with_hbr).objects[0].radius_m, 2.5);
+}
+
 // Physics check of the import: in Space Navigator's generated files each debris's epoch is its
 // collision time, so screening the imported scenario finds each debris there, passing close by.
 TEST(ScenarioTest, ImportedSpaceNavigatorDebrisMeetTheProtectedObjectAtTheirEpochs) {

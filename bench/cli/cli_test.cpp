@@ -210,7 +210,28 @@ TEST(CliTest, ImportSpaceNavigatorFiles) {
   EXPECT_FALSE(std::ifstream(out2).good());
   const Result u = run("import --format tle " + bad + " --out " + out2);
   EXPECT_EQ(u.exit_code, 2);
-  EXPECT_NE(u.err.find("'tle' is not an import format (valid: space-navigator)"), std::string::npos) << u.err;
+  EXPECT_NE(u.err.find("'tle' is not an import format (valid: cdm, space-navigator)"), std::string::npos)
+      << u.err;
+  // CDMs: a scenario per message; one without any HBR fails unless --hbr is given.
+  const std::string cdm_dir = std::string(CAMBENCH_SHARED_DIR) + "/data/cdm/";
+  const std::string out3 = ::testing::TempDir() + "cambench_import_cdm.jsonl";
+  const Result c =
+      run("import --format cdm " + cdm_dir +
+          "cara/000025994_conj_000037558_20210324_151047_20210323_154356.cdm --lead-days 0.5 --out " + out3);
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  std::ifstream cdm_bank(out3);
+  std::string cdm_line;
+  std::getline(cdm_bank, cdm_line);
+  EXPECT_NE(cdm_line.find("\"kind\":\"cdm\""), std::string::npos);
+  EXPECT_NE(cdm_line.find("\"hbr_m\":15.0"), std::string::npos);
+  EXPECT_NE(cdm_line.find("\"end_s\":86400.0"), std::string::npos);
+  const Result no_hbr =
+      run("import --format cdm " + cdm_dir + "ccsds-examples/CDMExample1.txt --out " + out3);
+  EXPECT_EQ(no_hbr.exit_code, 1);
+  EXPECT_NE(no_hbr.err.find("no hard-body radius"), std::string::npos) << no_hbr.err;
+  EXPECT_EQ(run("import --format cdm " + cdm_dir + "ccsds-examples/CDMExample1.txt --hbr 5 --out " + out3)
+                .exit_code,
+            0);
 }
 
 TEST(CliTest, PcBadInputNamesTheProblem) {

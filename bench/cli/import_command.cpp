@@ -1,11 +1,14 @@
 #include "import_command.h"
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "cambench/core/force_model.h"
 #include "cambench/core/spec_string.h"
+#include "cambench/scenarios/cdm.h"
 #include "cambench/scenarios/importers.h"
 #include "cambench/scenarios/scenario.h"
 #include "cambench/scenarios/space_navigator.h"
@@ -18,19 +21,35 @@ struct ImportArgs {
   std::string format;
   std::vector<std::string> files;
   std::string out;
+  std::string lead_days = "1";
+  std::string force_model = "j2";
+  std::string hbr;
 };
 
 int run_import(const ImportArgs& args) {
-  // The CDM importer (a scenario whose TCA falls a lead after t0) is the scenario-bank issue's to add.
-  const std::vector<std::string> formats = {"space-navigator"};
-  if (args.format != "space-navigator") {
+  const std::vector<std::string> formats = {"cdm", "space-navigator"};
+  if (std::find(formats.begin(), formats.end(), args.format) == formats.end()) {
     throw UsageError("--format: '" + args.format +
                      "' is not an import format (valid: " + join_names(formats) + ")");
   }
   if (args.files.empty()) throw UsageError("no input files");
+  CdmImportOptions cdm_options;
+  cdm_options.lead_days = parse_number(args.lead_days, "--lead-days");
+  if (!(cdm_options.lead_days > 0.0)) throw UsageError("--lead-days: must be positive");
+  try {
+    (void)ForceModel::parse(args.force_model);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--force-model: ") + e.what());
+  }
+  cdm_options.force_model = args.force_model;
+  if (!args.hbr.empty()) {
+    cdm_options.hbr_m = parse_number(args.hbr, "--hbr");
+    if (!(*cdm_options.hbr_m > 0.0)) throw UsageError("--hbr: must be positive");
+  }
   std::vector<Scenario> bank;
   for (const std::string& file : args.files) {
-    bank.push_back(scenario_from_space_navigator(read_space_navigator_file(file)));
+    bank.push_back(args.format == "cdm" ? scenario_from_cdm(read_cdm_file(file), cdm_options)
+                                        : scenario_from_space_navigator(read_space_navigator_file(file)));
   }
   write_bank(args.out, bank);
   std::cerr << "cambench import: wrote " << bank.size() << " scenario(s) to " << args.out << "\n";
@@ -43,7 +62,12 @@ std::function<int()> add_import_command(CLI::App& app) {
   auto args = std::make_shared<ImportArgs>();
   CLI::App* cmd =
       app.add_subcommand("import", "Import scenarios from other sources' files into a bank (JSON Lines)");
-  cmd->add_option("--format", args->format, "Input format: space-navigator")->required();
+  cmd->add_option("--format", args->format, "Input format: cdm or space-navigator")->required();
+  cmd->add_option("--lead-days", args->lead_days, "cdm: the TCA falls this long after the epoch")
+      ->capture_default_str();
+  cmd->add_option("--force-model", args->force_model, "cdm: dynamics carrying the objects back from the TCA")
+      ->capture_default_str();
+  cmd->add_option("--hbr", args->hbr, "cdm: hard-body radius in m (overrides the CDM's)");
   cmd->add_option("files", args->files, "Input files")->required();
   cmd->add_option("--out", args->out, "Bank to write (JSON Lines); written whole or not at all")->required();
   return [args] { return run_import(*args); };

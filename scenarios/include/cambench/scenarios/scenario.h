@@ -19,7 +19,8 @@ struct ScenarioObject {
   CartesianState state;  // at the scenario epoch (t = 0), inertial, SI
   double radius_m = 0.0;
   double fuel_mps = 0.0;               // the protected object's delta-v budget; 0 for debris
-  std::optional<Mat6> covariance_rtn;  // RTN position/velocity covariance, when the source has one
+  std::optional<Mat6> covariance_rtn;  // RTN position/velocity covariance, when the source has one,
+  double covariance_epoch_s = 0.0;     // ... holding at this time of the scenario (CDM: the TCA)
 };
 
 struct ScenarioSource {
