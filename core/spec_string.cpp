@@ -51,11 +51,8 @@ Spec parse_spec(std::string_view text) {
     const std::string_view body = s.substr(open + 1, s.size() - open - 2);
     if (body.find_first_of("()") != std::string_view::npos) fail(text, "nested parentheses");
     if (!trim(body).empty()) {
-      std::size_t start = 0;
-      while (start <= body.size()) {
-        const auto comma = body.find(',', start);
-        const std::string_view item =
-            trim(body.substr(start, comma == std::string_view::npos ? body.npos : comma - start));
+      for (const std::string_view piece : split(body, ',')) {
+        const std::string_view item = trim(piece);
         const auto eq = item.find('=');
         if (eq == std::string_view::npos)
           fail(text, "parameter '" + std::string(item) + "' is not key=value");
@@ -67,8 +64,6 @@ Spec parse_spec(std::string_view text) {
           if (k == key) fail(text, "parameter '" + key + "' given twice");
         }
         spec.params.emplace_back(key, value);
-        if (comma == std::string_view::npos) break;
-        start = comma + 1;
       }
     }
   }
@@ -116,6 +111,17 @@ long long parse_integer(std::string_view text, std::string_view what) {
     throw std::invalid_argument(std::string(what) + ": '" + std::string(text) + "' is not an integer");
   }
   return value;
+}
+
+std::vector<std::string_view> split(std::string_view text, char separator) {
+  std::vector<std::string_view> pieces;
+  std::size_t start = 0;
+  while (true) {
+    const auto at = text.find(separator, start);
+    pieces.push_back(text.substr(start, at == std::string_view::npos ? text.npos : at - start));
+    if (at == std::string_view::npos) return pieces;
+    start = at + 1;
+  }
 }
 
 std::string join_names(const std::vector<std::string>& names) {

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "cambench/core/frames.h"
 #include "cambench/core/spec_string.h"
 #include "cambench/core/time.h"
 #include "text_file.h"
@@ -270,13 +271,8 @@ class Parser {
     Section* current = &header_;
     header_.first_line = 1;
     int line_number = 0;
-    std::size_t start = 0;
-    while (start <= text_.size()) {
-      const auto end = text_.find('\n', start);
-      const std::string_view raw =
-          text_.substr(start, end == std::string_view::npos ? text_.npos : end - start);
+    for (const std::string_view raw : split(text_, '\n')) {
       ++line_number;
-      start = end == std::string_view::npos ? text_.size() + 1 : end + 1;
       const std::string_view line = detail::trim_line(raw);
       if (line.empty()) continue;
       last_line_ = line_number;
@@ -448,6 +444,14 @@ std::optional<double> Cdm::hbr_m(std::optional<double> override_m) const {
   }
   if (sum) return sum;
   return comment_hbr_m;
+}
+
+Encounter encounter_from_cdm(const Cdm& cdm, double hbr_m) {
+  const CdmObject& a = cdm.objects.at(0);
+  const CdmObject& b = cdm.objects.at(1);
+  return encounter_from_states(
+      a.state, covariance_rtn_to_inertial(a.covariance_rtn.topLeftCorner<3, 3>(), a.state), b.state,
+      covariance_rtn_to_inertial(b.covariance_rtn.topLeftCorner<3, 3>(), b.state), hbr_m);
 }
 
 Cdm parse_cdm(std::string_view text, const std::string& source) { return Parser(text, source).parse(); }

@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "cambench/core/collision_probability.h"
-#include "cambench/core/frames.h"
 
 namespace cambench {
 namespace {
@@ -170,11 +169,7 @@ TEST(CdmTest, CaraConjunctionsEndToEnd) {
   };
   for (const auto& [file, reference] : cases) {
     const Cdm cdm = read_cdm_file((data_dir() / "cara" / file).string());
-    const CdmObject& a = cdm.objects[0];
-    const CdmObject& b = cdm.objects[1];
-    const Encounter e = encounter_from_states(
-        a.state, covariance_rtn_to_inertial(a.covariance_rtn.topLeftCorner<3, 3>(), a.state), b.state,
-        covariance_rtn_to_inertial(b.covariance_rtn.topLeftCorner<3, 3>(), b.state), *cdm.hbr_m());
+    const Encounter e = encounter_from_cdm(cdm, *cdm.hbr_m());
     const PcResult r = pc_circle(e.plane);
     EXPECT_EQ(r.status, PcStatus::kOk) << file;
     EXPECT_NEAR(r.pc, reference, 1e-10 * reference) << file;

@@ -10,6 +10,7 @@
 #include "cambench/core/constants.h"
 #include "cambench/core/force_model.h"
 #include "cambench/core/kepler.h"
+#include "cambench/core/spec_string.h"
 #include "text_file.h"
 
 namespace cambench {
@@ -265,14 +266,9 @@ std::vector<Scenario> read_bank(const std::string& path) {
   const std::optional<std::string> text = detail::read_text_file(path);
   if (!text) throw BankError(path + ": cannot open the file");
   std::vector<Scenario> bank;
-  std::size_t start = 0;
   int line_number = 0;
-  while (start < text->size()) {
-    const auto end = text->find('\n', start);
-    const std::string_view line =
-        std::string_view(*text).substr(start, end == std::string::npos ? std::string::npos : end - start);
+  for (const std::string_view line : split(*text, '\n')) {
     ++line_number;
-    start = end == std::string::npos ? text->size() : end + 1;
     if (detail::trim_line(line).empty()) continue;
     bank.push_back(scenario_from_json_line(line, path, line_number));
   }

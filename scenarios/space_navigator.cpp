@@ -9,14 +9,7 @@ namespace {
 class Reader {
  public:
   Reader(std::string_view text, std::string source) : source_(std::move(source)) {
-    std::size_t start = 0;
-    while (start <= text.size()) {
-      const auto end = text.find('\n', start);
-      lines_.push_back(
-          detail::trim_line(text.substr(start, end == std::string_view::npos ? text.npos : end - start)));
-      if (end == std::string_view::npos) break;
-      start = end + 1;
-    }
+    for (const std::string_view line : split(text, '\n')) lines_.push_back(detail::trim_line(line));
     while (!lines_.empty() && lines_.back().empty()) lines_.pop_back();  // the final newline, or none
   }
 
@@ -60,15 +53,8 @@ class Reader {
   std::vector<double> numbers(std::size_t index, const std::vector<std::string>& names) const {
     const std::string_view text = line(index);
     const int line_number = static_cast<int>(index) + 1;
-    std::vector<std::string_view> fields;
-    std::size_t start = 0;
-    while (true) {
-      const auto comma = text.find(',', start);
-      fields.push_back(
-          detail::trim_line(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start)));
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
-    }
+    std::vector<std::string_view> fields = split(text, ',');
+    for (std::string_view& f : fields) f = detail::trim_line(f);
     if (fields.size() != names.size()) {
       fail(line_number, join_names(names),
            "expected " + std::to_string(names.size()) + " comma-separated fields, got " +

@@ -29,14 +29,7 @@ std::string csv_field(std::string_view text) {
 
 std::vector<double> parse_number_list(std::string_view text, std::string_view option,
                                       const std::vector<std::string>& names) {
-  std::vector<std::string_view> fields;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = text.find(',', start);
-    fields.push_back(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
+  const std::vector<std::string_view> fields = split(text, ',');
   std::string expected;
   for (const std::string& n : names) expected += (expected.empty() ? "" : ",") + n;
   if (fields.size() != names.size()) {

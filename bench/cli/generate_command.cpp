@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cambench/core/spec_string.h"
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
 #include "cli_common.h"
@@ -54,12 +55,8 @@ std::function<int()> add_generate_command(CLI::App& app) {
   cmd->add_option("--count", args->count, "Number of scenarios")->required();
   cmd->add_option("--seed", args->seed, "Master seed")->required();
   cmd->add_option(
-      "--param", args->params, "Generator parameter key=value (repeatable): " + [] {
-        std::string names;
-        for (const std::string& n : GeneratorOptions::parameter_names())
-          names += (names.empty() ? "" : ", ") + n;
-        return names;
-      }());
+      "--param", args->params,
+      "Generator parameter key=value (repeatable): " + join_names(GeneratorOptions::parameter_names()));
   cmd->add_option("--threads", args->threads, "Worker threads (the bank is the same for any count)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Bank to write; written whole or not at all")->required();

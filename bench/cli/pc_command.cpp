@@ -8,7 +8,6 @@
 
 #include "cambench/core/collision_probability.h"
 #include "cambench/core/format.h"
-#include "cambench/core/frames.h"
 #include "cambench/core/spec_string.h"
 #include "cambench/scenarios/cdm.h"
 #include "cli_common.h"
@@ -91,11 +90,7 @@ int run_pc(const PcArgs& args) {
       const std::optional<double> hbr = cdm.hbr_m(hbr_override);
       if (!hbr)
         throw UsageError(file + ": no hard-body radius (no HBR key, no COMMENT HBR line): give --hbr");
-      const CdmObject& a = cdm.objects[0];
-      const CdmObject& b = cdm.objects[1];
-      const Encounter e = encounter_from_states(
-          a.state, covariance_rtn_to_inertial(a.covariance_rtn.topLeftCorner<3, 3>(), a.state), b.state,
-          covariance_rtn_to_inertial(b.covariance_rtn.topLeftCorner<3, 3>(), b.state), *hbr);
+      const Encounter e = encounter_from_cdm(cdm, *hbr);
       conjunctions.push_back({file, e.plane, std::move(cdm)});
     }
   } else {

@@ -39,6 +39,9 @@ class SpecParams {
   Spec spec_;
 };
 
+// The pieces of `text` between separators, untrimmed: "a,,b" gives "a", "", "b"; "" gives one "".
+std::vector<std::string_view> split(std::string_view text, char separator);
+
 // "a, b, c" from a list of names, for error messages.
 std::string join_names(const std::vector<std::string>& names);
 

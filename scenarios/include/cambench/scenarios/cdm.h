@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cambench/core/collision_probability.h"
 #include "cambench/core/types.h"
 
 namespace cambench {
@@ -48,6 +49,10 @@ struct Cdm {
   // pair, or the sum of the two objects'), else the COMMENT value; nothing if none of these exists.
   std::optional<double> hbr_m(std::optional<double> override_m = std::nullopt) const;
 };
+
+// The encounter of the message's two objects: their RTN position covariances expressed in inertial
+// axes, combined in the plane normal to the relative velocity, with this hard-body radius.
+Encounter encounter_from_cdm(const Cdm& cdm, double hbr_m);
 
 // Throws CdmError (also for a file that cannot be read).
 Cdm read_cdm_file(const std::string& path);
