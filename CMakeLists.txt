@@ -57,4 +57,5 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(scenarios)
+add_subdirectory(policies)
 add_subdirectory(bench)

@@ -1,12 +1,15 @@
 add_library(cambench_core
   collision_probability.cpp
+  conjunction_prediction.cpp
   constants.cpp
+  environment.cpp
   force_model.cpp
   format.cpp
   frames.cpp
   kepler.cpp
   propagator.cpp
   random.cpp
+  reward.cpp
   short_vector_kernels.cpp
   spec_string.cpp
   time.cpp
@@ -41,6 +44,8 @@ if(CAMBENCH_BUILD_TESTS)
       collision_probability_test.cpp
       quadrature_test.cpp
       random_test.cpp
+      reward_test.cpp
+      environment_test.cpp
       spec_string_test.cpp
       time_test.cpp
     LIBS cambench_core_testing SUNDIALS::cvode SUNDIALS::nvecserial)

@@ -327,6 +327,11 @@ struct Propagator::Impl {
     // 6.4.1 has no CVodeClearStopTime and keeps an old stop time armed, so every call sets one; "none"
     // is a stop time far beyond the target.
     if (!std::isfinite(stop_time)) stop_time = t_out + direction * 1e12;
+    // An earlier interpolated landing may have let CVODE step past this stop time already: the target
+    // is then inside the last step and its interpolant is the answer (same order of accuracy).
+    sunrealtype t_internal = t;
+    check(CVodeGetCurrentTime(cvode.get(), &t_internal), "GetCurrentTime");
+    if (direction * (stop_time - t_internal) < 0.0) stop_time = t_out + direction * 1e12;
     check(CVodeSetStopTime(cvode.get(), stop_time), "SetStopTime");
     while (true) {
       sunrealtype t_reached = t;

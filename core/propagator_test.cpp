@@ -209,6 +209,21 @@ TEST(PropagatorTest, InterpolatedLandingAgreesWithExactLanding) {
   EXPECT_LT((exact.state(0).position_m - interpolated.state(0).position_m).norm(), 0.5);
 }
 
+// An exact landing at an epoch CVODE has already stepped past (after an interpolated landing just
+// before it) is answered from the step's interpolant instead of failing on a stop time behind it.
+TEST(PropagatorTest, ExactLandingInsideAStepAlreadyTaken) {
+  const CartesianState s0 = elements_to_state({7.0e6, 0.02, 0.5, 0.3, 0.2, 0.1}, mu());
+  Propagator reference(ForceModel::parse("j2", egm96()), 0.0, {s0});
+  Propagator p(ForceModel::parse("j2", egm96()), 0.0, {s0});
+  p.propagate_to(863.9999999999999, Propagator::Landing::kInterpolated);
+  p.propagate_to(864.0);
+  reference.propagate_to(864.0);
+  EXPECT_EQ(p.time_s(), 864.0);
+  EXPECT_LT((p.state(0).position_m - reference.state(0).position_m).norm(), 1e-3);
+  p.propagate_to(1000.0);  // and it goes on from there
+  EXPECT_EQ(p.time_s(), 1000.0);
+}
+
 TEST(PropagatorTest, SeveralObjectsInOneStateEachStayAccurate) {
   testing::TestRandom rng(9);
   std::vector<KeplerianElements> elements;

@@ -141,7 +141,7 @@ Scenario generate_scenario(const GeneratorOptions& base, std::uint64_t master_se
                              uniform(rng, 0.0, kTwoPi),          uniform(rng, 0.0, kTwoPi),
                              uniform(rng, 0.0, kTwoPi),          uniform(rng, 0.0, kTwoPi)};
   ScenarioObject protected_object{
-      "PROTECTED", elements_to_state(el, mu), uniform(rng, o.radius_min_m, o.radius_max_m), o.fuel_mps, {}};
+      "PROTECTED", elements_to_state(el, mu), uniform(rng, o.radius_min_m, o.radius_max_m), o.fuel_mps, {}, 0.0, {}};
 
   // All random numbers of the debris first, in index order, so that they do not depend on the
   // propagation; then the protected object forward through the collision times.
@@ -213,7 +213,7 @@ Scenario generate_scenario(const GeneratorOptions& base, std::uint64_t master_se
     options.detect_surface_impact = s.surface_impacts;
     Propagator back(model, p.tc_s, {debris}, options);
     back.propagate_to(0.0);
-    s.objects.push_back({"DEBRIS" + std::to_string(k), back.state(0), p.radius_m, 0.0, {}});
+    s.objects.push_back({"DEBRIS" + std::to_string(k), back.state(0), p.radius_m, 0.0, {}, 0.0, p.tc_s});
   }
   s.source.kind = "generated";
   s.source.generator = kGeneratorName;

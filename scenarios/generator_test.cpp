@@ -50,9 +50,11 @@ TEST(GeneratorTest, PlantedDebrisHitTheProtectedObject) {
     const std::vector<ClosestApproach> hits =
         find_conjunctions(ForceModel::parse(s.force_model), 0.0, states, s.duration_s, 0, screening);
     for (int k = 1; k <= 4; ++k) {
-      EXPECT_TRUE(
-          std::any_of(hits.begin(), hits.end(), [k](const ClosestApproach& c) { return c.object == k; }))
-          << "scenario " << index << " debris " << k;
+      // The hit happens at the time the scenario records as the debris' nominal TCA.
+      const double tca = *s.objects[static_cast<std::size_t>(k)].nominal_tca_s;
+      EXPECT_TRUE(std::any_of(hits.begin(), hits.end(), [&](const ClosestApproach& c) {
+        return c.object == k && std::abs(c.tca_s - tca) < 1e-3;
+      })) << "scenario " << index << " debris " << k;
     }
   }
 }

@@ -36,6 +36,8 @@ Scenario scenario_from_space_navigator(const SpaceNavigatorFile& f) {
     }
     obj.radius_m = o.radius_m;
     obj.fuel_mps = o.fuel_mps;
+    // Space Navigator gives each debris at its collision time.
+    if (!s.objects.empty()) obj.nominal_tca_s = (o.epoch_mjd2000 - f.start_mjd2000) * 86400.0;
     s.objects.push_back(std::move(obj));
   }
   s.source.kind = "space-navigator";
@@ -71,6 +73,7 @@ Scenario scenario_from_cdm(const Cdm& cdm, const CdmImportOptions& options) {
     obj.fuel_mps = k == 0 ? options.fuel_mps : 0.0;
     obj.covariance_rtn = o.covariance_rtn;
     obj.covariance_epoch_s = lead_s;
+    if (k > 0) obj.nominal_tca_s = lead_s;
     s.objects.push_back(std::move(obj));
   }
   s.source.kind = "cdm";

@@ -109,6 +109,7 @@ std::string scenario_to_json_line(const Scenario& s) {
     obj["fuel_mps"] = o.fuel_mps;
     obj["covariance_rtn"] = o.covariance_rtn ? lower_triangle(*o.covariance_rtn) : Json(nullptr);
     obj["covariance_epoch_s"] = o.covariance_epoch_s;
+    obj["nominal_tca_s"] = o.nominal_tca_s ? Json(*o.nominal_tca_s) : Json(nullptr);
     objects.push_back(std::move(obj));
   }
   j["objects"] = std::move(objects);
@@ -236,6 +237,10 @@ Scenario scenario_from_json_line(std::string_view line, const std::string& file,
       obj.covariance_rtn = m;
     }
     obj.covariance_epoch_s = r.number(o, path, "covariance_epoch_s");
+    // Optional (banks written before it existed lack it).
+    if (o.contains("nominal_tca_s") && !o["nominal_tca_s"].is_null()) {
+      obj.nominal_tca_s = r.number(o, path, "nominal_tca_s");
+    }
     s.objects.push_back(std::move(obj));
   }
   const Json& source = r.member(j, "", "source");

@@ -37,11 +37,11 @@ Scenario generated_example() {
   s.duration_s = 86400.0;
   s.mu_m3ps2 = 3.986004418e14;
   s.objects.push_back(
-      {"PROTECTED", elements_to_state({7.1e6, 0.001, 0.9, 0.1, 0.2, 0.3}, s.mu_m3ps2), 12.5, 10.0, {}});
+      {"PROTECTED", elements_to_state({7.1e6, 0.001, 0.9, 0.1, 0.2, 0.3}, s.mu_m3ps2), 12.5, 10.0, {}, 0.0, {}});
   Mat6 cov = Mat6::Identity() * 100.0;
   cov(1, 0) = cov(0, 1) = 12.25;
   s.objects.push_back(
-      {"DEBRIS0", elements_to_state({7.2e6, 0.002, 2.0, 1.1, 0.2, 3.3}, s.mu_m3ps2), 0.3, 0.0, cov});
+      {"DEBRIS0", elements_to_state({7.2e6, 0.002, 2.0, 1.1, 0.2, 3.3}, s.mu_m3ps2), 0.3, 0.0, cov, 86400.0, 4321.5});
   s.hbr_m = 12.8;
   s.source.kind = "generated";
   s.source.generator = "cambench.retrograde/1";
@@ -169,6 +169,10 @@ TEST(ScenarioTest, SpaceNavigatorImportKeepsEveryObjectsElements) {
           << entry.path() << " " << o.name;
       EXPECT_EQ(s.objects[k].radius_m, o.radius_m);
       EXPECT_EQ(s.objects[k].fuel_mps, o.fuel_mps);
+      // Each debris is given at its collision time.
+      if (k > 0) {
+        EXPECT_EQ(*s.objects[k].nominal_tca_s, (o.epoch_mjd2000 - f.start_mjd2000) * 86400.0);
+      }
     }
   }
 }
@@ -188,6 +192,8 @@ TEST(ScenarioTest, CdmImportPutsTheConjunctionOneLeadAfterTheEpoch) {
   EXPECT_EQ(s.objects[0].fuel_mps, 10.0);
   EXPECT_EQ(*s.objects[1].covariance_rtn, cdm.objects[1].covariance_rtn);
   EXPECT_EQ(s.objects[1].covariance_epoch_s, 86400.0);
+  EXPECT_EQ(s.objects[1].nominal_tca_s, 86400.0);
+  EXPECT_FALSE(s.objects[0].nominal_tca_s);
   std::vector<CartesianState> states = {s.objects[0].state, s.objects[1].state};
   Propagator forward(ForceModel::parse(s.force_model), 0.0, states);
   forward.propagate_to(86400.0);

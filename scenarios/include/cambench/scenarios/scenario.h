@@ -1,5 +1,5 @@
-// A scenario: the objects of one conjunction episode at its epoch, the window, the dynamics and where
-// it came from; and the bank, one scenario per JSON line (SPEC §11, schema cambench.scenario/1).
+// The bank: one scenario (cambench/core/scenario.h) per JSON line (SPEC §11, schema
+// cambench.scenario/1).
 #pragma once
 
 #include <cstdint>
@@ -10,44 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "cambench/core/types.h"
+#include "cambench/core/scenario.h"
 
 namespace cambench {
-
-struct ScenarioObject {
-  std::string name;
-  CartesianState state;  // at the scenario epoch (t = 0), inertial, SI
-  double radius_m = 0.0;
-  double fuel_mps = 0.0;               // the protected object's delta-v budget; 0 for debris
-  std::optional<Mat6> covariance_rtn;  // RTN position/velocity covariance, when the source has one,
-  double covariance_epoch_s = 0.0;     // ... holding at this time of the scenario (CDM: the TCA)
-};
-
-struct ScenarioSource {
-  std::string kind;                                        // "generated", "cdm" or "space-navigator"
-  std::string file;                                        // cdm, space-navigator: the file read
-  std::string message_id;                                  // cdm
-  std::string generator;                                   // generated: generator name and version
-  std::uint64_t seed = 0;                                  // generated
-  std::int64_t index = 0;                                  // generated: index in the bank
-  std::vector<std::pair<std::string, double>> parameters;  // generated: the generator's parameters
-};
-
-struct Scenario {
-  std::string id;
-  double epoch_mjd2000 = 0.0;       // absolute time of t = 0
-  double duration_s = 0.0;          // the window is [0, duration_s]
-  std::string force_model = "j2";   // a ForceModel spec string
-  std::string constants = "egm96";  // a named constants set
-  double mu_m3ps2 = 0.0;            // the gravitational parameter used (a source may override the set's)
-  // Whether reaching the Earth's surface ends a propagation (PropagatorOptions::detect_surface_impact).
-  // Space Navigator's dynamics treat the Earth as a point, and 16 of its published debris have
-  // perigees inside it; their scenarios say false, and only then may a perigee lie below the surface.
-  bool surface_impacts = true;
-  std::optional<double> hbr_m;          // combined hard-body radius, when the source gives one
-  std::vector<ScenarioObject> objects;  // objects[0] is the protected object
-  ScenarioSource source;
-};
 
 // "FILE:LINE: FIELD: what is wrong".
 class BankError : public std::runtime_error {

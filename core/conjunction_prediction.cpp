@@ -1,0 +1,87 @@
+#include "cambench/core/conjunction_prediction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "cambench/core/environment.h"
+#include "cambench/core/frames.h"
+#include "cambench/core/spec_string.h"
+
+namespace cambench {
+
+std::vector<std::string> PcModel::method_names() {
+  return {"chen-bai", "circle", "chan", "square-equal-area", "square-circumscribing"};
+}
+
+bool PcModel::IsValid(std::string* error) const {
+  const auto names = method_names();
+  if (std::find(names.begin(), names.end(), method) == names.end()) {
+    if (error) *error = "unknown Pc method '" + method + "' (valid: " + join_names(names) + ")";
+    return false;
+  }
+  if (!(sigma_protected_ntw_m.minCoeff() > 0.0) || !(sigma_debris_ntw_m.minCoeff() > 0.0) ||
+      !sigma_protected_ntw_m.allFinite() || !sigma_debris_ntw_m.allFinite()) {
+    if (error) *error = "chen-bai sigmas must be positive and finite";
+    return false;
+  }
+  return true;
+}
+
+PcResult PcModel::evaluate(const CartesianState& primary, const Mat3& cov_primary_m2, double radius_primary_m,
+                           const CartesianState& secondary, const Mat3& cov_secondary_m2,
+                           double radius_secondary_m, double hbr_m) const {
+  if (method == "chen-bai") {
+    return pc_chen_bai(primary, sigma_protected_ntw_m, radius_primary_m, secondary, sigma_debris_ntw_m,
+                       radius_secondary_m);
+  }
+  const EncounterPlane plane = encounter_from_states(primary, cov_primary_m2, secondary, cov_secondary_m2, hbr_m).plane;
+  if (method == "circle") return pc_circle(plane);
+  if (method == "chan") return pc_chan(plane);
+  if (method == "square-equal-area") return pc_square_equal_area(plane);
+  if (method == "square-circumscribing") return pc_square_circumscribing(plane);
+  throw std::invalid_argument("unknown Pc method '" + method + "'");
+}
+
+ConjunctionPredictor::ConjunctionPredictor(ForceModel model, PropagatorOptions options, PcModel pc_model,
+                                           double end_s, double end_margin_s)
+    : model_(std::move(model)),
+      options_(options),
+      pc_model_(std::move(pc_model)),
+      end_s_(end_s),
+      end_margin_s_(end_margin_s) {}
+
+std::vector<PredictedConjunction> ConjunctionPredictor::predict(double time_s,
+                                                                const ObservedObject& protected_object,
+                                                                const std::vector<ObservedObject>& debris,
+                                                                const std::vector<double>& hbr_m) const {
+  std::vector<PredictedConjunction> out(debris.size());
+  for (std::size_t k = 0; k < debris.size(); ++k) out[k].debris = static_cast<int>(k);
+  const double horizon_s = end_s_ + end_margin_s_;
+  if (debris.empty() || !(horizon_s > time_s)) return out;
+  std::vector<CartesianState> states{protected_object.state};
+  for (const ObservedObject& d : debris) states.push_back(d.state);
+  Propagator propagator(model_, time_s, std::move(states), options_);
+  propagator.watch_closest_approaches(0);
+  // The closest of each debris' approaches ahead.
+  for (const ClosestApproach& ca : propagator.propagate_to(horizon_s, Propagator::Landing::kInterpolated)) {
+    PredictedConjunction& p = out[static_cast<std::size_t>(ca.object - 1)];
+    if (p.found && p.miss_m <= ca.miss_m) continue;
+    p.found = true;
+    p.tca_s = ca.tca_s;
+    p.miss_m = ca.miss_m;
+    const Mat3 rtn = rtn_basis(ca.primary.position_m, ca.primary.velocity_mps);
+    p.miss_rtn_m = rtn.transpose() * (ca.secondary.position_m - ca.primary.position_m);
+    p.relative_velocity_rtn_mps = rtn.transpose() * (ca.secondary.velocity_mps - ca.primary.velocity_mps);
+    const ObservedObject& d = debris[static_cast<std::size_t>(ca.object - 1)];
+    const PcResult r = pc_model_.evaluate(ca.primary, protected_object.covariance.topLeftCorner<3, 3>(),
+                                          protected_object.radius_m, ca.secondary,
+                                          d.covariance.topLeftCorner<3, 3>(), d.radius_m,
+                                          hbr_m[static_cast<std::size_t>(ca.object - 1)]);
+    p.pc = std::isfinite(r.pc) ? r.pc : 0.0;
+    p.pc_status = r.status;
+  }
+  return out;
+}
+
+}  // namespace cambench

@@ -1,0 +1,68 @@
+// How an episode scores an encounter (PcModel: a SPEC §7 method with its covariance convention) and
+// how a policy predicts the encounters ahead from what it observes (ConjunctionPredictor).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cambench/core/collision_probability.h"
+#include "cambench/core/force_model.h"
+#include "cambench/core/propagator.h"
+#include "cambench/core/types.h"
+
+namespace cambench {
+
+// The Pc of one encounter from the two states at TCA. `chen-bai` uses fixed per-object sigmas (Space
+// Navigator's); the other methods use the position blocks of the covariances given (inertial).
+struct PcModel {
+  std::string method = "circle";  // chen-bai, circle, chan, square-equal-area, square-circumscribing
+  Vec3 sigma_protected_ntw_m{50.0, 50.0, 50.0};  // chen-bai only
+  Vec3 sigma_debris_ntw_m{300.0, 300.0, 300.0};
+
+  static std::vector<std::string> method_names();
+  bool IsValid(std::string* error) const;
+
+  // hbr_m is the combined hard-body radius; chen-bai uses the radii (their sum is Space Navigator's R).
+  PcResult evaluate(const CartesianState& primary, const Mat3& cov_primary_m2, double radius_primary_m,
+                    const CartesianState& secondary, const Mat3& cov_secondary_m2, double radius_secondary_m,
+                    double hbr_m) const;
+};
+
+// A predicted encounter of the protected object with one debris, if nothing changes from now on.
+struct PredictedConjunction {
+  int debris = -1;          // index among the debris (0-based, objects[debris + 1])
+  bool found = false;       // false: no closest approach ahead before the window's end (+ margin)
+  double tca_s = 0.0;       // scenario time
+  double miss_m = 0.0;
+  Vec3 miss_rtn_m = Vec3::Zero();              // debris minus protected, protected RTN at TCA
+  Vec3 relative_velocity_rtn_mps = Vec3::Zero();
+  double pc = 0.0;
+  PcStatus pc_status = PcStatus::kOk;
+};
+
+struct ObservedObject;
+
+// Propagates observed states with the scenario's dynamics (at a looser tolerance than the truth) and
+// scores the closest approach ahead of each debris with the covariances the observation reports.
+class ConjunctionPredictor {
+ public:
+  ConjunctionPredictor(ForceModel model, PropagatorOptions options, PcModel pc_model, double end_s,
+                       double end_margin_s);
+  // One entry per debris, in debris order. The covariance of each object is its observed one, taken
+  // to hold at the TCA (the reported covariance already describes the knowledge at closest approach).
+  std::vector<PredictedConjunction> predict(double time_s, const ObservedObject& protected_object,
+                                            const std::vector<ObservedObject>& debris,
+                                            const std::vector<double>& hbr_m) const;
+  const ForceModel& force_model() const { return model_; }
+  const PcModel& pc_model() const { return pc_model_; }
+
+ private:
+  ForceModel model_;
+  PropagatorOptions options_;
+  PcModel pc_model_;
+  double end_s_;
+  double end_margin_s_;
+};
+
+}  // namespace cambench

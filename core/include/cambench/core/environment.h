@@ -1,0 +1,164 @@
+// The CAM episode as a POMDP (SPEC §9): truth propagation with the scenario's dynamics, closest
+// approaches scored as they pass, a noisy observation model, discrete or continuous actions and
+// Space Navigator's reward (SPEC §8) shaped per step.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "cambench/core/conjunction_prediction.h"
+#include "cambench/core/reward.h"
+#include "cambench/core/scenario.h"
+#include "cambench/core/types.h"
+
+namespace cambench {
+
+// What to do at a decision: a burn now, then how long until the next decision.
+struct Action {
+  Vec3 dv_mps = Vec3::Zero();  // in the environment's dv frame (RTN of the protected object by default)
+  // > 0: wait this long; 0: one base step; < 0: no further decisions (coast to the end).
+  double wait_s = 0.0;
+};
+
+// The paper's discrete grid: {0, 0.01, 0.05, 0.1, -0.05} for each of dv_R, dv_T, dv_N (m/s) and the
+// wait (days); index = ((iR * 5 + iT) * 5 + iN) * 5 + iWait.
+inline constexpr int kDiscreteActionCount = 625;
+inline constexpr std::array<double, 5> kDiscreteActionValues{0.0, 0.01, 0.05, 0.1, -0.05};
+// Throws std::out_of_range outside [0, 625).
+Action discrete_action(int index);
+
+struct ObservedObject {
+  CartesianState state;
+  Mat6 covariance = Mat6::Zero();  // what the observer believes: inertial position/velocity covariance
+  double radius_m = 0.0;
+};
+
+struct EnvironmentOptions {
+  enum class DvFrame { kRtn, kInertial };
+  enum class FeatureSet { kRelative, kRaw };
+
+  std::string preset = "paper";  // where these options started (recorded in provenance)
+  DvFrame dv_frame = DvFrame::kRtn;
+  PcModel pc;                    // the reward's Pc method (truth) and the predictor's
+  bool noise = true;             // false: the fully observed MDP
+  // Epistemic bias b ~ N(0, S_epi) per debris and episode, aleatory noise e_t ~ N(0, S_ale) per
+  // observation; sigmas along the debris' R, T, N.
+  Vec3 bias_position_sigma_m{100.0, 500.0, 100.0};
+  Vec3 bias_velocity_sigma_mps{0.1, 0.5, 0.1};
+  Vec3 noise_position_sigma_m{10.0, 30.0, 10.0};
+  Vec3 noise_velocity_sigma_mps{0.01, 0.03, 0.01};
+  double f_min = 0.1;                       // the bias never shrinks below this fraction
+  double own_position_sigma_m = 1.0;        // the protected object's white noise (per axis)
+  double own_velocity_sigma_mps = 0.001;
+  double base_step_s = 86.4;                // wait 0 = one base step
+  double screening_distance_m = 2000.0;     // closest approaches farther than this carry no Pc
+  double end_margin_s = 600.0;              // encounters just after the window's end still count
+  FeatureSet features = FeatureSet::kRelative;
+  int feature_slots = 3;                    // debris slots of the relative features (most dangerous first)
+  RewardThresholds thresholds;
+  double rtol = 1e-12;                      // truth propagation
+  double prediction_rtol = 1e-9;            // the policies' ConjunctionPredictor
+
+  // "space-navigator" or "paper"; throws std::invalid_argument listing the valid ones.
+  static EnvironmentOptions preset_by_name(std::string_view name);
+  static std::vector<std::string> preset_names();
+  // key=value overrides (`--env`); throws std::invalid_argument naming the key (and listing the valid
+  // keys when it is unknown) or the value.
+  void set(std::string_view key, std::string_view value);
+  static std::vector<std::string> keys();
+  // Every key with its current value in set()'s syntax, in keys() order (for provenance).
+  std::vector<std::pair<std::string, std::string>> key_values() const;
+  bool IsValid(std::string* error) const;
+};
+
+struct Observation {
+  double time_s = 0.0;
+  double end_s = 0.0;
+  int decision = 0;  // 0 at the first decision
+  ObservedObject protected_object;
+  std::vector<ObservedObject> debris;
+  std::vector<double> hbr_m;  // combined hard-body radius with each debris
+  double fuel_left_mps = 0.0;
+  double fuel_budget_mps = 0.0;
+  // The protected object's element deviations from its unmaneuvered orbit now (the operator knows
+  // its own burns), and the fuel used: reward component values except Pc.
+  RewardValues known_values{};
+  // Filled only for policies that ask (Environment::features).
+  std::vector<double> features;
+  // Filled only for an `info=truth` oracle: the true states, protected first.
+  std::optional<std::vector<CartesianState>> truth;
+};
+
+// A closest approach of the truth, scored.
+struct ScoredConjunction {
+  int debris = -1;
+  double tca_s = 0.0;
+  double miss_m = 0.0;
+  double pc = 0.0;
+  PcStatus status = PcStatus::kOk;
+};
+
+struct EpisodeOutcome {
+  double pc_total = 0.0;
+  double min_miss_m = 0.0;  // over every closest approach; NaN when there was none
+  bool collision = false;   // some true miss below the hard-body radius
+  double dv_mps = 0.0;
+  int n_burns = 0;
+  int n_decisions = 0;
+  int infeasible_actions = 0;
+  RewardValues values{};
+  RewardBreakdown reward;
+  double shaped_return = 0.0;  // sum of the step rewards (= reward.total up to rounding)
+  std::vector<ScoredConjunction> conjunctions;
+};
+
+struct StepResult {
+  double reward = 0.0;
+  bool done = false;
+  bool burned = false;
+  bool infeasible = false;  // the burn exceeded the fuel left and was not made
+};
+
+class Environment {
+ public:
+  // Throws std::invalid_argument when the options are not valid.
+  explicit Environment(EnvironmentOptions options);
+  ~Environment();
+  Environment(Environment&&) noexcept;
+  Environment& operator=(Environment&&) noexcept;
+
+  // Starts an episode. The observation noise is a function of episode_seed only, so policies run with
+  // the same seed see the same noise (common random numbers). Throws std::invalid_argument for a
+  // scenario the environment cannot run, PropagationError when integration fails.
+  void reset(const Scenario& scenario, std::uint64_t episode_seed);
+  const Observation& observation() const;
+  StepResult step(const Action& action);
+  bool done() const;
+  // After the last step; throws std::logic_error before.
+  const EpisodeOutcome& outcome() const;
+
+  // The learning features of SPEC §9 for an observation of this episode (`obs=relative` or `raw`).
+  std::vector<double> features(const Observation& observation) const;
+  int feature_count() const;
+  // The true states now, protected first (for info=truth oracles and tests).
+  std::vector<CartesianState> truth() const;
+
+  const EnvironmentOptions& options() const;
+  const ConjunctionPredictor& predictor() const;  // valid after reset
+  const Scenario& scenario() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The Environment's force model for a scenario: its spec with its constants and mu.
+ForceModel scenario_force_model(const Scenario& scenario);
+
+}  // namespace cambench

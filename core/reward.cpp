@@ -1,0 +1,61 @@
+#include "cambench/core/reward.h"
+
+#include <cmath>
+
+namespace cambench {
+
+std::string_view component_name(RewardComponent component) {
+  switch (component) {
+    case RewardComponent::kPc:
+      return "pc";
+    case RewardComponent::kFuel:
+      return "dv_mps";
+    case RewardComponent::kA:
+      return "da_m";
+    case RewardComponent::kE:
+      return "de";
+    case RewardComponent::kI:
+      return "di_rad";
+    case RewardComponent::kRaan:
+      return "draan_rad";
+    case RewardComponent::kArgp:
+      return "dargp_rad";
+  }
+  return "?";
+}
+
+double component_reward(double value, double threshold) {
+  const double ratio = value / threshold;
+  return ratio <= 1.0 ? -ratio : -1.0 - 9.0 * (ratio - 1.0);
+}
+
+RewardBreakdown evaluate_reward(const RewardValues& values, const RewardThresholds& thresholds) {
+  RewardBreakdown b;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    b.components[k] = component_reward(values[k], thresholds.values[k]);
+    b.total += b.components[k];
+    if (!(values[k] <= thresholds.values[k])) b.thresholds_met = false;
+  }
+  return b;
+}
+
+void set_element_deviations(const KeplerianElements& maneuvered, const KeplerianElements& reference,
+                            RewardValues* values) {
+  auto& v = *values;
+  v[static_cast<std::size_t>(RewardComponent::kA)] = std::abs(maneuvered.a_m - reference.a_m);
+  v[static_cast<std::size_t>(RewardComponent::kE)] = std::abs(maneuvered.e - reference.e);
+  v[static_cast<std::size_t>(RewardComponent::kI)] = std::abs(wrap_pi(maneuvered.i_rad - reference.i_rad));
+  v[static_cast<std::size_t>(RewardComponent::kRaan)] =
+      std::abs(wrap_pi(maneuvered.raan_rad - reference.raan_rad));
+  v[static_cast<std::size_t>(RewardComponent::kArgp)] =
+      std::abs(wrap_pi(maneuvered.argp_rad - reference.argp_rad));
+}
+
+double ShapedReward::step(const RewardValues& values) {
+  const double total = evaluate_reward(values, thresholds_).total;
+  const double r = total - previous_;
+  previous_ = total;
+  return r;
+}
+
+}  // namespace cambench

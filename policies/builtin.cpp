@@ -1,0 +1,7 @@
+#include "builtin.h"
+
+namespace cambench {
+
+void register_builtin_policies(PolicyRegistry& registry) { registry.add(noop_policy_info()); }
+
+}  // namespace cambench

@@ -1,0 +1,71 @@
+// Policies by name, each with a parameter specification, built from spec strings such as
+// `threshold(pc=1e-4,dv=0.1)`. Unknown names and parameters are errors that list the valid ones.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cambench/core/spec_string.h"
+#include "cambench/policies/policy.h"
+
+namespace cambench {
+
+struct PolicyParameter {
+  enum class Type { kNumber, kInteger, kString };
+  std::string name;
+  Type type = Type::kNumber;
+  std::string default_value;  // as it would be written in a spec
+  std::string doc;
+};
+std::string_view to_string(PolicyParameter::Type type);  // "number", "integer", "string"
+
+// A spec's parameters, checked against the policy's specification (names known, values of the right
+// type), with the defaults filled in.
+class PolicyConfig {
+ public:
+  PolicyConfig(const Spec& spec, const std::vector<PolicyParameter>& parameters);
+  double number(std::string_view name) const;
+  long long integer(std::string_view name) const;
+  const std::string& string(std::string_view name) const;
+  const Spec& spec() const { return spec_; }  // as written (canonical form), for outputs
+
+ private:
+  const std::string& value(std::string_view name) const;
+  Spec spec_;
+  std::vector<std::pair<std::string, std::string>> values_;  // every parameter, default or given
+};
+
+struct PolicyInfo {
+  std::string name;
+  std::string doc;
+  std::vector<PolicyParameter> parameters;
+  std::function<std::unique_ptr<Policy>(const PolicyConfig&)> make;
+};
+
+class PolicyRegistry {
+ public:
+  // The process-wide registry, with the built-in policies registered on first use.
+  static PolicyRegistry& global();
+
+  // Throws std::invalid_argument for a duplicate or empty name, or a bad default value.
+  void add(PolicyInfo info);
+  const PolicyInfo* find(std::string_view name) const;
+  std::vector<std::string> names() const;  // sorted
+  std::vector<const PolicyInfo*> policies() const;  // sorted by name
+
+  // Parses and checks a spec; throws std::invalid_argument listing the valid names or parameters.
+  PolicyConfig configure(std::string_view spec) const;
+  std::unique_ptr<Policy> make(const PolicyConfig& config) const;
+  std::unique_ptr<Policy> make(std::string_view spec) const { return make(configure(spec)); }
+
+ private:
+  std::vector<PolicyInfo> policies_;
+};
+
+// The built-in policies (noop, ...), registered into `registry`.
+void register_builtin_policies(PolicyRegistry& registry);
+
+}  // namespace cambench

@@ -1,0 +1,35 @@
+// noop: never maneuvers. The reference point of every comparison: its outcome is the scenario's own
+// risk.
+#include "builtin.h"
+
+namespace cambench {
+
+namespace {
+
+class NoopPolicy final : public Policy {
+ public:
+  explicit NoopPolicy(double wait_s) : wait_s_(wait_s) {}
+  void reset(const EpisodeInfo&) override {}
+  Action act(const Observation&) override {
+    Action a;
+    a.wait_s = wait_s_;
+    return a;
+  }
+
+ private:
+  double wait_s_;
+};
+
+}  // namespace
+
+PolicyInfo noop_policy_info() {
+  return {"noop",
+          "never maneuvers (the reference point)",
+          {{"wait_days", PolicyParameter::Type::kNumber, "0.01",
+            "time between decisions (0: one base step; < 0: a single decision)"}},
+          [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
+            return std::make_unique<NoopPolicy>(c.number("wait_days") * 86400.0);
+          }};
+}
+
+}  // namespace cambench

@@ -1,0 +1,130 @@
+#include "cambench/policies/registry.h"
+
+#include <algorithm>
+#include <mutex>
+#include <stdexcept>
+
+namespace cambench {
+
+namespace {
+
+void check_value(const std::string& policy, const PolicyParameter& p, const std::string& text) {
+  const std::string what = "policy '" + policy + "': parameter '" + p.name + "'";
+  switch (p.type) {
+    case PolicyParameter::Type::kNumber:
+      (void)parse_finite_double(text, what);
+      break;
+    case PolicyParameter::Type::kInteger:
+      (void)parse_integer(text, what);
+      break;
+    case PolicyParameter::Type::kString:
+      break;
+  }
+}
+
+std::vector<std::string> parameter_names(const std::vector<PolicyParameter>& parameters) {
+  std::vector<std::string> names;
+  for (const PolicyParameter& p : parameters) names.push_back(p.name);
+  return names;
+}
+
+}  // namespace
+
+std::string_view to_string(PolicyParameter::Type type) {
+  switch (type) {
+    case PolicyParameter::Type::kNumber:
+      return "number";
+    case PolicyParameter::Type::kInteger:
+      return "integer";
+    case PolicyParameter::Type::kString:
+      return "string";
+  }
+  return "?";
+}
+
+PolicyConfig::PolicyConfig(const Spec& spec, const std::vector<PolicyParameter>& parameters) : spec_(spec) {
+  for (const PolicyParameter& p : parameters) values_.emplace_back(p.name, p.default_value);
+  for (const auto& [key, text] : spec.params) {
+    const auto it = std::find_if(parameters.begin(), parameters.end(),
+                                 [&](const PolicyParameter& p) { return p.name == key; });
+    if (it == parameters.end()) {
+      const auto names = parameter_names(parameters);
+      throw std::invalid_argument("policy '" + spec.name + "': unknown parameter '" + key + "' (valid: " +
+                                  (names.empty() ? std::string("none") : join_names(names)) + ")");
+    }
+    check_value(spec.name, *it, text);
+    values_[static_cast<std::size_t>(it - parameters.begin())].second = text;
+  }
+}
+
+const std::string& PolicyConfig::value(std::string_view name) const {
+  for (const auto& [key, text] : values_) {
+    if (key == name) return text;
+  }
+  throw std::logic_error("policy '" + spec_.name + "' has no parameter '" + std::string(name) + "'");
+}
+
+double PolicyConfig::number(std::string_view name) const {
+  return parse_finite_double(value(name), "policy '" + spec_.name + "': parameter '" + std::string(name) + "'");
+}
+
+long long PolicyConfig::integer(std::string_view name) const {
+  return parse_integer(value(name), "policy '" + spec_.name + "': parameter '" + std::string(name) + "'");
+}
+
+const std::string& PolicyConfig::string(std::string_view name) const { return value(name); }
+
+PolicyRegistry& PolicyRegistry::global() {
+  static PolicyRegistry* registry = [] {
+    auto* r = new PolicyRegistry;  // never destroyed: plug-ins may still refer to it at exit
+    register_builtin_policies(*r);
+    return r;
+  }();
+  return *registry;
+}
+
+void PolicyRegistry::add(PolicyInfo info) {
+  if (info.name.empty()) throw std::invalid_argument("a policy needs a name");
+  if (!info.make) throw std::invalid_argument("policy '" + info.name + "' has no factory");
+  if (find(info.name)) throw std::invalid_argument("policy '" + info.name + "' is already registered");
+  for (const PolicyParameter& p : info.parameters) check_value(info.name, p, p.default_value);
+  policies_.push_back(std::move(info));
+}
+
+const PolicyInfo* PolicyRegistry::find(std::string_view name) const {
+  for (const PolicyInfo& p : policies_) {
+    if (p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> PolicyRegistry::names() const {
+  std::vector<std::string> names;
+  for (const PolicyInfo& p : policies_) names.push_back(p.name);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<const PolicyInfo*> PolicyRegistry::policies() const {
+  std::vector<const PolicyInfo*> out;
+  for (const PolicyInfo& p : policies_) out.push_back(&p);
+  std::sort(out.begin(), out.end(), [](const PolicyInfo* a, const PolicyInfo* b) { return a->name < b->name; });
+  return out;
+}
+
+PolicyConfig PolicyRegistry::configure(std::string_view text) const {
+  const Spec spec = parse_spec(text);
+  const PolicyInfo* info = find(spec.name);
+  if (!info) {
+    throw std::invalid_argument("unknown policy '" + spec.name + "' (valid: " + join_names(names()) + ")");
+  }
+  return PolicyConfig(spec, info->parameters);
+}
+
+std::unique_ptr<Policy> PolicyRegistry::make(const PolicyConfig& config) const {
+  const PolicyInfo* info = find(config.spec().name);
+  if (!info) throw std::invalid_argument("unknown policy '" + config.spec().name + "'");
+  return info->make(config);
+}
+
+}  // namespace cambench

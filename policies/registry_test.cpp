@@ -1,0 +1,53 @@
+#include "cambench/policies/registry.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace cambench {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PolicyRegistryTest, UnknownNamesAndParametersListTheValidOnes) {
+  const PolicyRegistry& r = PolicyRegistry::global();
+  EXPECT_EQ(error_of([&] { r.make("nothing"); }), "unknown policy 'nothing' (valid: noop)");
+  EXPECT_EQ(error_of([&] { r.make("noop(wait=1)"); }),
+            "policy 'noop': unknown parameter 'wait' (valid: wait_days)");
+  EXPECT_NE(error_of([&] { r.make("noop(wait_days=soon)"); }).find("wait_days"), std::string::npos);
+  EXPECT_NE(error_of([&] { r.make("noop(wait_days"); }), "");
+}
+
+TEST(PolicyRegistryTest, DuplicateAndBadRegistrationsFail) {
+  PolicyRegistry r;
+  register_builtin_policies(r);
+  EXPECT_EQ(error_of([&] { register_builtin_policies(r); }), "policy 'noop' is already registered");
+  PolicyInfo bad{"bad", "", {{"x", PolicyParameter::Type::kInteger, "1.5", ""}},
+                 [](const PolicyConfig&) -> std::unique_ptr<Policy> { return nullptr; }};
+  EXPECT_NE(error_of([&] { r.add(bad); }).find("'x'"), std::string::npos);
+  EXPECT_EQ(r.names(), std::vector<std::string>{"noop"});
+}
+
+TEST(PolicyRegistryTest, DefaultsAndGivenValues) {
+  const PolicyRegistry& r = PolicyRegistry::global();
+  const PolicyConfig defaults = r.configure("noop");
+  EXPECT_EQ(defaults.number("wait_days"), 0.01);
+  const PolicyConfig given = r.configure(" noop ( wait_days = -1 ) ");
+  EXPECT_EQ(given.number("wait_days"), -1.0);
+  EXPECT_EQ(given.spec().to_string(), "noop(wait_days=-1)");
+  auto policy = r.make(given);
+  policy->reset({});
+  const Action a = policy->act({});
+  EXPECT_EQ(a.dv_mps, Vec3::Zero());
+  EXPECT_EQ(a.wait_s, -86400.0);
+}
+
+}  // namespace
+}  // namespace cambench
