@@ -17,12 +17,17 @@ option(CAMBENCH_BUILD_TESTS "Build the test suite" ON)
 option(CAMBENCH_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _cambench_build_type)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_cambench_build_type}} -Wall -Wextra -ffp-contract=off"
+       CAMBENCH_FLAGS)
 if(CAMBENCH_NATIVE)
   add_compile_options(-march=native)
+  string(APPEND CAMBENCH_FLAGS " -march=native")
 endif()
 if(CAMBENCH_SANITIZE)
   add_compile_options(-fsanitize=${CAMBENCH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${CAMBENCH_SANITIZE})
+  string(APPEND CAMBENCH_FLAGS " -fsanitize=${CAMBENCH_SANITIZE}")
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

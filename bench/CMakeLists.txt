@@ -8,14 +8,25 @@ if(NOT CAMBENCH_GIT_COMMIT)
 endif()
 configure_file(cli/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cambench_version.h @ONLY)
 
+# The runner and reporter: episodes, statistics, CSV tables, provenance.
+add_library(cambench_runner STATIC
+  runner/episode_table.cpp
+  runner/progress.cpp
+  runner/reports.cpp
+  runner/runner.cpp
+  runner/statistics.cpp)
+target_include_directories(cambench_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner)
+target_link_libraries(cambench_runner PUBLIC cambench_policies PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+
 add_library(cambench_cli STATIC
   cli/cli_common.cpp
   cli/generate_command.cpp
   cli/import_command.cpp
   cli/pc_command.cpp
-  cli/propagate_command.cpp)
+  cli/propagate_command.cpp
+  cli/run_command.cpp)
 target_include_directories(cambench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(cambench_cli PUBLIC cambench_core cambench_scenarios CLI11::CLI11)
+target_link_libraries(cambench_cli PUBLIC cambench_core cambench_scenarios cambench_runner CLI11::CLI11)
 
 add_executable(cambench cli/main.cpp)
 target_link_libraries(cambench PRIVATE cambench_cli)

@@ -1,4 +1,5 @@
 add_library(cambench_core
+  build_info.cpp
   collision_probability.cpp
   conjunction_prediction.cpp
   constants.cpp

@@ -333,10 +333,22 @@ struct Propagator::Impl {
     check(CVodeGetCurrentTime(cvode.get(), &t_internal), "GetCurrentTime");
     if (direction * (stop_time - t_internal) < 0.0) stop_time = t_out + direction * 1e12;
     check(CVodeSetStopTime(cvode.get(), stop_time), "SetStopTime");
+    double restarted_at_root = std::numeric_limits<double>::quiet_NaN();  // once per root at most
     while (true) {
       sunrealtype t_reached = t;
       last_error.clear();
       const int flag = CVode(cvode.get(), t_out, y.get(), &t_reached, CV_NORMAL);
+      if (flag == CV_ILL_INPUT && last_error.find("cvRcheck2") != std::string::npos && t != restarted_at_root) {
+        restarted_at_root = t;
+        // CVODE 6.4.1 will not go on from a root whose switching function it finds zero again a hair
+        // later ("root found at and very near t"; seen with four objects in one state, a minimum 1.3 s
+        // after the start). Restarting at the root clears its root-finding history.
+        check(CVodeGetDky(cvode.get(), t, 0, y.get()), "GetDky");
+        reinit();
+        direction = wanted;
+        check(CVodeSetStopTime(cvode.get(), stop_time), "SetStopTime");
+        continue;
+      }
       check(flag, "integration");
       t = t_reached;
       if (flag == CV_ROOT_RETURN) {

@@ -26,7 +26,8 @@ std::string_view component_name(RewardComponent component) {
 
 double component_reward(double value, double threshold) {
   const double ratio = value / threshold;
-  return ratio <= 1.0 ? -ratio : -1.0 - 9.0 * (ratio - 1.0);
+  if (ratio <= 1.0) return 0.0 - ratio;  // 0 - 0 is +0: an unused component prints as 0, not -0
+  return -1.0 - 9.0 * (ratio - 1.0);
 }
 
 RewardBreakdown evaluate_reward(const RewardValues& values, const RewardThresholds& thresholds) {

@@ -177,6 +177,25 @@ TEST(ScenarioTest, SpaceNavigatorImportKeepsEveryObjectsElements) {
   }
 }
 
+// Space Navigator's collision_8 has a distance minimum 1.3 s after the start; with all four objects
+// in one state CVODE 6.4.1 used to stop there ("root found at and very near t").
+TEST(ScenarioTest, SpaceNavigatorEarlyMinimumDoesNotStopThePropagation) {
+  const Scenario s =
+      scenario_from_space_navigator(read_space_navigator_file((sn_dir() / "collision_8.env").string()));
+  std::vector<CartesianState> states;
+  for (const ScenarioObject& o : s.objects) states.push_back(o.state);
+  PropagatorOptions options;
+  options.detect_surface_impact = false;
+  Constants constants = constants_by_name(s.constants);
+  constants.mu_m3ps2 = s.mu_m3ps2;
+  Propagator p(ForceModel::parse(s.force_model, constants), 0.0, states, options);
+  p.watch_closest_approaches(0);
+  const std::vector<ClosestApproach> approaches = p.propagate_to(s.duration_s);
+  ASSERT_FALSE(approaches.empty());
+  EXPECT_NEAR(approaches.front().tca_s, 1.3376, 1e-4);
+  EXPECT_EQ(p.time_s(), s.duration_s);
+}
+
 // A CARA conjunction as a scenario: carried forward again from the epoch, the two objects meet at the
 // TCA (one lead after the epoch) with the CDM's miss distance, and keep the CDM's covariances.
 TEST(ScenarioTest, CdmImportPutsTheConjunctionOneLeadAfterTheEpoch) {

@@ -20,13 +20,6 @@ long long parse_whole_number(std::string_view text, std::string_view option) {
   }
 }
 
-std::string csv_field(std::string_view text) {
-  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
 std::vector<double> parse_number_list(std::string_view text, std::string_view option,
                                       const std::vector<std::string>& names) {
   const std::vector<std::string_view> fields = split(text, ',');

@@ -23,8 +23,6 @@ class UsageError : public std::runtime_error {
 double parse_number(std::string_view text, std::string_view option);
 // A whole number, or a UsageError naming the option.
 long long parse_whole_number(std::string_view text, std::string_view option);
-// One CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break.
-std::string csv_field(std::string_view text);
 // Exactly `names.size()` comma-separated finite numbers; errors name the option and the field.
 std::vector<double> parse_number_list(std::string_view text, std::string_view option,
                                       const std::vector<std::string>& names);

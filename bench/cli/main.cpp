@@ -11,6 +11,7 @@
 #include "import_command.h"
 #include "pc_command.h"
 #include "propagate_command.h"
+#include "run_command.h"
 
 namespace {
 
@@ -28,6 +29,10 @@ int run(int argc, char** argv) {
   commands["propagate"] = add_propagate_command(app);
   commands["pc"] = add_pc_command(app);
   commands["import"] = add_import_command(app);
+  std::string command_line;
+  for (int k = 0; k < argc; ++k) command_line += (k ? " " : "") + std::string(argv[k]);
+  commands["run"] = add_run_command(app, command_line);
+  commands["policies"] = add_policies_command(app);
 
   try {
     app.parse(argc, argv);

@@ -1,15 +1,12 @@
 // Google Benchmark entry point that records library versions in the JSON context.
 #include <benchmark/benchmark.h>
-#include <sundials/sundials_config.h>
 
-#include <Eigen/Core>
 #include <string>
 
+#include "cambench/core/build_info.h"
+
 int main(int argc, char** argv) {
-  benchmark::AddCustomContext("sundials", SUNDIALS_VERSION);
-  benchmark::AddCustomContext("eigen", std::to_string(EIGEN_WORLD_VERSION) + "." +
-                                           std::to_string(EIGEN_MAJOR_VERSION) + "." +
-                                           std::to_string(EIGEN_MINOR_VERSION));
+  for (const auto& [name, version] : cambench::library_versions()) benchmark::AddCustomContext(name, version);
 #ifdef __VERSION__
   benchmark::AddCustomContext("compiler", __VERSION__);
 #endif

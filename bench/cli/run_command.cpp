@@ -1,0 +1,109 @@
+#include "run_command.h"
+
+#include <iostream>
+#include <memory>
+#include <vector>
+
+#include "cambench/core/environment.h"
+#include "cambench/core/format.h"
+#include "cambench/core/spec_string.h"
+#include "cambench/policies/registry.h"
+#include "cambench_version.h"
+#include "cli_common.h"
+#include "runner.h"
+
+namespace cambench::cli {
+namespace {
+
+struct RunArgs {
+  std::string bank;
+  std::vector<std::string> policies;
+  std::string seeds = "0:0";
+  std::string threads = "1";
+  std::string preset = "paper";
+  std::vector<std::string> env;
+  std::string out;
+  bool no_timings = false;
+  bool quiet = false;
+};
+
+int run_run(const RunArgs& args, const std::string& command_line) {
+  RunOptions o;
+  o.bank_path = args.bank;
+  o.policies = args.policies;
+  const auto colon = args.seeds.find(':');
+  const std::string first = args.seeds.substr(0, colon);
+  const std::string last = colon == std::string::npos ? first : args.seeds.substr(colon + 1);
+  const long long a = parse_whole_number(first, "--seeds");
+  const long long b = parse_whole_number(last, "--seeds");
+  if (a < 0 || b < a) throw UsageError("--seeds: expected A:B with 0 <= A <= B, got '" + args.seeds + "'");
+  o.first_seed = static_cast<std::uint64_t>(a);
+  o.last_seed = static_cast<std::uint64_t>(b);
+  const long long threads = parse_whole_number(args.threads, "--threads");
+  if (threads < 1 || threads > 256) throw UsageError("--threads: must be in 1..256");
+  o.threads = static_cast<int>(threads);
+  o.preset = args.preset;
+  for (const std::string& kv : args.env) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw UsageError("--env: '" + kv + "' is not key=value");
+    o.environment.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  o.out_dir = args.out;
+  o.timings = !args.no_timings;
+  o.progress = !args.quiet;
+  o.command_line = command_line;
+  o.build = {CAMBENCH_VERSION, CAMBENCH_GIT_COMMIT, CAMBENCH_COMPILER, CAMBENCH_BUILD_TYPE, CAMBENCH_FLAGS};
+  RunReport report;
+  try {
+    report = run_benchmark(o);
+  } catch (const RunUsageError& e) {
+    throw UsageError(e.what());
+  }
+  std::cerr << "cambench run: " << report.episodes << " episode(s) in " << args.out << "/episodes.csv";
+  if (report.resumed > 0) std::cerr << " (" << report.resumed << " found finished)";
+  if (report.errors > 0) std::cerr << ", " << report.errors << " failed (status=error)";
+  std::cerr << "\n";
+  return kExitOk;
+}
+
+int run_policies() {
+  std::cout << "policy,parameter,type,default,doc\n";
+  for (const PolicyInfo* p : PolicyRegistry::global().policies()) {
+    std::cout << p->name << ",,,," << csv_field(p->doc) << "\n";
+    for (const PolicyParameter& q : p->parameters) {
+      std::cout << p->name << "," << q.name << "," << to_string(q.type) << "," << csv_field(q.default_value) << ","
+                << csv_field(q.doc) << "\n";
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> add_run_command(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Run policies on a bank over seeds: episodes.csv, summary.csv, pairwise.csv, provenance.json");
+  cmd->add_option("--bank", args->bank, "Scenario bank (JSON Lines)")->required();
+  cmd->add_option("--policy", args->policies, "Policy spec, e.g. noop or noop(wait_days=0.05) (repeatable)")
+      ->required();
+  cmd->add_option("--seeds", args->seeds, "Seeds A:B, both included (default 0:0)");
+  cmd->add_option("--threads", args->threads, "Worker threads (the files are the same for any count)");
+  cmd->add_option("--preset", args->preset,
+                  "Environment preset: " + join_names(EnvironmentOptions::preset_names()) + " (default paper)");
+  cmd->add_option("--env", args->env,
+                  "Environment override key=value (repeatable): " + join_names(EnvironmentOptions::keys()));
+  cmd->add_option("--out", args->out, "Results folder (an interrupted run resumes with the same command)")
+      ->required();
+  cmd->add_flag("--no-timings", args->no_timings,
+                "Leave the decision-latency columns empty, so that the files are byte-reproducible");
+  cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
+  return [args, command_line] { return run_run(*args, command_line); };
+}
+
+std::function<int()> add_policies_command(CLI::App& app) {
+  app.add_subcommand("policies", "List the registered policies and their parameters (CSV)");
+  return [] { return run_policies(); };
+}
+
+}  // namespace cambench::cli

@@ -1,0 +1,46 @@
+// episodes.csv (SPEC §11): one row per policy x scenario x seed, fixed columns, RFC 4180, written and
+// read back exactly (numbers in their shortest round-trip form).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cambench/core/reward.h"
+
+namespace cambench {
+
+struct EpisodeRow {
+  std::string policy;  // the policy's spec, canonical form
+  std::string scenario_id;
+  std::uint64_t seed = 0;
+  bool ok = true;  // status "ok" or "error"
+  double return_value = 0.0;
+  double pc_total = 0.0;
+  std::optional<double> min_miss_m;  // none: no closest approach at all
+  bool collision = false;
+  double dv_mps = 0.0;
+  int n_burns = 0;
+  double da_m = 0.0, de = 0.0, di_rad = 0.0, draan_rad = 0.0, dargp_rad = 0.0;
+  bool thresholds_met = false;
+  int n_decisions = 0;
+  int infeasible_actions = 0;
+  int n_conjunctions = 0;
+  RewardValues reward_components{};  // each component's reward, SPEC §8 order
+  std::optional<double> decision_us_mean;  // none when timings are off (byte-reproducible files)
+  std::string message;                     // why an episode failed; one line
+};
+
+// The header line (no newline) and one row as a line (no newline). Error rows leave the outcome
+// columns empty.
+std::string episode_header();
+std::string episode_line(const EpisodeRow& row);
+// Parses a line written by episode_line; throws std::invalid_argument naming the column.
+EpisodeRow parse_episode_line(std::string_view line);
+
+// RFC 4180 fields of one line (quoted fields may hold commas and doubled quotes).
+std::vector<std::string> split_csv_line(std::string_view line);
+
+}  // namespace cambench

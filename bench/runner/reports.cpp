@@ -1,0 +1,148 @@
+#include "reports.h"
+
+#include <map>
+#include <utility>
+
+#include "cambench/core/format.h"
+
+namespace cambench {
+
+namespace {
+
+std::string field(double v) { return std::isnan(v) ? "" : format_double(v); }
+
+
+// A policy's successful episodes grouped by scenario (in the order scenarios first appear).
+struct Grouped {
+  std::vector<std::vector<const EpisodeRow*>> groups;
+  std::vector<int> sizes() const {
+    std::vector<int> s;
+    for (const auto& g : groups) s.push_back(static_cast<int>(g.size()));
+    return s;
+  }
+};
+
+Grouped group_by_scenario(const std::vector<EpisodeRow>& rows, const std::string& policy) {
+  Grouped g;
+  std::map<std::string, std::size_t> index;
+  for (const EpisodeRow& r : rows) {
+    if (r.policy != policy || !r.ok) continue;
+    const auto [it, added] = index.emplace(r.scenario_id, g.groups.size());
+    if (added) g.groups.emplace_back();
+    g.groups[it->second].push_back(&r);
+  }
+  return g;
+}
+
+}  // namespace
+
+std::string summary_csv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& policies,
+                        const BootstrapOptions& bootstrap) {
+  std::string out =
+      "policy,n,n_error,return_mean,return_mean_ci_low,return_mean_ci_high,return_median,return_iqm,"
+      "return_iqm_ci_low,return_iqm_ci_high,collision_rate,collision_rate_ci_low,collision_rate_ci_high,"
+      "thresholds_met_rate,pc_total_mean,dv_mean_mps,abs_da_mean_m,decision_us_mean\n";
+  for (const std::string& policy : policies) {
+    const Grouped g = group_by_scenario(rows, policy);
+    std::vector<double> returns, pcs, dvs, das, latencies;
+    long collisions = 0, met = 0, errors = 0;
+    for (const EpisodeRow& r : rows) {
+      if (r.policy != policy) continue;
+      if (!r.ok) {
+        ++errors;
+        continue;
+      }
+      returns.push_back(r.return_value);
+      pcs.push_back(r.pc_total);
+      dvs.push_back(r.dv_mps);
+      das.push_back(r.da_m);
+      if (r.decision_us_mean) latencies.push_back(*r.decision_us_mean);
+      collisions += r.collision;
+      met += r.thresholds_met;
+    }
+    const auto n = static_cast<long>(returns.size());
+    const auto resampled = [&](double (*statistic)(std::span<const double>)) {
+      return bootstrap_interval(
+          g.sizes(),
+          [&](const std::vector<Pick>& picks) {
+            std::vector<double> v;
+            v.reserve(picks.size());
+            for (const Pick& p : picks)
+              v.push_back(g.groups[static_cast<std::size_t>(p.group)][static_cast<std::size_t>(p.member)]->return_value);
+            return statistic(v);
+          },
+          bootstrap);
+    };
+    const Interval mean_ci = resampled(&mean);
+    const Interval iqm_ci = resampled(&interquartile_mean);
+    const Interval collision_ci = wilson_interval(collisions, n);
+    const double nn = static_cast<double>(n);
+    out += csv_field(policy) + "," + std::to_string(n) + "," + std::to_string(errors) + "," + field(mean(returns)) +
+           "," + field(mean_ci.low) + "," + field(mean_ci.high) + "," + field(median(returns)) + "," +
+           field(interquartile_mean(returns)) + "," + field(iqm_ci.low) + "," + field(iqm_ci.high) + "," +
+           field(n ? static_cast<double>(collisions) / nn : NAN) + "," + field(collision_ci.low) + "," +
+           field(collision_ci.high) + "," + field(n ? static_cast<double>(met) / nn : NAN) + "," +
+           field(mean(pcs)) + "," + field(mean(dvs)) + "," + field(mean(das)) + "," +
+           field(latencies.size() == returns.size() ? mean(latencies) : NAN) + "\n";
+  }
+  return out;
+}
+
+std::string pairwise_csv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& policies,
+                         const BootstrapOptions& bootstrap) {
+  std::string out = "policy_a,policy_b,n_pairs,prob_improvement,ci_low,ci_high\n";
+  // Returns by (scenario, seed) for each policy.
+  std::vector<std::map<std::pair<std::string, std::uint64_t>, double>> by_key(policies.size());
+  for (const EpisodeRow& r : rows) {
+    if (!r.ok) continue;
+    for (std::size_t p = 0; p < policies.size(); ++p) {
+      if (r.policy == policies[p]) by_key[p][{r.scenario_id, r.seed}] = r.return_value;
+    }
+  }
+  // The scenario order of the rows, for grouping pairs.
+  std::vector<std::string> scenario_order;
+  std::map<std::string, std::size_t> scenario_index;
+  for (const EpisodeRow& r : rows) {
+    if (scenario_index.emplace(r.scenario_id, scenario_order.size()).second) scenario_order.push_back(r.scenario_id);
+  }
+  for (std::size_t a = 0; a < policies.size(); ++a) {
+    for (std::size_t b = 0; b < policies.size(); ++b) {
+      if (a == b) continue;
+      std::vector<std::vector<std::pair<double, double>>> groups(scenario_order.size());
+      std::vector<double> ra, rb;
+      for (const auto& [key, value] : by_key[a]) {
+        const auto other = by_key[b].find(key);
+        if (other == by_key[b].end()) continue;
+        groups[scenario_index.at(key.first)].emplace_back(value, other->second);
+      }
+      std::vector<std::vector<std::pair<double, double>>> kept;
+      for (auto& g : groups) {
+        if (g.empty()) continue;
+        for (const auto& [x, y] : g) {
+          ra.push_back(x);
+          rb.push_back(y);
+        }
+        kept.push_back(std::move(g));
+      }
+      std::vector<int> sizes;
+      for (const auto& g : kept) sizes.push_back(static_cast<int>(g.size()));
+      const Interval ci = bootstrap_interval(
+          sizes,
+          [&](const std::vector<Pick>& picks) {
+            std::vector<double> x, y;
+            for (const Pick& p : picks) {
+              const auto& pair = kept[static_cast<std::size_t>(p.group)][static_cast<std::size_t>(p.member)];
+              x.push_back(pair.first);
+              y.push_back(pair.second);
+            }
+            return probability_of_improvement(x, y);
+          },
+          bootstrap);
+      out += csv_field(policies[a]) + "," + csv_field(policies[b]) + "," + std::to_string(ra.size()) + "," +
+             field(probability_of_improvement(ra, rb)) + "," + field(ci.low) + "," + field(ci.high) + "\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace cambench

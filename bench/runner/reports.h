@@ -1,0 +1,24 @@
+// summary.csv and pairwise.csv (SPEC §11) from the rows of episodes.csv.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "episode_table.h"
+#include "statistics.h"
+
+namespace cambench {
+
+// One row per policy, in `policies` order: episodes that ran (n) and failed (n_error); return mean with
+// its bootstrap 95 % CI, median, IQM with its CI; collision rate with its Wilson interval; share
+// meeting every threshold; mean total Pc, dv, |da|; mean decision latency (empty without timings).
+std::string summary_csv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& policies,
+                        const BootstrapOptions& bootstrap = {});
+
+// For every ordered pair of policies (a != b): the probability that a's return beats b's on the same
+// scenario and seed (ties count one half), with its bootstrap 95 % CI; pairs where either failed are
+// left out.
+std::string pairwise_csv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& policies,
+                         const BootstrapOptions& bootstrap = {});
+
+}  // namespace cambench

@@ -1,0 +1,66 @@
+// The benchmark runner (`cambench run`, SPEC §12): bank x policies x seeds on N worker threads, rows
+// appended to episodes.csv in a fixed order as they finish, so that the files are the same for any
+// thread count and an interrupted run resumes where its file ends.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cambench/core/environment.h"
+#include "cambench/core/scenario.h"
+#include "cambench/policies/registry.h"
+#include "episode_table.h"
+#include "statistics.h"
+
+namespace cambench {
+
+// How this binary was built, for provenance.json.
+struct BuildInfo {
+  std::string version, commit, compiler, build_type, flags;
+};
+
+struct RunOptions {
+  std::string bank_path;
+  std::vector<std::string> policies;  // spec strings
+  std::uint64_t first_seed = 0;       // seeds first..last, both included
+  std::uint64_t last_seed = 0;
+  int threads = 1;
+  std::string preset = "paper";
+  std::vector<std::pair<std::string, std::string>> environment;  // --env key=value, in order
+  std::string out_dir;
+  bool timings = true;   // decision latencies in the CSVs (the only columns that differ between runs)
+  bool progress = true;  // on stderr
+  std::string command_line;
+  BuildInfo build;
+  BootstrapOptions bootstrap;
+};
+
+// Input that cannot run (unknown policy or key, bad seeds, an output folder of another run): the CLI
+// exits 2. Other failures (unreadable bank, I/O) are std::runtime_error.
+class RunUsageError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct RunReport {
+  long episodes = 0;  // in the table
+  long resumed = 0;   // found finished in the output folder
+  long errors = 0;    // rows with status=error
+};
+
+RunReport run_benchmark(const RunOptions& options);
+
+// One episode: the policy driven through the environment from reset to the end. Failures of the
+// episode (propagation, the policy throwing) become an error row; the message says what happened.
+EpisodeRow run_episode(Environment& environment, const PolicyRegistry& registry, const PolicyConfig& policy,
+                       const Scenario& scenario, std::uint64_t seed, bool timings);
+
+// Seeds of the noise (common to all policies) and of a policy's own randomness for (scenario, seed).
+std::uint64_t episode_noise_seed(const std::string& scenario_id, std::uint64_t seed);
+std::uint64_t episode_policy_seed(const std::string& scenario_id, std::uint64_t seed);
+
+}  // namespace cambench

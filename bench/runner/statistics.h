@@ -1,0 +1,52 @@
+// Summary statistics of a benchmark run (SPEC §11): interquartile mean, Wilson intervals, probability
+// of improvement and seeded bootstrap confidence intervals over scenarios and seeds.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+namespace cambench {
+
+struct Interval {
+  double low = 0.0;
+  double high = 0.0;
+};
+
+inline constexpr double kZ95 = 1.959963984540054;  // two-sided 95 % normal quantile
+
+double mean(std::span<const double> values);
+double median(std::span<const double> values);
+// Mean of the middle half: floor(n/4) values dropped at each end (scipy's trim_mean(x, 0.25), as in
+// rliable). Robust to a few outliers, less noisy than the median.
+double interquartile_mean(std::span<const double> values);
+// The p-quantile with linear interpolation between order statistics (R's type 7).
+double quantile(std::vector<double> values, double p);
+
+// Wilson score interval of a proportion successes / n.
+Interval wilson_interval(long successes, long n, double z = kZ95);
+
+// P(a > b) over pairs; ties count one half, and values closer than `tie_relative` of their magnitude
+// are ties (integration round-off moves a return in its 9th digit with the decision schedule alone).
+inline constexpr double kTieRelative = 1e-6;
+double probability_of_improvement(std::span<const double> a, std::span<const double> b,
+                                  double tie_relative = kTieRelative);
+
+// A two-stage bootstrap: each resample draws the groups (scenarios) with replacement, then within each
+// drawn group its members (seeds) with replacement; `statistic` is applied to the indices
+// {group, member} of the resample. Percentile interval at `level`. Deterministic for a seed.
+struct BootstrapOptions {
+  int resamples = 2000;
+  std::uint64_t seed = 20231002;  // fixed: the CIs of a result table do not move between runs
+  double level = 0.95;
+};
+struct Pick {
+  int group;
+  int member;
+};
+Interval bootstrap_interval(const std::vector<int>& group_sizes,
+                            const std::function<double(const std::vector<Pick>&)>& statistic,
+                            const BootstrapOptions& options = {});
+
+}  // namespace cambench
