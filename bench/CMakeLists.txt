@@ -57,3 +57,9 @@ if(CAMBENCH_BUILD_TESTS)
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/plot_trajectory_test.sh $<TARGET_FILE:cambench>
                    ${Python3_EXECUTABLE})
 endif()
+
+if(CAMBENCH_BUILD_TESTS)
+  cambench_add_test(cambench_runner_test
+    SOURCES runner/statistics_test.cpp runner/reports_test.cpp runner/runner_test.cpp
+    LIBS cambench_runner cambench_core_testing)
+endif()

@@ -35,7 +35,8 @@ PcResult PcModel::evaluate(const CartesianState& primary, const Mat3& cov_primar
     return pc_chen_bai(primary, sigma_protected_ntw_m, radius_primary_m, secondary, sigma_debris_ntw_m,
                        radius_secondary_m);
   }
-  const EncounterPlane plane = encounter_from_states(primary, cov_primary_m2, secondary, cov_secondary_m2, hbr_m).plane;
+  const EncounterPlane plane =
+      encounter_from_states(primary, cov_primary_m2, secondary, cov_secondary_m2, hbr_m).plane;
   if (method == "circle") return pc_circle(plane);
   if (method == "chan") return pc_chan(plane);
   if (method == "square-equal-area") return pc_square_equal_area(plane);
@@ -74,10 +75,10 @@ std::vector<PredictedConjunction> ConjunctionPredictor::predict(double time_s,
     p.miss_rtn_m = rtn.transpose() * (ca.secondary.position_m - ca.primary.position_m);
     p.relative_velocity_rtn_mps = rtn.transpose() * (ca.secondary.velocity_mps - ca.primary.velocity_mps);
     const ObservedObject& d = debris[static_cast<std::size_t>(ca.object - 1)];
-    const PcResult r = pc_model_.evaluate(ca.primary, protected_object.covariance.topLeftCorner<3, 3>(),
-                                          protected_object.radius_m, ca.secondary,
-                                          d.covariance.topLeftCorner<3, 3>(), d.radius_m,
-                                          hbr_m[static_cast<std::size_t>(ca.object - 1)]);
+    const PcResult r =
+        pc_model_.evaluate(ca.primary, protected_object.covariance.topLeftCorner<3, 3>(),
+                           protected_object.radius_m, ca.secondary, d.covariance.topLeftCorner<3, 3>(),
+                           d.radius_m, hbr_m[static_cast<std::size_t>(ca.object - 1)]);
     p.pc = std::isfinite(r.pc) ? r.pc : 0.0;
     p.pc_status = r.status;
   }

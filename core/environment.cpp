@@ -80,7 +80,9 @@ OptionKey vec3_key(const char* name, Vec3 EnvironmentOptions::*field) {
 OptionKey threshold_key(const char* name, RewardComponent c) {
   const auto i = static_cast<std::size_t>(c);
   return {name,
-          [=](EnvironmentOptions& o, std::string_view v) { o.thresholds.values[i] = parse_finite_double(v, name); },
+          [=](EnvironmentOptions& o, std::string_view v) {
+            o.thresholds.values[i] = parse_finite_double(v, name);
+          },
           [=](const EnvironmentOptions& o) { return format_double(o.thresholds.values[i]); }};
 }
 
@@ -89,16 +91,21 @@ const std::vector<OptionKey>& option_keys() {
   static const std::vector<OptionKey> keys = {
       {"dv_frame",
        [](O& o, std::string_view v) {
-         if (v == "rtn") o.dv_frame = O::DvFrame::kRtn;
-         else if (v == "inertial") o.dv_frame = O::DvFrame::kInertial;
-         else throw std::invalid_argument("dv_frame: expected rtn or inertial, got '" + std::string(v) + "'");
+         if (v == "rtn")
+           o.dv_frame = O::DvFrame::kRtn;
+         else if (v == "inertial")
+           o.dv_frame = O::DvFrame::kInertial;
+         else
+           throw std::invalid_argument("dv_frame: expected rtn or inertial, got '" + std::string(v) + "'");
        },
        [](const O& o) { return std::string(o.dv_frame == O::DvFrame::kRtn ? "rtn" : "inertial"); }},
       {"pc_method", [](O& o, std::string_view v) { o.pc.method = std::string(v); },
        [](const O& o) { return o.pc.method; }},
-      {"sigma_protected_m", [](O& o, std::string_view v) { o.pc.sigma_protected_ntw_m = parse_vec3(v, "sigma_protected_m"); },
+      {"sigma_protected_m",
+       [](O& o, std::string_view v) { o.pc.sigma_protected_ntw_m = parse_vec3(v, "sigma_protected_m"); },
        [](const O& o) { return vec3_text(o.pc.sigma_protected_ntw_m); }},
-      {"sigma_debris_m", [](O& o, std::string_view v) { o.pc.sigma_debris_ntw_m = parse_vec3(v, "sigma_debris_m"); },
+      {"sigma_debris_m",
+       [](O& o, std::string_view v) { o.pc.sigma_debris_ntw_m = parse_vec3(v, "sigma_debris_m"); },
        [](const O& o) { return vec3_text(o.pc.sigma_debris_ntw_m); }},
       {"noise", [](O& o, std::string_view v) { o.noise = parse_bool(v, "noise"); },
        [](const O& o) { return std::string(o.noise ? "on" : "off"); }},
@@ -114,13 +121,18 @@ const std::vector<OptionKey>& option_keys() {
       number_key("end_margin_s", &O::end_margin_s),
       {"obs",
        [](O& o, std::string_view v) {
-         if (v == "relative") o.features = O::FeatureSet::kRelative;
-         else if (v == "raw") o.features = O::FeatureSet::kRaw;
-         else throw std::invalid_argument("obs: expected relative or raw, got '" + std::string(v) + "'");
+         if (v == "relative")
+           o.features = O::FeatureSet::kRelative;
+         else if (v == "raw")
+           o.features = O::FeatureSet::kRaw;
+         else
+           throw std::invalid_argument("obs: expected relative or raw, got '" + std::string(v) + "'");
        },
        [](const O& o) { return std::string(o.features == O::FeatureSet::kRelative ? "relative" : "raw"); }},
       {"feature_slots",
-       [](O& o, std::string_view v) { o.feature_slots = static_cast<int>(parse_integer(v, "feature_slots")); },
+       [](O& o, std::string_view v) {
+         o.feature_slots = static_cast<int>(parse_integer(v, "feature_slots"));
+       },
        [](const O& o) { return std::to_string(o.feature_slots); }},
       threshold_key("threshold_pc", RewardComponent::kPc),
       threshold_key("threshold_dv_mps", RewardComponent::kFuel),
@@ -156,8 +168,8 @@ EnvironmentOptions EnvironmentOptions::preset_by_name(std::string_view name) {
     o.noise = false;
     return o;
   }
-  throw std::invalid_argument("unknown preset '" + std::string(name) + "' (valid: " +
-                              join_names(preset_names()) + ")");
+  throw std::invalid_argument("unknown preset '" + std::string(name) +
+                              "' (valid: " + join_names(preset_names()) + ")");
 }
 
 std::vector<std::string> EnvironmentOptions::preset_names() { return {"paper", "space-navigator"}; }
@@ -175,8 +187,8 @@ void EnvironmentOptions::set(std::string_view key, std::string_view value) {
       return;
     }
   }
-  throw std::invalid_argument("unknown environment key '" + std::string(key) + "' (valid: " +
-                              join_names(keys()) + ")");
+  throw std::invalid_argument("unknown environment key '" + std::string(key) +
+                              "' (valid: " + join_names(keys()) + ")");
 }
 
 std::vector<std::pair<std::string, std::string>> EnvironmentOptions::key_values() const {
@@ -259,9 +271,11 @@ struct Environment::Impl {
     if (options.pc.method == "chen-bai") {
       var.head<3>() = options.pc.sigma_debris_ntw_m.cwiseAbs2();
     } else {
-      var.head<3>() = (f * options.bias_position_sigma_m).cwiseAbs2() + options.noise_position_sigma_m.cwiseAbs2();
+      var.head<3>() =
+          (f * options.bias_position_sigma_m).cwiseAbs2() + options.noise_position_sigma_m.cwiseAbs2();
     }
-    var.tail<3>() = (f * options.bias_velocity_sigma_mps).cwiseAbs2() + options.noise_velocity_sigma_mps.cwiseAbs2();
+    var.tail<3>() =
+        (f * options.bias_velocity_sigma_mps).cwiseAbs2() + options.noise_velocity_sigma_mps.cwiseAbs2();
     return var;
   }
 
@@ -282,14 +296,17 @@ struct Environment::Impl {
     bool all_known = true;
     for (int k = 0; k < n_debris; ++k) {
       const auto& hint = scenario.objects[static_cast<std::size_t>(k + 1)].nominal_tca_s;
-      if (hint) nominal_tca_s[static_cast<std::size_t>(k)] = *hint;
-      else all_known = false;
+      if (hint)
+        nominal_tca_s[static_cast<std::size_t>(k)] = *hint;
+      else
+        all_known = false;
     }
     if (all_known) return;
     // A bank without hints: the closest of each debris' approaches over the window, found once.
     std::vector<CartesianState> states;
     for (const ScenarioObject& o : scenario.objects) states.push_back(o.state);
-    Propagator look_ahead(scenario_force_model(scenario), 0.0, states, propagator_options(options.prediction_rtol));
+    Propagator look_ahead(scenario_force_model(scenario), 0.0, states,
+                          propagator_options(options.prediction_rtol));
     look_ahead.watch_closest_approaches(0);
     std::vector<double> best(static_cast<std::size_t>(n_debris), std::numeric_limits<double>::infinity());
     for (const ClosestApproach& ca : look_ahead.propagate_to(end_s + options.end_margin_s)) {
@@ -360,8 +377,8 @@ struct Environment::Impl {
                                              scenario.objects[0].radius_m, ca.secondary, cov_debris,
                                              scenario.objects[k + 1].radius_m, hbr_m[k]);
       if (!std::isfinite(r.pc))
-        throw std::runtime_error("Pc of the conjunction with debris " + std::to_string(k) + " at t = " +
-                                 format_double(ca.tca_s) + " s: " + r.message);
+        throw std::runtime_error("Pc of the conjunction with debris " + std::to_string(k) +
+                                 " at t = " + format_double(ca.tca_s) + " s: " + r.message);
       outcome.conjunctions.push_back({static_cast<int>(k), ca.tca_s, ca.miss_m, r.pc, r.status});
     }
     std::vector<double> p;
@@ -409,7 +426,8 @@ void Environment::reset(const Scenario& scenario, std::uint64_t episode_seed) {
   const std::size_t n_debris = scenario.objects.size() - 1;
   s.hbr_m.resize(n_debris);
   for (std::size_t k = 0; k < n_debris; ++k) {
-    s.hbr_m[k] = scenario.hbr_m ? *scenario.hbr_m : scenario.objects[0].radius_m + scenario.objects[k + 1].radius_m;
+    s.hbr_m[k] =
+        scenario.hbr_m ? *scenario.hbr_m : scenario.objects[0].radius_m + scenario.objects[k + 1].radius_m;
   }
   s.find_nominal_tcas();
   // The epistemic bias of each debris, drawn first and in debris order.
@@ -461,7 +479,8 @@ StepResult Environment::step(const Action& action) {
       result.burned = true;
     }
   }
-  double next = action.wait_s < 0.0 ? s.end_s : t + (action.wait_s == 0.0 ? s.options.base_step_s : action.wait_s);
+  double next =
+      action.wait_s < 0.0 ? s.end_s : t + (action.wait_s == 0.0 ? s.options.base_step_s : action.wait_s);
   ++s.outcome.n_decisions;
   // Waits that add up to the window (10 x 86.4 s) may miss its end by rounding: that is the end.
   if (next < s.end_s - 1e-9 * s.end_s) {
@@ -526,24 +545,29 @@ std::vector<double> Environment::features(const Observation& obs) const {
     };
     push_state(obs.protected_object.state);
     for (std::size_t k = 0; k < slots; ++k) {
-      if (k < obs.debris.size()) push_state(obs.debris[k].state);
-      else f.insert(f.end(), 6, 0.0);
+      if (k < obs.debris.size())
+        push_state(obs.debris[k].state);
+      else
+        f.insert(f.end(), 6, 0.0);
     }
     return f;
   }
   f.push_back(obs.fuel_budget_mps > 0.0 ? obs.fuel_left_mps / obs.fuel_budget_mps : 0.0);
   f.push_back(obs.time_s / obs.end_s);
   for (int c = static_cast<int>(RewardComponent::kA); c <= static_cast<int>(RewardComponent::kArgp); ++c) {
-    f.push_back(clip(obs.known_values[static_cast<std::size_t>(c)] / o.thresholds.values[static_cast<std::size_t>(c)], 10.0));
+    f.push_back(
+        clip(obs.known_values[static_cast<std::size_t>(c)] / o.thresholds.values[static_cast<std::size_t>(c)],
+             10.0));
   }
   std::vector<PredictedConjunction> ahead =
       impl_->predictor->predict(obs.time_s, obs.protected_object, obs.debris, obs.hbr_m);
   // Most dangerous first: higher Pc, then smaller miss, then debris order.
-  std::stable_sort(ahead.begin(), ahead.end(), [](const PredictedConjunction& a, const PredictedConjunction& b) {
-    if (a.found != b.found) return a.found;
-    if (a.pc != b.pc) return a.pc > b.pc;
-    return a.miss_m < b.miss_m;
-  });
+  std::stable_sort(ahead.begin(), ahead.end(),
+                   [](const PredictedConjunction& a, const PredictedConjunction& b) {
+                     if (a.found != b.found) return a.found;
+                     if (a.pc != b.pc) return a.pc > b.pc;
+                     return a.miss_m < b.miss_m;
+                   });
   for (std::size_t k = 0; k < slots; ++k) {
     if (k >= ahead.size() || !ahead[k].found) {
       f.insert(f.end(), 12, 0.0);

@@ -28,8 +28,13 @@ Scenario planted_scenario(double duration_s, const std::vector<std::pair<double,
   s.objects.push_back({"PROTECTED", p, protected_radius_m, 10.0, {}, 0.0, {}});
   int k = 0;
   for (const auto& [tca, miss] : tca_and_miss) {
-    s.objects.push_back({"DEBRIS" + std::to_string(k++), planted_debris(p, tca, 1.7, miss, kMu), debris_radius_m,
-                         0.0, {}, 0.0, tca});
+    s.objects.push_back({"DEBRIS" + std::to_string(k++),
+                         planted_debris(p, tca, 1.7, miss, kMu),
+                         debris_radius_m,
+                         0.0,
+                         {},
+                         0.0,
+                         tca});
   }
   return s;
 }
@@ -194,7 +199,8 @@ TEST(EnvironmentTest, ObservationErrorStatistics) {
     for (int i = 0; i < 6; ++i) {
       const double var = std::pow(f[j] * sigma_epi[i], 2) + std::pow(sigma_ale[i], 2);
       EXPECT_NEAR(sum[j][i] / n, 0.0, 5 * std::sqrt(var / n)) << "decision " << j << " component " << i;
-      EXPECT_NEAR(sum_sq[j][i] / n, var, 5 * var * std::sqrt(2.0 / n)) << "decision " << j << " component " << i;
+      EXPECT_NEAR(sum_sq[j][i] / n, var, 5 * var * std::sqrt(2.0 / n))
+          << "decision " << j << " component " << i;
     }
   }
   for (int i = 0; i < 6; ++i) {

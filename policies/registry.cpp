@@ -65,7 +65,8 @@ const std::string& PolicyConfig::value(std::string_view name) const {
 }
 
 double PolicyConfig::number(std::string_view name) const {
-  return parse_finite_double(value(name), "policy '" + spec_.name + "': parameter '" + std::string(name) + "'");
+  return parse_finite_double(value(name),
+                             "policy '" + spec_.name + "': parameter '" + std::string(name) + "'");
 }
 
 long long PolicyConfig::integer(std::string_view name) const {
@@ -108,7 +109,8 @@ std::vector<std::string> PolicyRegistry::names() const {
 std::vector<const PolicyInfo*> PolicyRegistry::policies() const {
   std::vector<const PolicyInfo*> out;
   for (const PolicyInfo& p : policies_) out.push_back(&p);
-  std::sort(out.begin(), out.end(), [](const PolicyInfo* a, const PolicyInfo* b) { return a->name < b->name; });
+  std::sort(out.begin(), out.end(),
+            [](const PolicyInfo* a, const PolicyInfo* b) { return a->name < b->name; });
   return out;
 }
 

@@ -29,7 +29,9 @@ TEST(PolicyRegistryTest, DuplicateAndBadRegistrationsFail) {
   PolicyRegistry r;
   register_builtin_policies(r);
   EXPECT_EQ(error_of([&] { register_builtin_policies(r); }), "policy 'noop' is already registered");
-  PolicyInfo bad{"bad", "", {{"x", PolicyParameter::Type::kInteger, "1.5", ""}},
+  PolicyInfo bad{"bad",
+                 "",
+                 {{"x", PolicyParameter::Type::kInteger, "1.5", ""}},
                  [](const PolicyConfig&) -> std::unique_ptr<Policy> { return nullptr; }};
   EXPECT_NE(error_of([&] { r.add(bad); }).find("'x'"), std::string::npos);
   EXPECT_EQ(r.names(), std::vector<std::string>{"noop"});

@@ -36,12 +36,17 @@ Scenario generated_example() {
   s.epoch_mjd2000 = 8766.25;
   s.duration_s = 86400.0;
   s.mu_m3ps2 = 3.986004418e14;
-  s.objects.push_back(
-      {"PROTECTED", elements_to_state({7.1e6, 0.001, 0.9, 0.1, 0.2, 0.3}, s.mu_m3ps2), 12.5, 10.0, {}, 0.0, {}});
+  s.objects.push_back({"PROTECTED",
+                       elements_to_state({7.1e6, 0.001, 0.9, 0.1, 0.2, 0.3}, s.mu_m3ps2),
+                       12.5,
+                       10.0,
+                       {},
+                       0.0,
+                       {}});
   Mat6 cov = Mat6::Identity() * 100.0;
   cov(1, 0) = cov(0, 1) = 12.25;
-  s.objects.push_back(
-      {"DEBRIS0", elements_to_state({7.2e6, 0.002, 2.0, 1.1, 0.2, 3.3}, s.mu_m3ps2), 0.3, 0.0, cov, 86400.0, 4321.5});
+  s.objects.push_back({"DEBRIS0", elements_to_state({7.2e6, 0.002, 2.0, 1.1, 0.2, 3.3}, s.mu_m3ps2), 0.3, 0.0,
+                       cov, 86400.0, 4321.5});
   s.hbr_m = 12.8;
   s.source.kind = "generated";
   s.source.generator = "cambench.retrograde/1";

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -268,6 +269,113 @@ TEST(CliTest, PcBadInputNamesTheProblem) {
   EXPECT_NE(r.err.find("CDM-wrong-key-word.txt:6: WRONG_KEYWORD: unknown keyword"), std::string::npos)
       << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A fresh folder name under the test's temporary directory, unique to this process.
+std::string temp_path(const std::string& name) {
+  const std::string p = ::testing::TempDir() + "cambench_cli_" + name + "_" + std::to_string(getpid());
+  std::filesystem::remove_all(p);
+  return p;
+}
+
+// The value of `column` in the first data row of a CSV file.
+std::string first_row_field(const std::string& csv, const std::string& column) {
+  std::istringstream in(csv);
+  std::string header, row, name, value;
+  std::getline(in, header);
+  std::getline(in, row);
+  std::istringstream h(header), r(row);
+  while (std::getline(h, name, ',') && std::getline(r, value, ',')) {
+    if (name == column) return value;
+  }
+  return "";
+}
+
+// SPEC §9 / reference README: preset space-navigator, noop on collision.env gives total Pc 0.14997
+// and total reward -13489.53.
+TEST(CliTest, RunNoopOnSpaceNavigatorsCollisionScenario) {
+  const std::string bank = temp_path("collision") + ".jsonl", out = temp_path("collision_run");
+  ASSERT_EQ(run("import --format space-navigator " + std::string(CAMBENCH_SHARED_DIR) +
+                "/data/space-navigator/collision.env --out " + bank)
+                .exit_code,
+            0);
+  const Result r = run("run --bank " + bank + " --policy noop --preset space-navigator --quiet --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string episodes = slurp(out + "/episodes.csv");
+  EXPECT_NEAR(std::stod(first_row_field(episodes, "pc_total")), 0.14997, 0.14997e-3);
+  EXPECT_NEAR(std::stod(first_row_field(episodes, "return")), -13489.53, 13489.53e-3);
+  EXPECT_EQ(first_row_field(episodes, "n_conjunctions"), "3");
+  EXPECT_EQ(first_row_field(episodes, "collision"), "1");
+  for (const char* f : {"summary.csv", "pairwise.csv", "provenance.json"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+}
+
+TEST(CliTest, RunRefusesBadInputAndWritesNothing) {
+  const std::string out = temp_path("bad_run");
+  const std::string bank = std::string(CAMBENCH_SHARED_DIR) + "/data/space-navigator/collision.env";
+  Result r = run("run --bank " + bank + " --policy noop --out " + out);
+  EXPECT_EQ(r.exit_code, 1);  // not a bank: the reader names file, line and field
+  EXPECT_NE(r.err.find("collision.env:1:"), std::string::npos) << r.err;
+  const std::string good = temp_path("bad_run_bank") + ".jsonl";
+  ASSERT_EQ(run("import --format space-navigator " + bank + " --out " + good).exit_code, 0);
+  r = run("run --bank " + good + " --policy noop --env nosie=off --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown environment key 'nosie' (valid: dv_frame, pc_method"), std::string::npos)
+      << r.err;
+  r = run("run --bank " + good + " --policy noop --env f_min=x --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("f_min"), std::string::npos) << r.err;
+  r = run("run --bank " + good + " --policy 'noop(wait=1)' --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown parameter 'wait' (valid: wait_days)"), std::string::npos) << r.err;
+  r = run("run --bank " + good + " --policy noop --seeds 3:1 --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(CliTest, PoliciesListsTheRegistry) {
+  const Result r = run("policies");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("policy,parameter,type,default,doc\n", 0), 0u);
+  EXPECT_NE(r.out.find("\nnoop,wait_days,number,0.01,"), std::string::npos) << r.out;
+}
+
+// A run killed with SIGKILL mid-way resumes with the same command and ends with the same files as an
+// uninterrupted run, for one or two threads.
+TEST(CliTest, RunResumesAfterSigkill) {
+  const std::string bank = temp_path("kill_bank") + ".jsonl";
+  ASSERT_EQ(run("generate --count 40 --seed 3 --out " + bank).exit_code, 0);
+  const std::string args = "run --bank " + bank +
+                           " --policy noop --policy 'noop(wait_days=0.1)' --seeds 0:1 "
+                           "--no-timings --quiet --out ";
+  const std::string whole = temp_path("kill_whole"), killed = temp_path("kill_resumed");
+  ASSERT_EQ(run(args + whole + " --threads 1").exit_code, 0);
+  // Start a run, kill it as soon as its table holds a few rows, then run the same command again.
+  const std::string partial = killed + "/episodes.csv.partial";
+  const std::string script_path = temp_path("kill_script") + ".sh";
+  std::ofstream(script_path) << CAMBENCH_EXE << " " << args << killed << " --threads 2 &\n"
+                             << "pid=$!\n"
+                             << "for i in $(seq 1 4000); do\n"
+                             << "  if [ -f " << partial << " ] && [ $(wc -l < " << partial
+                             << ") -ge 6 ]; then break; fi\n"
+                             << "  sleep 0.002\n"
+                             << "done\n"
+                             << "kill -9 $pid\nwait $pid\nexit 0\n";
+  ASSERT_EQ(std::system(("bash " + script_path + " 2>/dev/null").c_str()), 0);
+  ASSERT_TRUE(std::filesystem::exists(partial)) << "the run ended before it could be killed";
+  const Result resumed = run(args + killed + " --threads 2");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("found finished"), std::string::npos) << resumed.err;
+  for (const char* f : {"episodes.csv", "summary.csv", "pairwise.csv"})
+    EXPECT_EQ(slurp(whole + "/" + f), slurp(killed + "/" + f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(partial));
 }
 
 }  // namespace

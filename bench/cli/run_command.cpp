@@ -71,8 +71,8 @@ int run_policies() {
   for (const PolicyInfo* p : PolicyRegistry::global().policies()) {
     std::cout << p->name << ",,,," << csv_field(p->doc) << "\n";
     for (const PolicyParameter& q : p->parameters) {
-      std::cout << p->name << "," << q.name << "," << to_string(q.type) << "," << csv_field(q.default_value) << ","
-                << csv_field(q.doc) << "\n";
+      std::cout << p->name << "," << q.name << "," << to_string(q.type) << "," << csv_field(q.default_value)
+                << "," << csv_field(q.doc) << "\n";
     }
   }
   return kExitOk;
@@ -89,8 +89,9 @@ std::function<int()> add_run_command(CLI::App& app, const std::string& command_l
       ->required();
   cmd->add_option("--seeds", args->seeds, "Seeds A:B, both included (default 0:0)");
   cmd->add_option("--threads", args->threads, "Worker threads (the files are the same for any count)");
-  cmd->add_option("--preset", args->preset,
-                  "Environment preset: " + join_names(EnvironmentOptions::preset_names()) + " (default paper)");
+  cmd->add_option(
+      "--preset", args->preset,
+      "Environment preset: " + join_names(EnvironmentOptions::preset_names()) + " (default paper)");
   cmd->add_option("--env", args->env,
                   "Environment override key=value (repeatable): " + join_names(EnvironmentOptions::keys()));
   cmd->add_option("--out", args->out, "Results folder (an interrupted run resumes with the same command)")

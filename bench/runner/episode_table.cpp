@@ -10,16 +10,18 @@ namespace cambench {
 namespace {
 
 const std::vector<std::string>& columns() {
-  static const std::vector<std::string> names = {
-      "policy",        "scenario_id", "seed",         "status",          "return",
-      "pc_total",      "min_miss_m",  "collision",    "dv_mps",          "n_burns",
-      "da_m",          "de",          "di_rad",       "draan_rad",       "dargp_rad",
-      "thresholds_met", "n_decisions", "infeasible_actions", "n_conjunctions", "reward_pc",
-      "reward_dv",     "reward_da",   "reward_de",    "reward_di",       "reward_draan",
-      "reward_dargp",  "decision_us_mean", "message"};
+  static const std::vector<std::string> names = {"policy",         "scenario_id",  "seed",
+                                                 "status",         "return",       "pc_total",
+                                                 "min_miss_m",     "collision",    "dv_mps",
+                                                 "n_burns",        "da_m",         "de",
+                                                 "di_rad",         "draan_rad",    "dargp_rad",
+                                                 "thresholds_met", "n_decisions",  "infeasible_actions",
+                                                 "n_conjunctions", "reward_pc",    "reward_dv",
+                                                 "reward_da",      "reward_de",    "reward_di",
+                                                 "reward_draan",   "reward_dargp", "decision_us_mean",
+                                                 "message"};
   return names;
 }
-
 
 }  // namespace
 
@@ -35,11 +37,11 @@ std::string episode_line(const EpisodeRow& r) {
   if (r.ok) {
     const auto b = [](bool v) { return std::string(v ? "1" : "0"); };
     f.insert(f.end(), {format_double(r.return_value), format_double(r.pc_total),
-                       r.min_miss_m ? format_double(*r.min_miss_m) : "", b(r.collision), format_double(r.dv_mps),
-                       std::to_string(r.n_burns), format_double(r.da_m), format_double(r.de),
-                       format_double(r.di_rad), format_double(r.draan_rad), format_double(r.dargp_rad),
-                       b(r.thresholds_met), std::to_string(r.n_decisions), std::to_string(r.infeasible_actions),
-                       std::to_string(r.n_conjunctions)});
+                       r.min_miss_m ? format_double(*r.min_miss_m) : "", b(r.collision),
+                       format_double(r.dv_mps), std::to_string(r.n_burns), format_double(r.da_m),
+                       format_double(r.de), format_double(r.di_rad), format_double(r.draan_rad),
+                       format_double(r.dargp_rad), b(r.thresholds_met), std::to_string(r.n_decisions),
+                       std::to_string(r.infeasible_actions), std::to_string(r.n_conjunctions)});
     for (double c : r.reward_components) f.push_back(format_double(c));
     f.push_back(r.decision_us_mean ? format_double(*r.decision_us_mean) : "");
   } else {
@@ -115,8 +117,10 @@ EpisodeRow parse_episode_line(std::string_view line) {
   if (r.ok) {
     r.return_value = number();
     r.pc_total = number();
-    if (f[k].empty()) ++k;
-    else r.min_miss_m = number();
+    if (f[k].empty())
+      ++k;
+    else
+      r.min_miss_m = number();
     r.collision = flag();
     r.dv_mps = number();
     r.n_burns = static_cast<int>(integer());
@@ -130,8 +134,10 @@ EpisodeRow parse_episode_line(std::string_view line) {
     r.infeasible_actions = static_cast<int>(integer());
     r.n_conjunctions = static_cast<int>(integer());
     for (double& c : r.reward_components) c = number();
-    if (f[k].empty()) ++k;
-    else r.decision_us_mean = number();
+    if (f[k].empty())
+      ++k;
+    else
+      r.decision_us_mean = number();
   } else {
     k = names.size() - 1;
   }

@@ -28,7 +28,7 @@ struct EpisodeRow {
   int n_decisions = 0;
   int infeasible_actions = 0;
   int n_conjunctions = 0;
-  RewardValues reward_components{};  // each component's reward, SPEC §8 order
+  RewardValues reward_components{};        // each component's reward, SPEC §8 order
   std::optional<double> decision_us_mean;  // none when timings are off (byte-reproducible files)
   std::string message;                     // why an episode failed; one line
 };

@@ -41,9 +41,12 @@ void Progress::print(bool final) {
   const double rate = elapsed > 0 ? static_cast<double>(done_ - start_) / elapsed : 0.0;
   const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : NAN;
   char tail[96];
-  if (final) std::snprintf(tail, sizeof tail, "%.1f/s, %.0f s", rate, elapsed);
-  else if (std::isfinite(eta)) std::snprintf(tail, sizeof tail, "%.1f/s, ETA %.0f s", rate, eta);
-  else std::snprintf(tail, sizeof tail, "starting");
+  if (final)
+    std::snprintf(tail, sizeof tail, "%.1f/s, %.0f s", rate, elapsed);
+  else if (std::isfinite(eta))
+    std::snprintf(tail, sizeof tail, "%.1f/s, ETA %.0f s", rate, eta);
+  else
+    std::snprintf(tail, sizeof tail, "starting");
   if (terminal_) {
     constexpr int kWidth = 30;
     const int filled = total_ > 0 ? static_cast<int>(kWidth * done_ / total_) : kWidth;

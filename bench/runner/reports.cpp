@@ -11,7 +11,6 @@ namespace {
 
 std::string field(double v) { return std::isnan(v) ? "" : format_double(v); }
 
-
 // A policy's successful episodes grouped by scenario (in the order scenarios first appear).
 struct Grouped {
   std::vector<std::vector<const EpisodeRow*>> groups;
@@ -68,7 +67,8 @@ std::string summary_csv(const std::vector<EpisodeRow>& rows, const std::vector<s
             std::vector<double> v;
             v.reserve(picks.size());
             for (const Pick& p : picks)
-              v.push_back(g.groups[static_cast<std::size_t>(p.group)][static_cast<std::size_t>(p.member)]->return_value);
+              v.push_back(g.groups[static_cast<std::size_t>(p.group)][static_cast<std::size_t>(p.member)]
+                              ->return_value);
             return statistic(v);
           },
           bootstrap);
@@ -77,13 +77,14 @@ std::string summary_csv(const std::vector<EpisodeRow>& rows, const std::vector<s
     const Interval iqm_ci = resampled(&interquartile_mean);
     const Interval collision_ci = wilson_interval(collisions, n);
     const double nn = static_cast<double>(n);
-    out += csv_field(policy) + "," + std::to_string(n) + "," + std::to_string(errors) + "," + field(mean(returns)) +
-           "," + field(mean_ci.low) + "," + field(mean_ci.high) + "," + field(median(returns)) + "," +
-           field(interquartile_mean(returns)) + "," + field(iqm_ci.low) + "," + field(iqm_ci.high) + "," +
-           field(n ? static_cast<double>(collisions) / nn : NAN) + "," + field(collision_ci.low) + "," +
-           field(collision_ci.high) + "," + field(n ? static_cast<double>(met) / nn : NAN) + "," +
-           field(mean(pcs)) + "," + field(mean(dvs)) + "," + field(mean(das)) + "," +
-           field(latencies.size() == returns.size() ? mean(latencies) : NAN) + "\n";
+    out += csv_field(policy) + "," + std::to_string(n) + "," + std::to_string(errors) + "," +
+           field(mean(returns)) + "," + field(mean_ci.low) + "," + field(mean_ci.high) + "," +
+           field(median(returns)) + "," + field(interquartile_mean(returns)) + "," + field(iqm_ci.low) + "," +
+           field(iqm_ci.high) + "," + field(n ? static_cast<double>(collisions) / nn : NAN) + "," +
+           field(collision_ci.low) + "," + field(collision_ci.high) + "," +
+           field(n ? static_cast<double>(met) / nn : NAN) + "," + field(mean(pcs)) + "," + field(mean(dvs)) +
+           "," + field(mean(das)) + "," + field(latencies.size() == returns.size() ? mean(latencies) : NAN) +
+           "\n";
   }
   return out;
 }
@@ -103,7 +104,8 @@ std::string pairwise_csv(const std::vector<EpisodeRow>& rows, const std::vector<
   std::vector<std::string> scenario_order;
   std::map<std::string, std::size_t> scenario_index;
   for (const EpisodeRow& r : rows) {
-    if (scenario_index.emplace(r.scenario_id, scenario_order.size()).second) scenario_order.push_back(r.scenario_id);
+    if (scenario_index.emplace(r.scenario_id, scenario_order.size()).second)
+      scenario_order.push_back(r.scenario_id);
   }
   for (std::size_t a = 0; a < policies.size(); ++a) {
     for (std::size_t b = 0; b < policies.size(); ++b) {

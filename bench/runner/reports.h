@@ -10,8 +10,9 @@
 namespace cambench {
 
 // One row per policy, in `policies` order: episodes that ran (n) and failed (n_error); return mean with
-// its bootstrap 95 % CI, median, IQM with its CI; collision rate with its Wilson interval; share
-// meeting every threshold; mean total Pc, dv, |da|; mean decision latency (empty without timings).
+// its bootstrap 95 % CI (scenarios resampled, statistics.h), median, IQM with its CI; collision rate with its
+// Wilson interval; share meeting every threshold; mean total Pc, dv, |da|; mean decision latency (empty
+// without timings).
 std::string summary_csv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& policies,
                         const BootstrapOptions& bootstrap = {});
 

@@ -31,7 +31,7 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-constexpr std::uint64_t kNoisePurpose = 0x6e6f697365;    // "noise"
+constexpr std::uint64_t kNoisePurpose = 0x6e6f697365;     // "noise"
 constexpr std::uint64_t kPolicyPurpose = 0x706f6c696379;  // "policy"
 constexpr const char* kStateFile = ".cambench-run.json";
 constexpr const char* kEpisodes = "episodes.csv";
@@ -106,7 +106,8 @@ Json run_fingerprint(const RunOptions& o, const std::string& bank_bytes, std::si
   for (const auto& [key, value] : env.key_values()) e[key] = value;
   j["environment"] = std::move(e);
   j["timings"] = o.timings;
-  j["bootstrap"] = {{"resamples", o.bootstrap.resamples}, {"seed", o.bootstrap.seed}, {"level", o.bootstrap.level}};
+  j["bootstrap"] = {
+      {"resamples", o.bootstrap.resamples}, {"seed", o.bootstrap.seed}, {"level", o.bootstrap.level}};
   return j;
 }
 
@@ -127,7 +128,8 @@ std::vector<EpisodeRow> read_finished_rows(const fs::path& path, const std::vect
     ++line_number;
     const std::string where = path.string() + ":" + std::to_string(line_number) + ": ";
     if (line_number == 1) {
-      if (line != episode_header()) throw RunUsageError(where + "not a cambench episodes table (header differs)");
+      if (line != episode_header())
+        throw RunUsageError(where + "not a cambench episodes table (header differs)");
     } else {
       EpisodeRow row;
       try {
@@ -289,7 +291,8 @@ RunReport run_benchmark(const RunOptions& o) {
   if (bank.empty()) throw RunUsageError("--bank: " + o.bank_path + " holds no scenario");
   std::set<std::string> ids;
   for (const Scenario& s : bank) {
-    if (!ids.insert(s.id).second) throw RunUsageError(o.bank_path + ": scenario id '" + s.id + "' appears twice");
+    if (!ids.insert(s.id).second)
+      throw RunUsageError(o.bank_path + ": scenario id '" + s.id + "' appears twice");
   }
 
   std::vector<Task> tasks;
@@ -370,7 +373,8 @@ RunReport run_benchmark(const RunOptions& o) {
     };
     std::vector<std::thread> workers;
     const std::size_t remaining = tasks.size() - first;
-    const int n_threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(o.threads), std::max<std::size_t>(remaining, 1)));
+    const int n_threads = static_cast<int>(
+        std::min<std::size_t>(static_cast<std::size_t>(o.threads), std::max<std::size_t>(remaining, 1)));
     for (int k = 0; k < n_threads; ++k) workers.emplace_back(work);
     Progress progress("cambench run", static_cast<long>(tasks.size()), static_cast<long>(first), o.progress);
     // Rows are written in task order as soon as the next one is done, and flushed: a killed run loses

@@ -12,9 +12,7 @@ namespace cambench {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-int uniform_index(Random& rng, int n) {
-  return std::min(n - 1, static_cast<int>(rng.uniform() * n));
-}
+int uniform_index(Random& rng, int n) { return std::min(n - 1, static_cast<int>(rng.uniform() * n)); }
 }  // namespace
 
 double mean(std::span<const double> values) {
@@ -80,7 +78,7 @@ Interval bootstrap_interval(const std::vector<int>& group_sizes,
     for (int g = 0; g < groups; ++g) {
       const int group = uniform_index(rng, groups);
       const int size = group_sizes[static_cast<std::size_t>(group)];
-      for (int m = 0; m < size; ++m) picks.push_back({group, uniform_index(rng, size)});
+      for (int m = 0; m < size; ++m) picks.push_back({group, m});
     }
     estimates.push_back(statistic(picks));
   }

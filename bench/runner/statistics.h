@@ -33,9 +33,13 @@ inline constexpr double kTieRelative = 1e-6;
 double probability_of_improvement(std::span<const double> a, std::span<const double> b,
                                   double tie_relative = kTieRelative);
 
-// A two-stage bootstrap: each resample draws the groups (scenarios) with replacement, then within each
-// drawn group its members (seeds) with replacement; `statistic` is applied to the indices
-// {group, member} of the resample. Percentile interval at `level`. Deterministic for a seed.
+// A cluster bootstrap: each resample draws the groups (scenarios) with replacement and keeps every
+// member (seed) of a drawn group; `statistic` is applied to the indices {group, member} of the
+// resample. Percentile interval at `level`; deterministic for a seed. Scenarios, not seeds, are the
+// sampling unit: a bank is a sample of its generator's scenarios, and a scenario's seeds are not
+// independent of each other. (Resampling seeds within fixed scenarios, rliable's "stratified"
+// bootstrap, gives a zero-width interval with one seed per scenario; resampling at both levels
+// overstates the variance, by 1.75x for 4 independent seeds per scenario.)
 struct BootstrapOptions {
   int resamples = 2000;
   std::uint64_t seed = 20231002;  // fixed: the CIs of a result table do not move between runs

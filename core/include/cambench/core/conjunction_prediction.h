@@ -31,11 +31,11 @@ struct PcModel {
 
 // A predicted encounter of the protected object with one debris, if nothing changes from now on.
 struct PredictedConjunction {
-  int debris = -1;          // index among the debris (0-based, objects[debris + 1])
-  bool found = false;       // false: no closest approach ahead before the window's end (+ margin)
-  double tca_s = 0.0;       // scenario time
+  int debris = -1;     // index among the debris (0-based, objects[debris + 1])
+  bool found = false;  // false: no closest approach ahead before the window's end (+ margin)
+  double tca_s = 0.0;  // scenario time
   double miss_m = 0.0;
-  Vec3 miss_rtn_m = Vec3::Zero();              // debris minus protected, protected RTN at TCA
+  Vec3 miss_rtn_m = Vec3::Zero();  // debris minus protected, protected RTN at TCA
   Vec3 relative_velocity_rtn_mps = Vec3::Zero();
   double pc = 0.0;
   PcStatus pc_status = PcStatus::kOk;

@@ -45,25 +45,25 @@ struct EnvironmentOptions {
 
   std::string preset = "paper";  // where these options started (recorded in provenance)
   DvFrame dv_frame = DvFrame::kRtn;
-  PcModel pc;                    // the reward's Pc method (truth) and the predictor's
-  bool noise = true;             // false: the fully observed MDP
+  PcModel pc;         // the reward's Pc method (truth) and the predictor's
+  bool noise = true;  // false: the fully observed MDP
   // Epistemic bias b ~ N(0, S_epi) per debris and episode, aleatory noise e_t ~ N(0, S_ale) per
   // observation; sigmas along the debris' R, T, N.
   Vec3 bias_position_sigma_m{100.0, 500.0, 100.0};
   Vec3 bias_velocity_sigma_mps{0.1, 0.5, 0.1};
   Vec3 noise_position_sigma_m{10.0, 30.0, 10.0};
   Vec3 noise_velocity_sigma_mps{0.01, 0.03, 0.01};
-  double f_min = 0.1;                       // the bias never shrinks below this fraction
-  double own_position_sigma_m = 1.0;        // the protected object's white noise (per axis)
+  double f_min = 0.1;                 // the bias never shrinks below this fraction
+  double own_position_sigma_m = 1.0;  // the protected object's white noise (per axis)
   double own_velocity_sigma_mps = 0.001;
-  double base_step_s = 86.4;                // wait 0 = one base step
-  double screening_distance_m = 2000.0;     // closest approaches farther than this carry no Pc
-  double end_margin_s = 600.0;              // encounters just after the window's end still count
+  double base_step_s = 86.4;             // wait 0 = one base step
+  double screening_distance_m = 2000.0;  // closest approaches farther than this carry no Pc
+  double end_margin_s = 600.0;           // encounters just after the window's end still count
   FeatureSet features = FeatureSet::kRelative;
-  int feature_slots = 3;                    // debris slots of the relative features (most dangerous first)
+  int feature_slots = 3;  // debris slots of the relative features (most dangerous first)
   RewardThresholds thresholds;
-  double rtol = 1e-12;                      // truth propagation
-  double prediction_rtol = 1e-9;            // the policies' ConjunctionPredictor
+  double rtol = 1e-12;            // truth propagation
+  double prediction_rtol = 1e-9;  // the policies' ConjunctionPredictor
 
   // "space-navigator" or "paper"; throws std::invalid_argument listing the valid ones.
   static EnvironmentOptions preset_by_name(std::string_view name);

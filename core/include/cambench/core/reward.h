@@ -28,8 +28,8 @@ struct RewardThresholds {
 double component_reward(double value, double threshold);
 
 struct RewardBreakdown {
-  RewardValues components{};  // each component's reward (<= 0)
-  double total = 0.0;         // their sum
+  RewardValues components{};   // each component's reward (<= 0)
+  double total = 0.0;          // their sum
   bool thresholds_met = true;  // every value within its threshold (Space Navigator's "thresholds overcome")
 };
 RewardBreakdown evaluate_reward(const RewardValues& values, const RewardThresholds& thresholds = {});

@@ -53,7 +53,7 @@ class PolicyRegistry {
   // Throws std::invalid_argument for a duplicate or empty name, or a bad default value.
   void add(PolicyInfo info);
   const PolicyInfo* find(std::string_view name) const;
-  std::vector<std::string> names() const;  // sorted
+  std::vector<std::string> names() const;           // sorted
   std::vector<const PolicyInfo*> policies() const;  // sorted by name
 
   // Parses and checks a spec; throws std::invalid_argument listing the valid names or parameters.

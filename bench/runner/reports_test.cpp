@@ -1,0 +1,124 @@
+// Golden outputs of the CSV writers: fixed rows give these exact bytes. The statistics in them are
+// checked independently in statistics_test.cpp (Wilson intervals 0/4 -> [0, 0.48989], 4/4 ->
+// [0.51011, 1]).
+#include "reports.h"
+
+#include <gtest/gtest.h>
+
+namespace cambench {
+namespace {
+
+EpisodeRow ok_row(const std::string& policy, const std::string& scenario, std::uint64_t seed, double ret,
+                  bool collision) {
+  EpisodeRow r;
+  r.policy = policy;
+  r.scenario_id = scenario;
+  r.seed = seed;
+  r.return_value = ret;
+  r.pc_total = collision ? 0.5 : 1e-5;
+  r.min_miss_m = collision ? 0.25 : 1500.0;
+  r.collision = collision;
+  r.dv_mps = collision ? 0.0 : 0.1;
+  r.n_burns = collision ? 0 : 1;
+  r.da_m = collision ? 0.0 : 12.5;
+  r.thresholds_met = !collision;
+  r.n_decisions = 100;
+  r.n_conjunctions = 1;
+  r.reward_components = {ret, 0, 0, 0, 0, 0, 0};
+  r.decision_us_mean = 2.5;
+  return r;
+}
+
+TEST(EpisodeTableTest, GoldenLines) {
+  EXPECT_EQ(
+      episode_header(),
+      "policy,scenario_id,seed,status,return,pc_total,min_miss_m,collision,dv_mps,n_burns,da_m,de,di_rad,"
+      "draan_rad,dargp_rad,thresholds_met,n_decisions,infeasible_actions,n_conjunctions,reward_pc,reward_dv,"
+      "reward_da,reward_de,reward_di,reward_draan,reward_dargp,decision_us_mean,message");
+  EpisodeRow r = ok_row("threshold(pc=1e-4,dv=0.1)", "gen-1-0", 3, -0.25, false);
+  EXPECT_EQ(episode_line(r),
+            "\"threshold(pc=1e-4,dv=0.1)\",gen-1-0,3,ok,-0.25,1e-05,1500,0,0.1,1,12.5,0,0,0,0,1,100,0,1,-0."
+            "25,0,0,0,0,"
+            "0,0,2.5,");
+  r.decision_us_mean.reset();
+  r.min_miss_m.reset();
+  EXPECT_EQ(episode_line(r),
+            "\"threshold(pc=1e-4,dv=0.1)\",gen-1-0,3,ok,-0.25,1e-05,,0,0.1,1,12.5,0,0,0,0,1,100,0,1,-0.25,0,"
+            "0,0,0,0,"
+            "0,,");
+  EpisodeRow failed;
+  failed.policy = "noop";
+  failed.scenario_id.assign(1, 'x');  // (a literal here trips GCC 12's false -Wrestrict)
+  failed.ok = false;
+  failed.message = "CVODE said \"no\",\nthen stopped";
+  EXPECT_EQ(episode_line(failed),
+            "noop,x,0,error,,,,,,,,,,,,,,,,,,,,,,,,\"CVODE said \"\"no\"\", then stopped\"");
+}
+
+TEST(EpisodeTableTest, LinesReadBackExactly) {
+  EpisodeRow r = ok_row("a,b", "s", 7, -1.0 / 3.0, true);
+  r.de = 1e-300;
+  r.message = "oracle";
+  const EpisodeRow back = parse_episode_line(episode_line(r));
+  EXPECT_EQ(episode_line(back), episode_line(r));
+  EXPECT_EQ(back.return_value, r.return_value);
+  EXPECT_EQ(back.policy, "a,b");
+  EpisodeRow failed;
+  failed.ok = false;
+  failed.message = "bad";
+  EXPECT_EQ(episode_line(parse_episode_line(episode_line(failed))), episode_line(failed));
+  EXPECT_THROW(parse_episode_line("noop,x,0,ok,1"), std::invalid_argument);
+  EXPECT_THROW(parse_episode_line(episode_line(r).replace(episode_line(r).find(",1,"), 3, ",2,")),
+               std::invalid_argument);  // collision must be 0 or 1
+}
+
+TEST(ReportsTest, GoldenSummaryAndPairwise) {
+  std::vector<EpisodeRow> rows;
+  for (const char* scenario : {"s1", "s2"}) {
+    for (std::uint64_t seed : {0, 1}) rows.push_back(ok_row("careful", scenario, seed, -1.0, false));
+  }
+  for (const char* scenario : {"s1", "s2"}) {
+    for (std::uint64_t seed : {0, 1}) rows.push_back(ok_row("noop", scenario, seed, -2.0, true));
+  }
+  EpisodeRow failed;
+  failed.policy = "noop";
+  failed.scenario_id = "s3";
+  failed.ok = false;
+  rows.push_back(failed);
+  EXPECT_EQ(
+      summary_csv(rows, {"careful", "noop"}),
+      "policy,n,n_error,return_mean,return_mean_ci_low,return_mean_ci_high,return_median,return_iqm,"
+      "return_iqm_ci_low,return_iqm_ci_high,collision_rate,collision_rate_ci_low,collision_rate_ci_high,"
+      "thresholds_met_rate,pc_total_mean,dv_mean_mps,abs_da_mean_m,decision_us_mean\n"
+      "careful,4,0,-1,-1,-1,-1,-1,-1,-1,0,0,0.4898908364545973,1,1e-05,0.1,12.5,2.5\n"
+      "noop,4,1,-2,-2,-2,-2,-2,-2,-2,1,0.5101091635454027,1,0,0.5,0,0,2.5\n");
+  EXPECT_EQ(pairwise_csv(rows, {"careful", "noop"}),
+            "policy_a,policy_b,n_pairs,prob_improvement,ci_low,ci_high\n"
+            "careful,noop,4,1,1,1\n"
+            "noop,careful,4,0,0,0\n");
+}
+
+// A varied set: the CI brackets the estimate and the bootstrap seed fixes it.
+TEST(ReportsTest, IntervalsBracketTheEstimates) {
+  std::vector<EpisodeRow> rows;
+  for (int s = 0; s < 30; ++s) {
+    for (std::uint64_t seed : {0, 1, 2}) {
+      rows.push_back(
+          ok_row("p", std::to_string(s).insert(0, 1, 's'), seed, -std::pow(1.1, s) - seed, s % 3 == 0));
+    }
+  }
+  const std::string once = summary_csv(rows, {"p"});
+  EXPECT_EQ(once, summary_csv(rows, {"p"}));
+  const auto fields =
+      split_csv_line(once.substr(once.find('\n') + 1, once.rfind('\n') - once.find('\n') - 1));
+  const double m = std::stod(fields[3]), lo = std::stod(fields[4]), hi = std::stod(fields[5]);
+  const double iqm = std::stod(fields[7]), iqm_lo = std::stod(fields[8]), iqm_hi = std::stod(fields[9]);
+  EXPECT_LT(lo, m);
+  EXPECT_GT(hi, m);
+  EXPECT_LT(iqm_lo, iqm);
+  EXPECT_GT(iqm_hi, iqm);
+  EXPECT_EQ(fields[10], "0.3333333333333333");
+}
+
+}  // namespace
+}  // namespace cambench

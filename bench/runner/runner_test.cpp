@@ -1,0 +1,181 @@
+// The runner in process: identical files for any thread count, resumption from a cut table, failing
+// episodes as rows, and inputs that are refused before anything is written.
+#include "runner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cambench/scenarios/generator.h"
+#include "cambench/scenarios/scenario.h"
+
+namespace cambench {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / ("cambench_runner_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+// A small generated bank (short windows, so that the suite stays fast).
+const std::string& small_bank() {
+  static const std::string path = [] {
+    GeneratorOptions o;
+    o.set("window_days", "0.1");
+    o.set("n_debris", "2");
+    const std::string p = (fs::path(::testing::TempDir()) /
+                           ("cambench_runner_test_bank_" + std::to_string(getpid()) + ".jsonl"))
+                              .string();
+    write_bank(p, generate_bank(o, 5, 4, 1));
+    return p;
+  }();
+  return path;
+}
+
+RunOptions options(const fs::path& out, int threads) {
+  RunOptions o;
+  o.bank_path = small_bank();
+  o.policies = {"noop", "noop(wait_days=0.05)", "test-burner"};
+  o.first_seed = 0;
+  o.last_seed = 1;
+  o.threads = threads;
+  o.out_dir = out.string();
+  o.timings = false;
+  o.progress = false;
+  return o;
+}
+
+// A policy that burns 0.05 m/s along T at its first decision, and one that fails on one scenario.
+class Burner final : public Policy {
+ public:
+  void reset(const EpisodeInfo& info) override {
+    if (info.scenario_id == "gen-5-2") throw std::runtime_error("test-burner refuses gen-5-2");
+    first_ = true;
+  }
+  Action act(const Observation&) override {
+    Action a;
+    a.wait_s = 0.02 * 86400.0;
+    if (first_) a.dv_mps = Vec3(0.0, 0.05, 0.0);
+    first_ = false;
+    return a;
+  }
+
+ private:
+  bool first_ = true;
+};
+
+void register_test_policy() {
+  static const bool once = [] {
+    PolicyRegistry::global().add(
+        {"test-burner", "test only", {}, [](const PolicyConfig&) -> std::unique_ptr<Policy> {
+           return std::make_unique<Burner>();
+         }});
+    return true;
+  }();
+  (void)once;
+}
+
+const char* kFiles[] = {"episodes.csv", "summary.csv", "pairwise.csv"};
+
+TEST(RunnerTest, FilesAreTheSameForAnyThreadCount) {
+  register_test_policy();
+  const fs::path one = fresh_dir("one"), two = fresh_dir("two");
+  const RunReport a = run_benchmark(options(one, 1));
+  const RunReport b = run_benchmark(options(two, 2));
+  EXPECT_EQ(a.episodes, 3 * 4 * 2);
+  EXPECT_EQ(a.errors, 2);  // test-burner on gen-5-2, seeds 0 and 1
+  EXPECT_EQ(b.errors, 2);
+  for (const char* f : kFiles) EXPECT_EQ(slurp(one / f), slurp(two / f)) << f;
+  EXPECT_EQ(slurp(one / ".cambench-run.json"), slurp(two / ".cambench-run.json"));
+  const std::string episodes = slurp(one / "episodes.csv");
+  EXPECT_NE(episodes.find("test-burner,gen-5-2,0,error,"), std::string::npos);
+  EXPECT_NE(episodes.find("test-burner refuses gen-5-2"), std::string::npos);
+  EXPECT_FALSE(fs::exists(one / "episodes.csv.partial"));
+  // The burner's rows record its burn; noop's none.
+  EXPECT_NE(episodes.find("test-burner,gen-5-0,0,ok,"), std::string::npos);
+  EXPECT_NE(slurp(one / "provenance.json").find("\"registered_policies\""), std::string::npos);
+}
+
+// A table cut mid-line (as a kill leaves it) resumes to the same files as an uninterrupted run.
+TEST(RunnerTest, ResumesFromACutTable) {
+  register_test_policy();
+  const fs::path whole = fresh_dir("whole"), cut = fresh_dir("cut");
+  run_benchmark(options(whole, 2));
+  fs::create_directories(cut);
+  fs::copy_file(whole / ".cambench-run.json", cut / ".cambench-run.json");
+  const std::string table = slurp(whole / "episodes.csv");
+  std::size_t end = 0;
+  for (int line = 0; line < 8; ++line) end = table.find('\n', end) + 1;  // header + 7 rows
+  std::ofstream(cut / "episodes.csv.partial", std::ios::binary) << table.substr(0, end + 17);
+  const RunReport r = run_benchmark(options(cut, 2));
+  EXPECT_EQ(r.resumed, 7);
+  for (const char* f : kFiles) EXPECT_EQ(slurp(whole / f), slurp(cut / f)) << f;
+  // Running a finished run again changes nothing.
+  EXPECT_EQ(run_benchmark(options(cut, 1)).resumed, 24);
+  for (const char* f : kFiles) EXPECT_EQ(slurp(whole / f), slurp(cut / f)) << f;
+}
+
+TEST(RunnerTest, AnotherConfigurationInTheSameFolderIsRefused) {
+  register_test_policy();
+  const fs::path dir = fresh_dir("other");
+  run_benchmark(options(dir, 1));
+  const std::string before = slurp(dir / "episodes.csv");
+  RunOptions o = options(dir, 1);
+  o.last_seed = 2;
+  try {
+    run_benchmark(o);
+    FAIL();
+  } catch (const RunUsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("(seeds differ)"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(slurp(dir / "episodes.csv"), before);
+}
+
+TEST(RunnerTest, BadInputWritesNothing) {
+  register_test_policy();
+  const fs::path dir = fresh_dir("bad");
+  RunOptions o = options(dir, 1);
+  o.environment = {{"nosie", "off"}};
+  EXPECT_THROW(run_benchmark(o), RunUsageError);
+  o.environment = {{"f_min", "2"}};
+  EXPECT_THROW(run_benchmark(o), RunUsageError);
+  o.environment = {};
+  o.policies = {"noop", "nope"};
+  EXPECT_THROW(run_benchmark(o), RunUsageError);
+  o.policies = {"noop", " noop "};
+  EXPECT_THROW(run_benchmark(o), RunUsageError);  // the same policy twice
+  o.policies = {"noop"};
+  o.preset = "gym";
+  EXPECT_THROW(run_benchmark(o), RunUsageError);
+  o.preset = "paper";
+  const fs::path bank =
+      fs::path(::testing::TempDir()) / ("cambench_runner_test_bad_" + std::to_string(getpid()) + ".jsonl");
+  std::ofstream(bank) << slurp(small_bank()).substr(0, 200) << "\n";
+  o.bank_path = bank.string();
+  EXPECT_THROW(run_benchmark(o), BankError);
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+// Policies see the same noise for the same (scenario, seed): common random numbers.
+TEST(RunnerTest, SeedsAreCommonToAllPoliciesAndDistinctAcrossScenarios) {
+  EXPECT_EQ(episode_noise_seed("gen-5-0", 3), episode_noise_seed("gen-5-0", 3));
+  EXPECT_NE(episode_noise_seed("gen-5-0", 3), episode_noise_seed("gen-5-1", 3));
+  EXPECT_NE(episode_noise_seed("gen-5-0", 3), episode_noise_seed("gen-5-0", 4));
+  EXPECT_NE(episode_noise_seed("gen-5-0", 3), episode_policy_seed("gen-5-0", 3));
+}
+
+}  // namespace
+}  // namespace cambench
