@@ -47,12 +47,16 @@ endif()
 
 if(CAMBENCH_BUILD_BENCHMARKS)
   add_executable(cambench_micro_bench micro/bench_main.cpp micro/propagation_bench.cpp
-                 micro/collision_probability_bench.cpp micro/generator_bench.cpp)
+                 micro/collision_probability_bench.cpp micro/generator_bench.cpp
+                 micro/environment_bench.cpp)
   target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing cambench_scenarios benchmark::benchmark
                         SUNDIALS::cvode)
 endif()
 
 if(CAMBENCH_BUILD_TESTS)
+  add_test(NAME analysis_plot_episodes
+           COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/plot_episodes_test.sh $<TARGET_FILE:cambench>
+                   ${Python3_EXECUTABLE})
   add_test(NAME analysis_plot_trajectory
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/plot_trajectory_test.sh $<TARGET_FILE:cambench>
                    ${Python3_EXECUTABLE})

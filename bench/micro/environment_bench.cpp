@@ -1,0 +1,57 @@
+// Episodes of the environment (SPEC §9). The target: a noop episode (1 day, 3 debris, J2,
+// noise on, 100 decisions) in <= 5 ms on one core. The baseline in the same run is the bare truth
+// propagation of the same scenarios (one propagate_to over the window, closest approaches watched),
+// so the ratio is the environment's own overhead.
+#include <benchmark/benchmark.h>
+
+#include "cambench/core/environment.h"
+#include "cambench/scenarios/generator.h"
+
+namespace cambench {
+namespace {
+
+const std::vector<Scenario>& scenarios() {
+  static const std::vector<Scenario> bank = generate_bank(GeneratorOptions{}, 1, 16, 1);
+  return bank;
+}
+
+void BM_TruthPropagationBaseline(benchmark::State& state) {
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Scenario& s = scenarios()[k++ % scenarios().size()];
+    std::vector<CartesianState> states;
+    for (const ScenarioObject& o : s.objects) states.push_back(o.state);
+    Propagator p(scenario_force_model(s), 0.0, states);
+    p.watch_closest_approaches(0);
+    benchmark::DoNotOptimize(p.propagate_to(s.duration_s + 600.0));
+  }
+}
+BENCHMARK(BM_TruthPropagationBaseline)->Unit(benchmark::kMillisecond);
+
+// range(0): decisions per day; range(1): noise on (1) or off (0).
+void BM_NoopEpisode(benchmark::State& state) {
+  EnvironmentOptions o = EnvironmentOptions::preset_by_name("paper");
+  o.noise = state.range(1) != 0;
+  Environment env(o);
+  Action wait;
+  wait.wait_s = 86400.0 / static_cast<double>(state.range(0));
+  std::size_t k = 0;
+  for (auto _ : state) {
+    env.reset(scenarios()[k % scenarios().size()], k);
+    ++k;
+    while (!env.done()) env.step(wait);
+    benchmark::DoNotOptimize(env.outcome().pc_total);
+  }
+}
+BENCHMARK(BM_NoopEpisode)->Args({100, 1})->Args({100, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);
+
+// The learning features of one observation (a prediction propagated to the window's end).
+void BM_RelativeFeatures(benchmark::State& state) {
+  Environment env(EnvironmentOptions::preset_by_name("paper"));
+  env.reset(scenarios()[0], 1);
+  for (auto _ : state) benchmark::DoNotOptimize(env.features(env.observation()));
+}
+BENCHMARK(BM_RelativeFeatures)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace cambench
