@@ -33,6 +33,9 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunnonlinsolfixedpoint sunnonlinsolnewton
              sunlinsoldense sunmatrixdense)
+# Two NLopt configs are installed; the C one lacks some algorithms (SPEC §3): pin the C++ one.
+set(NLopt_DIR "/usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx" CACHE PATH "NLopt's C++ CMake config")
+find_package(NLopt REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

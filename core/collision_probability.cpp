@@ -358,7 +358,7 @@ double combine_probabilities(std::span<const double> probabilities) {
     if (p >= 1.0) return 1.0;
     log_miss += std::log1p(-p);
   }
-  return -std::expm1(log_miss);
+  return 0.0 - std::expm1(log_miss);  // 0 - 0 is +0: no conjunction prints as 0, not -0
 }
 
 }  // namespace cambench

@@ -258,6 +258,9 @@ TEST(CollisionProbabilityTest, CombiningProbabilities) {
   EXPECT_NEAR(combine_probabilities(tiny), 1e-17, 1e-30);
   const std::vector<double> certain = {0.5, 1.0};
   EXPECT_EQ(combine_probabilities(certain), 1.0);
+  // Nothing to combine is exactly +0 (a table must not print -0).
+  EXPECT_FALSE(std::signbit(combine_probabilities(std::vector<double>{})));
+  EXPECT_FALSE(std::signbit(combine_probabilities(std::vector<double>{0.0, 0.0})));
 }
 
 TEST(CollisionProbabilityTest, NormalIntervalProbabilityTails) {

@@ -45,12 +45,30 @@ PcResult PcModel::evaluate(const CartesianState& primary, const Mat3& cov_primar
 }
 
 ConjunctionPredictor::ConjunctionPredictor(ForceModel model, PropagatorOptions options, PcModel pc_model,
-                                           double end_s, double end_margin_s)
+                                           double end_s, double end_margin_s, double screening_distance_m)
     : model_(std::move(model)),
       options_(options),
       pc_model_(std::move(pc_model)),
       end_s_(end_s),
-      end_margin_s_(end_margin_s) {}
+      end_margin_s_(end_margin_s),
+      screening_distance_m_(screening_distance_m) {}
+
+double ConjunctionPredictor::score(const CartesianState& primary, const Mat3& cov_primary_m2, double radius_primary_m,
+                                   const CartesianState& secondary, const Mat3& cov_secondary_m2,
+                                   double radius_secondary_m, double hbr_m, PcStatus* status) const {
+  // Linear relative motion near TCA: the closest approach is the miss normal to the relative velocity.
+  const Vec3 dv = secondary.velocity_mps - primary.velocity_mps;
+  Vec3 dr = secondary.position_m - primary.position_m;
+  if (dv.squaredNorm() > 0.0) dr -= dr.dot(dv) / dv.squaredNorm() * dv;
+  if (status) *status = PcStatus::kOk;
+  if (!(dr.norm() < screening_distance_m_)) return 0.0;
+  CartesianState at_closest = primary;
+  at_closest.position_m = secondary.position_m - dr;
+  const PcResult r = pc_model_.evaluate(at_closest, cov_primary_m2, radius_primary_m, secondary, cov_secondary_m2,
+                                        radius_secondary_m, hbr_m);
+  if (status) *status = r.status;
+  return std::isfinite(r.pc) ? r.pc : 0.0;
+}
 
 std::vector<PredictedConjunction> ConjunctionPredictor::predict(double time_s,
                                                                 const ObservedObject& protected_object,
@@ -75,12 +93,15 @@ std::vector<PredictedConjunction> ConjunctionPredictor::predict(double time_s,
     p.miss_rtn_m = rtn.transpose() * (ca.secondary.position_m - ca.primary.position_m);
     p.relative_velocity_rtn_mps = rtn.transpose() * (ca.secondary.velocity_mps - ca.primary.velocity_mps);
     const ObservedObject& d = debris[static_cast<std::size_t>(ca.object - 1)];
-    const PcResult r =
-        pc_model_.evaluate(ca.primary, protected_object.covariance.topLeftCorner<3, 3>(),
-                           protected_object.radius_m, ca.secondary, d.covariance.topLeftCorner<3, 3>(),
-                           d.radius_m, hbr_m[static_cast<std::size_t>(ca.object - 1)]);
-    p.pc = std::isfinite(r.pc) ? r.pc : 0.0;
-    p.pc_status = r.status;
+    p.protected_at_tca = ca.primary;
+    p.debris_at_tca = ca.secondary;
+    p.cov_protected_m2 = protected_object.covariance.topLeftCorner<3, 3>();
+    p.cov_debris_m2 = d.covariance.topLeftCorner<3, 3>();
+    p.radius_protected_m = protected_object.radius_m;
+    p.radius_debris_m = d.radius_m;
+    p.hbr_m = hbr_m[static_cast<std::size_t>(ca.object - 1)];
+    p.pc = score(p.protected_at_tca, p.cov_protected_m2, p.radius_protected_m, p.debris_at_tca, p.cov_debris_m2,
+                 p.radius_debris_m, p.hbr_m, &p.pc_status);
   }
   return out;
 }

@@ -330,6 +330,7 @@ struct Environment::Impl {
     obs.known_values = values;
     obs.known_values[static_cast<std::size_t>(RewardComponent::kPc)] = 0.0;
     obs.hbr_m = hbr_m;
+    obs.predictions.clear();
     obs.features.clear();
     obs.truth.reset();
     const auto& states = truth->states();
@@ -422,7 +423,8 @@ void Environment::reset(const Scenario& scenario, std::uint64_t episode_seed) {
   s.reference.reset();
   const ForceModel model = scenario_force_model(scenario);
   s.predictor = std::make_unique<ConjunctionPredictor>(model, s.propagator_options(s.options.prediction_rtol),
-                                                       s.options.pc, s.end_s, s.options.end_margin_s);
+                                                       s.options.pc, s.end_s, s.options.end_margin_s,
+                                                       s.options.screening_distance_m);
   const std::size_t n_debris = scenario.objects.size() - 1;
   s.hbr_m.resize(n_debris);
   for (std::size_t k = 0; k < n_debris; ++k) {
@@ -526,6 +528,10 @@ const ConjunctionPredictor& Environment::predictor() const {
 }
 const Scenario& Environment::scenario() const { return impl_->scenario; }
 
+std::vector<PredictedConjunction> Environment::predict(const Observation& obs) const {
+  return predictor().predict(obs.time_s, obs.protected_object, obs.debris, obs.hbr_m);
+}
+
 int Environment::feature_count() const {
   const int k = impl_->options.feature_slots;
   return impl_->options.features == EnvironmentOptions::FeatureSet::kRelative ? 7 + 12 * k : 6 * (1 + k);
@@ -560,7 +566,7 @@ std::vector<double> Environment::features(const Observation& obs) const {
              10.0));
   }
   std::vector<PredictedConjunction> ahead =
-      impl_->predictor->predict(obs.time_s, obs.protected_object, obs.debris, obs.hbr_m);
+      obs.predictions.size() == obs.debris.size() && !obs.debris.empty() ? obs.predictions : predict(obs);
   // Most dangerous first: higher Pc, then smaller miss, then debris order.
   std::stable_sort(ahead.begin(), ahead.end(),
                    [](const PredictedConjunction& a, const PredictedConjunction& b) {

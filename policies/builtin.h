@@ -6,5 +6,8 @@
 namespace cambench {
 
 PolicyInfo noop_policy_info();
+PolicyInfo threshold_policy_info();
+PolicyInfo nlopt_policy_info();
+PolicyInfo cem_policy_info();
 
 }  // namespace cambench

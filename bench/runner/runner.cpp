@@ -208,10 +208,17 @@ EpisodeRow run_episode(Environment& env, const PolicyRegistry& registry, const P
     Observation extended;
     while (!env.done()) {
       const Observation* observation = &env.observation();
-      if (needs.features || needs.truth) {
+      if (needs.predictions || needs.features || needs.truth) {
         extended = *observation;
+        if (needs.truth) {
+          extended.truth = env.truth();
+          extended.protected_object.state = (*extended.truth)[0];
+          for (std::size_t k = 0; k < extended.debris.size(); ++k) {
+            extended.debris[k].state = (*extended.truth)[k + 1];
+          }
+        }
+        if (needs.predictions || needs.features) extended.predictions = env.predict(extended);
         if (needs.features) extended.features = env.features(extended);
-        if (needs.truth) extended.truth = env.truth();
         observation = &extended;
       }
       const auto start = std::chrono::steady_clock::now();

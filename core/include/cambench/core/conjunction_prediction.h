@@ -37,8 +37,16 @@ struct PredictedConjunction {
   double miss_m = 0.0;
   Vec3 miss_rtn_m = Vec3::Zero();  // debris minus protected, protected RTN at TCA
   Vec3 relative_velocity_rtn_mps = Vec3::Zero();
-  double pc = 0.0;
+  double pc = 0.0;  // 0 beyond the screening distance, as in the truth's scoring
   PcStatus pc_status = PcStatus::kOk;
+  // What the Pc was computed from, for planners that move the encounter (STM, bench/policies).
+  CartesianState protected_at_tca;
+  CartesianState debris_at_tca;
+  Mat3 cov_protected_m2 = Mat3::Zero();  // inertial position blocks, as reported
+  Mat3 cov_debris_m2 = Mat3::Zero();
+  double radius_protected_m = 0.0;
+  double radius_debris_m = 0.0;
+  double hbr_m = 0.0;
 };
 
 struct ObservedObject;
@@ -48,7 +56,7 @@ struct ObservedObject;
 class ConjunctionPredictor {
  public:
   ConjunctionPredictor(ForceModel model, PropagatorOptions options, PcModel pc_model, double end_s,
-                       double end_margin_s);
+                       double end_margin_s, double screening_distance_m);
   // One entry per debris, in debris order. The covariance of each object is its observed one, taken
   // to hold at the TCA (the reported covariance already describes the knowledge at closest approach).
   std::vector<PredictedConjunction> predict(double time_s, const ObservedObject& protected_object,
@@ -56,6 +64,15 @@ class ConjunctionPredictor {
                                             const std::vector<double>& hbr_m) const;
   const ForceModel& force_model() const { return model_; }
   const PcModel& pc_model() const { return pc_model_; }
+  const PropagatorOptions& propagator_options() const { return options_; }
+  double end_s() const { return end_s_; }
+  double horizon_s() const { return end_s_ + end_margin_s_; }
+  double screening_distance_m() const { return screening_distance_m_; }
+  // The Pc of an encounter as predicted (0 beyond the screening distance); states need not be exactly
+  // at TCA: the miss is taken normal to the relative velocity.
+  double score(const CartesianState& primary, const Mat3& cov_primary_m2, double radius_primary_m,
+               const CartesianState& secondary, const Mat3& cov_secondary_m2, double radius_secondary_m,
+               double hbr_m, PcStatus* status = nullptr) const;
 
  private:
   ForceModel model_;
@@ -63,6 +80,7 @@ class ConjunctionPredictor {
   PcModel pc_model_;
   double end_s_;
   double end_margin_s_;
+  double screening_distance_m_;
 };
 
 }  // namespace cambench

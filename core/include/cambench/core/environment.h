@@ -89,7 +89,9 @@ struct Observation {
   // The protected object's element deviations from its unmaneuvered orbit now (the operator knows
   // its own burns), and the fuel used: reward component values except Pc.
   RewardValues known_values{};
-  // Filled only for policies that ask (Environment::features).
+  // Filled only for policies that ask: the encounters ahead predicted from this observation
+  // (Environment::predict), and the learning features made from them (Environment::features).
+  std::vector<PredictedConjunction> predictions;
   std::vector<double> features;
   // Filled only for an `info=truth` oracle: the true states, protected first.
   std::optional<std::vector<CartesianState>> truth;
@@ -143,7 +145,11 @@ class Environment {
   // After the last step; throws std::logic_error before.
   const EpisodeOutcome& outcome() const;
 
-  // The learning features of SPEC §9 for an observation of this episode (`obs=relative` or `raw`).
+  // The closest approach ahead of each debris, predicted from the observation's states and
+  // covariances by predictor().
+  std::vector<PredictedConjunction> predict(const Observation& observation) const;
+  // The learning features of SPEC §9 for an observation of this episode (`obs=relative` or `raw`);
+  // uses observation.predictions when present.
   std::vector<double> features(const Observation& observation) const;
   int feature_count() const;
   // The true states now, protected first (for info=truth oracles and tests).

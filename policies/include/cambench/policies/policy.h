@@ -12,8 +12,11 @@ namespace cambench {
 
 // What the environment fills in beyond the plain observation, on request (each costs time).
 struct ObservationNeeds {
-  bool features = false;  // Observation::features (SPEC §9 `obs=relative|raw`; propagates a prediction)
-  bool truth = false;     // Observation::truth: the true states (oracles only; labelled in every output)
+  bool predictions = false;  // Observation::predictions (a propagation of the observed states)
+  bool features = false;     // Observation::features (SPEC §9 `obs=relative|raw`; implies predictions)
+  // An oracle (`info=truth`, for calibration only; labelled in every output): the observation's
+  // states are the true ones, noise-free, and Observation::truth is filled.
+  bool truth = false;
 };
 
 // Known before the first decision. Pointers stay valid for the episode.

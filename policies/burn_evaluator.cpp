@@ -1,0 +1,124 @@
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 matrix kernels used by the
+// 6x6 inverse below (Eigen/src/Core/arch/AVX512/PacketMath.h); the code is Eigen's, not ours.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include "cambench/policies/burn_evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "cambench/core/frames.h"
+#include "cambench/core/kepler.h"
+
+namespace cambench {
+
+BurnEvaluator::BurnEvaluator(const EpisodeInfo& info, const Observation& obs, std::vector<double> burn_times_s,
+                             const std::vector<PredictedConjunction>& ahead, double margin)
+    : predictor_(info.predictor),
+      dv_frame_(info.environment->dv_frame),
+      thresholds_(info.environment->thresholds),
+      known_(obs.known_values),
+      fuel_left_mps_(obs.fuel_left_mps),
+      mu_m3ps2_(info.predictor->force_model().constants().mu_m3ps2),
+      burn_times_s_(std::move(burn_times_s)) {
+  if (burn_times_s_.empty()) throw std::invalid_argument("BurnEvaluator needs at least one burn time");
+  for (double& t : thresholds_.values) t *= 1.0 - margin;
+  // One propagation of the protected object with its STM through every epoch needed, in time order.
+  std::vector<double> epochs = burn_times_s_;
+  for (const PredictedConjunction& c : ahead) {
+    if (c.found && c.tca_s > obs.time_s) epochs.push_back(c.tca_s);
+  }
+  std::sort(epochs.begin(), epochs.end());
+  epochs.erase(std::unique(epochs.begin(), epochs.end()), epochs.end());
+  PropagatorOptions options = predictor_->propagator_options();
+  options.compute_stm = true;
+  Propagator p(predictor_->force_model(), obs.time_s, {obs.protected_object.state}, options);
+  std::vector<CartesianState> states(epochs.size());
+  std::vector<Mat6> phi(epochs.size());  // Phi(epoch, now)
+  for (std::size_t k = 0; k < epochs.size(); ++k) {
+    if (epochs[k] > p.time_s()) p.propagate_to(epochs[k], Propagator::Landing::kInterpolated);
+    states[k] = p.state(0);
+    phi[k] = p.stm(0);
+  }
+  const auto index_of = [&](double t) {
+    return static_cast<std::size_t>(std::lower_bound(epochs.begin(), epochs.end(), t) - epochs.begin());
+  };
+  std::vector<Mat6> phi_burn_inverse;
+  for (double t : burn_times_s_) {
+    const std::size_t i = index_of(t);
+    burn_states_.push_back(states[i]);
+    burn_elements_.push_back(state_to_elements(states[i], mu_m3ps2_));
+    phi_burn_inverse.push_back(phi[i].inverse());
+  }
+  for (const PredictedConjunction& c : ahead) {
+    if (!c.found || c.tca_s <= obs.time_s) continue;
+    Encounter e{c, {}};
+    const Mat6& phi_tca = phi[index_of(c.tca_s)];
+    for (std::size_t b = 0; b < burn_times_s_.size(); ++b) {
+      e.phi_from_burn.push_back(burn_times_s_[b] < c.tca_s ? Mat6(phi_tca.lazyProduct(phi_burn_inverse[b])) : Mat6::Zero());
+    }
+    encounters_.push_back(std::move(e));
+  }
+}
+
+Vec3 BurnEvaluator::to_inertial(int k, const Vec3& dv) const {
+  return dv_frame_ == EnvironmentOptions::DvFrame::kRtn ? rtn_to_inertial(dv, state_at_burn(k)) : dv;
+}
+
+double BurnEvaluator::predicted_pc(int k, const Vec3& dv) const {
+  const Vec3 dv_inertial = to_inertial(k, dv);
+  std::vector<double> pcs;
+  pcs.reserve(encounters_.size());
+  for (const Encounter& e : encounters_) {
+    const PredictedConjunction& c = e.conjunction;
+    CartesianState moved = c.protected_at_tca;
+    const Mat6& phi = e.phi_from_burn[static_cast<std::size_t>(k)];
+    moved.position_m += phi.topRightCorner<3, 3>() * dv_inertial;
+    moved.velocity_mps += phi.bottomRightCorner<3, 3>() * dv_inertial;
+    pcs.push_back(predictor_->score(moved, c.cov_protected_m2, c.radius_protected_m, c.debris_at_tca, c.cov_debris_m2,
+                                    c.radius_debris_m, c.hbr_m));
+  }
+  return combine_probabilities(pcs);
+}
+
+RewardValues BurnEvaluator::predict(int k, const Vec3& dv) const {
+  RewardValues v = known_;
+  v[static_cast<std::size_t>(RewardComponent::kPc)] = predicted_pc(k, dv);
+  const double size = dv.norm();
+  v[static_cast<std::size_t>(RewardComponent::kFuel)] += size;
+  if (size > 0.0) {
+    const CartesianState& x = state_at_burn(k);
+    const KeplerianElements after =
+        state_to_elements({x.position_m, x.velocity_mps + to_inertial(k, dv)}, mu_m3ps2_);
+    RewardValues change{};
+    set_element_deviations(after, burn_elements_[static_cast<std::size_t>(k)], &change);
+    for (int c = static_cast<int>(RewardComponent::kA); c < kRewardComponentCount; ++c) {
+      v[static_cast<std::size_t>(c)] += change[static_cast<std::size_t>(c)];
+    }
+  }
+  return v;
+}
+
+RewardValues BurnEvaluator::predict_coast() const { return predict(0, Vec3::Zero()); }
+
+double BurnEvaluator::predicted_reward(int k, const Vec3& dv) const {
+  return evaluate_reward(predict(k, dv), thresholds_).total;
+}
+
+std::vector<double> PlannerSchedule::burn_times(const Observation& obs,
+                                                const std::vector<PredictedConjunction>& ahead) const {
+  double last_tca = obs.time_s;
+  for (const PredictedConjunction& c : ahead) {
+    if (c.found && c.pc > trigger_pc) last_tca = std::max(last_tca, c.tca_s);
+  }
+  std::vector<double> times{obs.time_s};
+  for (int k = 1; k < candidates; ++k) {
+    const double t = obs.time_s + k * spacing_s;
+    if (t >= last_tca || t >= obs.end_s) break;
+    times.push_back(t);
+  }
+  return times;
+}
+
+}  // namespace cambench
