@@ -23,7 +23,12 @@ target_link_libraries(cambench_core
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint SUNDIALS::sunnonlinsolnewton
           SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
-set_target_properties(cambench_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(cambench_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
+target_compile_features(cambench_core PUBLIC cxx_std_20)
+# Code built against these headers (plug-ins) must see Eigen's types with the same alignment.
+if(CAMBENCH_NATIVE)
+  target_compile_options(cambench_core INTERFACE -march=native)
+endif()
 
 # Test and benchmark helpers (random orbits, independent reference solutions, planted conjunctions).
 if(CAMBENCH_BUILD_TESTS OR CAMBENCH_BUILD_BENCHMARKS)

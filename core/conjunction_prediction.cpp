@@ -53,9 +53,10 @@ ConjunctionPredictor::ConjunctionPredictor(ForceModel model, PropagatorOptions o
       end_margin_s_(end_margin_s),
       screening_distance_m_(screening_distance_m) {}
 
-double ConjunctionPredictor::score(const CartesianState& primary, const Mat3& cov_primary_m2, double radius_primary_m,
-                                   const CartesianState& secondary, const Mat3& cov_secondary_m2,
-                                   double radius_secondary_m, double hbr_m, PcStatus* status) const {
+double ConjunctionPredictor::score(const CartesianState& primary, const Mat3& cov_primary_m2,
+                                   double radius_primary_m, const CartesianState& secondary,
+                                   const Mat3& cov_secondary_m2, double radius_secondary_m, double hbr_m,
+                                   PcStatus* status) const {
   // Linear relative motion near TCA: the closest approach is the miss normal to the relative velocity.
   const Vec3 dv = secondary.velocity_mps - primary.velocity_mps;
   Vec3 dr = secondary.position_m - primary.position_m;
@@ -64,8 +65,8 @@ double ConjunctionPredictor::score(const CartesianState& primary, const Mat3& co
   if (!(dr.norm() < screening_distance_m_)) return 0.0;
   CartesianState at_closest = primary;
   at_closest.position_m = secondary.position_m - dr;
-  const PcResult r = pc_model_.evaluate(at_closest, cov_primary_m2, radius_primary_m, secondary, cov_secondary_m2,
-                                        radius_secondary_m, hbr_m);
+  const PcResult r = pc_model_.evaluate(at_closest, cov_primary_m2, radius_primary_m, secondary,
+                                        cov_secondary_m2, radius_secondary_m, hbr_m);
   if (status) *status = r.status;
   return std::isfinite(r.pc) ? r.pc : 0.0;
 }
@@ -100,8 +101,8 @@ std::vector<PredictedConjunction> ConjunctionPredictor::predict(double time_s,
     p.radius_protected_m = protected_object.radius_m;
     p.radius_debris_m = d.radius_m;
     p.hbr_m = hbr_m[static_cast<std::size_t>(ca.object - 1)];
-    p.pc = score(p.protected_at_tca, p.cov_protected_m2, p.radius_protected_m, p.debris_at_tca, p.cov_debris_m2,
-                 p.radius_debris_m, p.hbr_m, &p.pc_status);
+    p.pc = score(p.protected_at_tca, p.cov_protected_m2, p.radius_protected_m, p.debris_at_tca,
+                 p.cov_debris_m2, p.radius_debris_m, p.hbr_m, &p.pc_status);
   }
   return out;
 }

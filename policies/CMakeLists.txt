@@ -2,6 +2,7 @@ add_library(cambench_policies
   builtin.cpp
   burn_evaluator.cpp
   planning.cpp
+  plugin.cpp
   registry.cpp
   cem/cem_planner.cpp
   nlopt/nlopt_planner.cpp
@@ -12,11 +13,25 @@ add_library(cambench::policies ALIAS cambench_policies)
 target_include_directories(cambench_policies
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cambench_policies PUBLIC cambench_core cambench_scenarios PRIVATE NLopt::nlopt_cxx)
-set_target_properties(cambench_policies PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(cambench_policies PUBLIC cambench_core cambench_scenarios ${CMAKE_DL_LIBS}
+                      PRIVATE NLopt::nlopt_cxx)
+set_target_properties(cambench_policies PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME policies)
+
+# The example plug-in, built here for the conformance test (and out of tree by a test of the
+# installed package).
+add_subdirectory(examples/radial_kick)
 
 if(CAMBENCH_BUILD_TESTS)
   cambench_add_test(cambench_policies_test
-    SOURCES registry_test.cpp
-    LIBS cambench_policies)
+    SOURCES registry_test.cpp conformance_test.cpp burn_evaluator_test.cpp
+    LIBS cambench_policies cambench_core_testing)
+  target_compile_definitions(cambench_policies_test PRIVATE
+    CAMBENCH_EXAMPLE_PLUGIN="$<TARGET_FILE:radial_kick>")
+  add_dependencies(cambench_policies_test radial_kick)
+endif()
+
+if(CAMBENCH_BUILD_TESTS)
+  add_test(NAME plugin_out_of_tree
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/radial_kick/out_of_tree_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(plugin_out_of_tree PROPERTIES TIMEOUT 600)
 endif()

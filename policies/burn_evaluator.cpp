@@ -13,8 +13,9 @@
 
 namespace cambench {
 
-BurnEvaluator::BurnEvaluator(const EpisodeInfo& info, const Observation& obs, std::vector<double> burn_times_s,
-                             const std::vector<PredictedConjunction>& ahead, double margin)
+BurnEvaluator::BurnEvaluator(const EpisodeInfo& info, const Observation& obs,
+                             std::vector<double> burn_times_s, const std::vector<PredictedConjunction>& ahead,
+                             double margin)
     : predictor_(info.predictor),
       dv_frame_(info.environment->dv_frame),
       thresholds_(info.environment->thresholds),
@@ -56,7 +57,8 @@ BurnEvaluator::BurnEvaluator(const EpisodeInfo& info, const Observation& obs, st
     Encounter e{c, {}};
     const Mat6& phi_tca = phi[index_of(c.tca_s)];
     for (std::size_t b = 0; b < burn_times_s_.size(); ++b) {
-      e.phi_from_burn.push_back(burn_times_s_[b] < c.tca_s ? Mat6(phi_tca.lazyProduct(phi_burn_inverse[b])) : Mat6::Zero());
+      e.phi_from_burn.push_back(burn_times_s_[b] < c.tca_s ? Mat6(phi_tca.lazyProduct(phi_burn_inverse[b]))
+                                                           : Mat6::Zero());
     }
     encounters_.push_back(std::move(e));
   }
@@ -76,8 +78,8 @@ double BurnEvaluator::predicted_pc(int k, const Vec3& dv) const {
     const Mat6& phi = e.phi_from_burn[static_cast<std::size_t>(k)];
     moved.position_m += phi.topRightCorner<3, 3>() * dv_inertial;
     moved.velocity_mps += phi.bottomRightCorner<3, 3>() * dv_inertial;
-    pcs.push_back(predictor_->score(moved, c.cov_protected_m2, c.radius_protected_m, c.debris_at_tca, c.cov_debris_m2,
-                                    c.radius_debris_m, c.hbr_m));
+    pcs.push_back(predictor_->score(moved, c.cov_protected_m2, c.radius_protected_m, c.debris_at_tca,
+                                    c.cov_debris_m2, c.radius_debris_m, c.hbr_m));
   }
   return combine_probabilities(pcs);
 }

@@ -11,18 +11,20 @@ namespace cambench {
 bool parse_info(const PolicyConfig& config) {
   const std::string& info = config.string("info");
   if (info != "observation" && info != "truth")
-    throw std::invalid_argument("policy '" + config.spec().name + "': parameter 'info': expected observation or truth, got '" + info + "'");
+    throw std::invalid_argument("policy '" + config.spec().name +
+                                "': parameter 'info': expected observation or truth, got '" + info + "'");
   return info == "truth";
 }
 
 std::vector<PolicyParameter> schedule_parameters() {
   using T = PolicyParameter::Type;
-  return {{"trigger", T::kNumber, "1e-5", "plan only when the Pc predicted ahead exceeds this"},
-          {"wait_days", T::kNumber, "0.02", "time between decisions when no burn is planned"},
-          {"candidates", T::kInteger, "3", "burn epochs considered: now and the next ones"},
-          {"spacing_days", T::kNumber, "0.02", "time between candidate burn epochs"},
-          {"margin", T::kNumber, "0.05", "plan against thresholds this fraction tighter (linearisation error)"},
-          {"info", T::kString, "observation", kInfoDoc}};
+  return {
+      {"trigger", T::kNumber, "1e-5", "plan only when the Pc predicted ahead exceeds this"},
+      {"wait_days", T::kNumber, "0.02", "time between decisions when no burn is planned"},
+      {"candidates", T::kInteger, "3", "burn epochs considered: now and the next ones"},
+      {"spacing_days", T::kNumber, "0.02", "time between candidate burn epochs"},
+      {"margin", T::kNumber, "0.05", "plan against thresholds this fraction tighter (linearisation error)"},
+      {"info", T::kString, "observation", kInfoDoc}};
 }
 
 PlannerSchedule read_schedule(const PolicyConfig& c) {
@@ -33,11 +35,15 @@ PlannerSchedule read_schedule(const PolicyConfig& c) {
   s.spacing_s = c.number("spacing_days") * 86400.0;
   s.margin = c.number("margin");
   const std::string name = c.spec().name;
-  if (!(s.trigger_pc >= 0.0)) throw std::invalid_argument("policy '" + name + "': trigger must not be negative");
+  if (!(s.trigger_pc >= 0.0))
+    throw std::invalid_argument("policy '" + name + "': trigger must not be negative");
   if (!(s.wait_s > 0.0)) throw std::invalid_argument("policy '" + name + "': wait_days must be positive");
-  if (s.candidates < 1 || s.candidates > 50) throw std::invalid_argument("policy '" + name + "': candidates must be in 1..50");
-  if (!(s.spacing_s > 0.0)) throw std::invalid_argument("policy '" + name + "': spacing_days must be positive");
-  if (!(s.margin >= 0.0 && s.margin < 1.0)) throw std::invalid_argument("policy '" + name + "': margin must be in [0, 1)");
+  if (s.candidates < 1 || s.candidates > 50)
+    throw std::invalid_argument("policy '" + name + "': candidates must be in 1..50");
+  if (!(s.spacing_s > 0.0))
+    throw std::invalid_argument("policy '" + name + "': spacing_days must be positive");
+  if (!(s.margin >= 0.0 && s.margin < 1.0))
+    throw std::invalid_argument("policy '" + name + "': margin must be in [0, 1)");
   return s;
 }
 

@@ -18,7 +18,8 @@ std::string error_of(const std::function<void()>& f) {
 
 TEST(PolicyRegistryTest, UnknownNamesAndParametersListTheValidOnes) {
   const PolicyRegistry& r = PolicyRegistry::global();
-  EXPECT_EQ(error_of([&] { r.make("nothing"); }), "unknown policy 'nothing' (valid: cem, nlopt, noop, threshold)");
+  EXPECT_EQ(error_of([&] { r.make("nothing"); }),
+            "unknown policy 'nothing' (valid: cem, nlopt, noop, threshold)");
   EXPECT_EQ(error_of([&] { r.make("noop(wait=1)"); }),
             "policy 'noop': unknown parameter 'wait' (valid: wait_days)");
   EXPECT_NE(error_of([&] { r.make("noop(wait_days=soon)"); }).find("wait_days"), std::string::npos);

@@ -11,7 +11,7 @@ target_include_directories(cambench_scenarios PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(cambench_scenarios PUBLIC cambench_core PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
-set_target_properties(cambench_scenarios PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(cambench_scenarios PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME scenarios)
 
 if(CAMBENCH_BUILD_TESTS)
   cambench_add_test(cambench_scenarios_test

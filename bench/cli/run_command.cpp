@@ -7,6 +7,7 @@
 #include "cambench/core/environment.h"
 #include "cambench/core/format.h"
 #include "cambench/core/spec_string.h"
+#include "cambench/policies/plugin.h"
 #include "cambench/policies/registry.h"
 #include "cambench_version.h"
 #include "cli_common.h"
@@ -22,6 +23,7 @@ struct RunArgs {
   std::string threads = "1";
   std::string preset = "paper";
   std::vector<std::string> env;
+  std::vector<std::string> plugins;
   std::string out;
   bool no_timings = false;
   bool quiet = false;
@@ -31,6 +33,7 @@ int run_run(const RunArgs& args, const std::string& command_line) {
   RunOptions o;
   o.bank_path = args.bank;
   o.policies = args.policies;
+  o.plugins = args.plugins;
   const auto colon = args.seeds.find(':');
   const std::string first = args.seeds.substr(0, colon);
   const std::string last = colon == std::string::npos ? first : args.seeds.substr(colon + 1);
@@ -66,7 +69,14 @@ int run_run(const RunArgs& args, const std::string& command_line) {
   return kExitOk;
 }
 
-int run_policies() {
+int run_policies(const std::vector<std::string>& plugins) {
+  for (const std::string& plugin : plugins) {
+    try {
+      load_plugin(plugin, PolicyRegistry::global());
+    } catch (const PluginError& e) {
+      throw UsageError(std::string("--plugin: ") + e.what());
+    }
+  }
   std::cout << "policy,parameter,type,default,doc\n";
   for (const PolicyInfo* p : PolicyRegistry::global().policies()) {
     std::cout << p->name << ",,,," << csv_field(p->doc) << "\n";
@@ -96,6 +106,7 @@ std::function<int()> add_run_command(CLI::App& app, const std::string& command_l
                   "Environment override key=value (repeatable): " + join_names(EnvironmentOptions::keys()));
   cmd->add_option("--out", args->out, "Results folder (an interrupted run resumes with the same command)")
       ->required();
+  cmd->add_option("--plugin", args->plugins, "Shared library registering more policies (repeatable)");
   cmd->add_flag("--no-timings", args->no_timings,
                 "Leave the decision-latency columns empty, so that the files are byte-reproducible");
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
@@ -103,8 +114,10 @@ std::function<int()> add_run_command(CLI::App& app, const std::string& command_l
 }
 
 std::function<int()> add_policies_command(CLI::App& app) {
-  app.add_subcommand("policies", "List the registered policies and their parameters (CSV)");
-  return [] { return run_policies(); };
+  auto plugins = std::make_shared<std::vector<std::string>>();
+  CLI::App* cmd = app.add_subcommand("policies", "List the registered policies and their parameters (CSV)");
+  cmd->add_option("--plugin", *plugins, "Shared library registering more policies (repeatable)");
+  return [plugins] { return run_policies(*plugins); };
 }
 
 }  // namespace cambench::cli

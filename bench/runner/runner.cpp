@@ -20,6 +20,7 @@
 
 #include "cambench/core/build_info.h"
 #include "cambench/core/random.h"
+#include "cambench/policies/plugin.h"
 #include "cambench/scenarios/scenario.h"
 #include "progress.h"
 #include "reports.h"
@@ -100,6 +101,7 @@ Json run_fingerprint(const RunOptions& o, const std::string& bank_bytes, std::si
   j["schema"] = "cambench.run/1";
   j["bank"] = {{"fnv1a64", hex(fnv1a64(bank_bytes))}, {"scenarios", scenarios}};
   j["policies"] = policies;
+  j["plugins"] = o.plugins;
   j["seeds"] = {{"first", o.first_seed}, {"last", o.last_seed}};
   j["preset"] = o.preset;
   Json e = Json::object();
@@ -264,7 +266,14 @@ RunReport run_benchmark(const RunOptions& o) {
   if (o.threads < 1) throw RunUsageError("--threads: must be at least 1");
   if (o.last_seed < o.first_seed) throw RunUsageError("--seeds: the last seed is before the first");
   if (o.out_dir.empty()) throw RunUsageError("--out: a folder is needed");
-  const PolicyRegistry& registry = PolicyRegistry::global();
+  PolicyRegistry& registry = PolicyRegistry::global();
+  for (const std::string& plugin : o.plugins) {
+    try {
+      load_plugin(plugin, registry);
+    } catch (const PluginError& e) {
+      throw RunUsageError(std::string("--plugin: ") + e.what());
+    }
+  }
   std::vector<PolicyConfig> configs;
   std::vector<std::string> policies;
   for (const std::string& spec : o.policies) {

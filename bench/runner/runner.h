@@ -26,6 +26,7 @@ struct BuildInfo {
 struct RunOptions {
   std::string bank_path;
   std::vector<std::string> policies;  // spec strings
+  std::vector<std::string> plugins;   // shared libraries registering more policies (--plugin)
   std::uint64_t first_seed = 0;       // seeds first..last, both included
   std::uint64_t last_seed = 0;
   int threads = 1;

@@ -51,7 +51,8 @@ Interval wilson_interval(long successes, long n, double z) {
   const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
   const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
   // At 0 or n successes the interval ends exactly at 0 or 1 (the formula gives it up to rounding).
-  return {successes == 0 ? 0.0 : std::max(0.0, centre - half), successes == n ? 1.0 : std::min(1.0, centre + half)};
+  return {successes == 0 ? 0.0 : std::max(0.0, centre - half),
+          successes == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 double probability_of_improvement(std::span<const double> a, std::span<const double> b, double tie_relative) {

@@ -16,7 +16,8 @@ namespace {
 
 class CemPlanner final : public RecedingHorizonPlanner {
  public:
-  CemPlanner(PlannerSchedule schedule, bool truth, int samples, int elites, int iterations, double sigma, double max_dv)
+  CemPlanner(PlannerSchedule schedule, bool truth, int samples, int elites, int iterations, double sigma,
+             double max_dv)
       : RecedingHorizonPlanner(schedule, truth),
         samples_(samples),
         elites_(elites),
@@ -51,7 +52,8 @@ class CemPlanner final : public RecedingHorizonPlanner {
       std::vector<int> order(population.size());
       std::iota(order.begin(), order.end(), 0);
       std::sort(order.begin(), order.end(), [&](int a, int b) {
-        const double ra = population[static_cast<std::size_t>(a)].reward, rb = population[static_cast<std::size_t>(b)].reward;
+        const double ra = population[static_cast<std::size_t>(a)].reward,
+                     rb = population[static_cast<std::size_t>(b)].reward;
         return ra != rb ? ra > rb : a < b;
       });
       const auto elite = [&](int k) -> const Eigen::Vector4d& {
@@ -84,17 +86,22 @@ PolicyInfo cem_policy_info() {
       {"sigma", T::kNumber, "0.5", "initial standard deviation of each delta-v component [m/s]"},
       {"max_dv", T::kNumber, "5", "bound on each delta-v component [m/s]"}};
   for (PolicyParameter& p : schedule_parameters()) parameters.push_back(std::move(p));
-  return {"cem", "cross-entropy search over burn epoch and delta-v on an STM prediction", std::move(parameters),
-          [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
-            const long long samples = c.integer("samples"), elites = c.integer("elites"), iterations = c.integer("iterations");
+  return {"cem", "cross-entropy search over burn epoch and delta-v on an STM prediction",
+          std::move(parameters), [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
+            const long long samples = c.integer("samples"), elites = c.integer("elites"),
+                            iterations = c.integer("iterations");
             const double sigma = c.number("sigma"), max_dv = c.number("max_dv");
-            if (samples < 2 || samples > 100000) throw std::invalid_argument("policy 'cem': samples must be in 2..100000");
-            if (elites < 1 || elites > samples) throw std::invalid_argument("policy 'cem': elites must be in 1..samples");
-            if (iterations < 1 || iterations > 1000) throw std::invalid_argument("policy 'cem': iterations must be in 1..1000");
+            if (samples < 2 || samples > 100000)
+              throw std::invalid_argument("policy 'cem': samples must be in 2..100000");
+            if (elites < 1 || elites > samples)
+              throw std::invalid_argument("policy 'cem': elites must be in 1..samples");
+            if (iterations < 1 || iterations > 1000)
+              throw std::invalid_argument("policy 'cem': iterations must be in 1..1000");
             if (!(sigma > 0.0)) throw std::invalid_argument("policy 'cem': sigma must be positive");
             if (!(max_dv > 0.0)) throw std::invalid_argument("policy 'cem': max_dv must be positive");
             return std::make_unique<CemPlanner>(read_schedule(c), parse_info(c), static_cast<int>(samples),
-                                                static_cast<int>(elites), static_cast<int>(iterations), sigma, max_dv);
+                                                static_cast<int>(elites), static_cast<int>(iterations), sigma,
+                                                max_dv);
           }};
 }
 

@@ -3,10 +3,9 @@
 // needs the least fuel for a predicted Pc below `pc` within the deviation thresholds
 // (objective=min-fuel), with any NLopt algorithm; the prediction is linear in the burn through the
 // state-transition matrix (BurnEvaluator), and the chosen burn is re-checked through the full dynamics.
-#include <nlopt.hpp>
-
 #include <cmath>
 #include <limits>
+#include <nlopt.hpp>
 #include <stdexcept>
 
 #include "builtin.h"
@@ -22,9 +21,10 @@ nlopt::algorithm algorithm_by_name(const std::string& name, const char* paramete
   const int a = nlopt_algorithm_from_string(name.c_str());
   if (a < 0) {
     std::vector<std::string> names;
-    for (int k = 0; k < NLOPT_NUM_ALGORITHMS; ++k) names.emplace_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(k)));
-    throw std::invalid_argument(std::string("policy 'nlopt': parameter '") + parameter + "': unknown algorithm '" + name +
-                                "' (valid: " + join_names(names) + ")");
+    for (int k = 0; k < NLOPT_NUM_ALGORITHMS; ++k)
+      names.emplace_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(k)));
+    throw std::invalid_argument(std::string("policy 'nlopt': parameter '") + parameter +
+                                "': unknown algorithm '" + name + "' (valid: " + join_names(names) + ")");
   }
   return static_cast<nlopt::algorithm>(a);
 }
@@ -53,8 +53,9 @@ double call(const std::vector<double>& x, std::vector<double>& grad, void* data)
 
 class NloptPlanner final : public RecedingHorizonPlanner {
  public:
-  NloptPlanner(PlannerSchedule schedule, bool truth, nlopt::algorithm algorithm, std::optional<nlopt::algorithm> local,
-               bool min_fuel, double pc, int budget, double max_dv, int starts)
+  NloptPlanner(PlannerSchedule schedule, bool truth, nlopt::algorithm algorithm,
+               std::optional<nlopt::algorithm> local, bool min_fuel, double pc, int budget, double max_dv,
+               int starts)
       : RecedingHorizonPlanner(schedule, truth),
         starts_(starts),
         algorithm_(algorithm),
@@ -83,14 +84,17 @@ class NloptPlanner final : public RecedingHorizonPlanner {
           // plan trades a threshold away only when none can keep them all.
           double excess = 0.0;
           for (int c = 0; c < kRewardComponentCount; ++c) {
-            excess += std::max(0.0, v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
+            excess += std::max(
+                0.0,
+                v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
           }
           return -evaluate_reward(v, e.thresholds()).total + 900.0 * excess +
                  1e3 * std::pow(std::max(0.0, dv.norm() - fuel), 2);
         }
         double violation = std::max(0.0, std::log10(std::max(v[0], 1e-300)) - std::log10(pc_));
         for (int c = static_cast<int>(RewardComponent::kA); c < kRewardComponentCount; ++c) {
-          violation += std::max(0.0, v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
+          violation += std::max(
+              0.0, v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
         }
         violation += std::max(0.0, dv.norm() - fuel);
         return dv.squaredNorm() + 1e3 * violation * violation + 10.0 * violation;
@@ -108,13 +112,15 @@ class NloptPlanner final : public RecedingHorizonPlanner {
           }
         }
       }
-      std::stable_sort(scan.begin(), scan.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      std::stable_sort(scan.begin(), scan.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
       const int n_starts = std::min<int>(starts_, static_cast<int>(scan.size()));
       const int per_start = std::max(4, (per_epoch - static_cast<int>(scan.size())) / n_starts);
       Vec3 x = scan.front().second;
       double fx = scan.front().first;
       for (int s = 0; s < n_starts; ++s) {
-        Vec3 y = search(objective, algorithm_, local_ ? per_start * 3 / 4 : per_start, scan[static_cast<std::size_t>(s)].second, k);
+        Vec3 y = search(objective, algorithm_, local_ ? per_start * 3 / 4 : per_start,
+                        scan[static_cast<std::size_t>(s)].second, k);
         if (local_) y = search(objective, *local_, per_start - per_start * 3 / 4, y, k);
         if (y.norm() > fuel) y *= fuel / y.norm();
         const double fy = objective(y);
@@ -144,8 +150,8 @@ class NloptPlanner final : public RecedingHorizonPlanner {
   }
 
  private:
-  Vec3 search(const std::function<double(const Vec3&)>& objective, nlopt::algorithm algorithm, int evaluations,
-              const Vec3& start, int epoch) {
+  Vec3 search(const std::function<double(const Vec3&)>& objective, nlopt::algorithm algorithm,
+              int evaluations, const Vec3& start, int epoch) {
     nlopt::opt opt(algorithm, 3);
     opt.set_lower_bounds(std::vector<double>(3, -max_dv_));
     opt.set_upper_bounds(std::vector<double>(3, max_dv_));
@@ -161,7 +167,8 @@ class NloptPlanner final : public RecedingHorizonPlanner {
     }
     opt.set_initial_step(std::vector<double>(3, std::min(0.05, max_dv_)));
     // Stochastic algorithms draw from NLopt's generator: seed it per episode, decision and epoch.
-    nlopt::srand(derive_seed(info().seed, static_cast<std::uint64_t>(decision()), static_cast<std::uint64_t>(epoch)));
+    nlopt::srand(
+        derive_seed(info().seed, static_cast<std::uint64_t>(decision()), static_cast<std::uint64_t>(epoch)));
     std::vector<double> x{start[0], start[1], start[2]};
     for (double& xi : x) xi = std::clamp(xi, -max_dv_, max_dv_);
     double value = 0.0;
@@ -188,7 +195,8 @@ class NloptPlanner final : public RecedingHorizonPlanner {
 PolicyInfo nlopt_policy_info() {
   using T = PolicyParameter::Type;
   std::vector<PolicyParameter> parameters = {
-      {"algorithm", T::kString, "LN_NELDERMEAD", "any NLopt algorithm by name (LN_*, GN_*, LD_* with finite differences)"},
+      {"algorithm", T::kString, "LN_NELDERMEAD",
+       "any NLopt algorithm by name (LN_*, GN_*, LD_* with finite differences)"},
       {"local", T::kString, "none", "an NLopt algorithm polishing the first one's result, or none"},
       {"objective", T::kString, "reward", "reward (maximise the predicted reward) or min-fuel"},
       {"pc", T::kNumber, "1e-4", "min-fuel: the predicted Pc to reach"},
@@ -196,26 +204,28 @@ PolicyInfo nlopt_policy_info() {
       {"max_dv", T::kNumber, "5", "bound on each delta-v component [m/s]"},
       {"starts", T::kInteger, "3", "starting points per epoch (the best of a coarse scan of the axes)"}};
   for (PolicyParameter& p : schedule_parameters()) parameters.push_back(std::move(p));
-  return {"nlopt", "receding-horizon burn optimisation with NLopt on an STM prediction", std::move(parameters),
-          [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
-            const nlopt::algorithm algorithm = algorithm_by_name(c.string("algorithm"), "algorithm");
-            std::optional<nlopt::algorithm> local;
-            if (c.string("local") != "none") local = algorithm_by_name(c.string("local"), "local");
-            const std::string& objective = c.string("objective");
-            if (objective != "reward" && objective != "min-fuel")
-              throw std::invalid_argument("policy 'nlopt': parameter 'objective': expected reward or min-fuel, got '" +
-                                          objective + "'");
-            const double pc = c.number("pc"), max_dv = c.number("max_dv");
-            const long long budget = c.integer("budget");
-            if (!(pc > 0.0 && pc < 1.0)) throw std::invalid_argument("policy 'nlopt': pc must be in (0, 1)");
-            if (budget < 8 || budget > 1'000'000) throw std::invalid_argument("policy 'nlopt': budget must be in 8..1000000");
-            if (!(max_dv > 0.0)) throw std::invalid_argument("policy 'nlopt': max_dv must be positive");
-            const long long starts = c.integer("starts");
-            if (starts < 1 || starts > 24) throw std::invalid_argument("policy 'nlopt': starts must be in 1..24");
-            return std::make_unique<NloptPlanner>(read_schedule(c), parse_info(c), algorithm, local,
-                                                  objective == "min-fuel", pc, static_cast<int>(budget), max_dv,
-                                                  static_cast<int>(starts));
-          }};
+  return {
+      "nlopt", "receding-horizon burn optimisation with NLopt on an STM prediction", std::move(parameters),
+      [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
+        const nlopt::algorithm algorithm = algorithm_by_name(c.string("algorithm"), "algorithm");
+        std::optional<nlopt::algorithm> local;
+        if (c.string("local") != "none") local = algorithm_by_name(c.string("local"), "local");
+        const std::string& objective = c.string("objective");
+        if (objective != "reward" && objective != "min-fuel")
+          throw std::invalid_argument(
+              "policy 'nlopt': parameter 'objective': expected reward or min-fuel, got '" + objective + "'");
+        const double pc = c.number("pc"), max_dv = c.number("max_dv");
+        const long long budget = c.integer("budget");
+        if (!(pc > 0.0 && pc < 1.0)) throw std::invalid_argument("policy 'nlopt': pc must be in (0, 1)");
+        if (budget < 8 || budget > 1'000'000)
+          throw std::invalid_argument("policy 'nlopt': budget must be in 8..1000000");
+        if (!(max_dv > 0.0)) throw std::invalid_argument("policy 'nlopt': max_dv must be positive");
+        const long long starts = c.integer("starts");
+        if (starts < 1 || starts > 24) throw std::invalid_argument("policy 'nlopt': starts must be in 1..24");
+        return std::make_unique<NloptPlanner>(read_schedule(c), parse_info(c), algorithm, local,
+                                              objective == "min-fuel", pc, static_cast<int>(budget), max_dv,
+                                              static_cast<int>(starts));
+      }};
 }
 
 }  // namespace cambench

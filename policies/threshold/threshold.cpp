@@ -19,14 +19,21 @@ Vec3 direction_rtn(const std::string& name) {
   if (axis == "R") return Vec3(sign, 0, 0);
   if (axis == "T") return Vec3(0, sign, 0);
   if (axis == "N") return Vec3(0, 0, sign);
-  throw std::invalid_argument("policy 'threshold': parameter 'direction': expected R, T, N, -R, -T or -N, got '" +
-                              name + "'");
+  throw std::invalid_argument(
+      "policy 'threshold': parameter 'direction': expected R, T, N, -R, -T or -N, got '" + name + "'");
 }
 
 class ThresholdPolicy final : public Policy {
  public:
-  ThresholdPolicy(double pc, double dv, Vec3 direction, double lead_s, int max_burns, double wait_s, bool truth)
-      : pc_(pc), dv_(dv), direction_(direction), lead_s_(lead_s), max_burns_(max_burns), wait_s_(wait_s), truth_(truth) {}
+  ThresholdPolicy(double pc, double dv, Vec3 direction, double lead_s, int max_burns, double wait_s,
+                  bool truth)
+      : pc_(pc),
+        dv_(dv),
+        direction_(direction),
+        lead_s_(lead_s),
+        max_burns_(max_burns),
+        wait_s_(wait_s),
+        truth_(truth) {}
   ObservationNeeds needs() const override { return {true, false, truth_}; }
   void reset(const EpisodeInfo& info) override {
     inertial_ = info.environment->dv_frame == EnvironmentOptions::DvFrame::kInertial;
@@ -75,7 +82,8 @@ PolicyInfo threshold_policy_info() {
             const double pc = c.number("pc"), dv = c.number("dv"), lead = c.number("lead_hours") * 3600.0;
             const double wait = c.number("wait_days") * 86400.0;
             const long long max_burns = c.integer("max_burns");
-            if (!(pc >= 0.0 && pc <= 1.0)) throw std::invalid_argument("policy 'threshold': pc must be in [0, 1]");
+            if (!(pc >= 0.0 && pc <= 1.0))
+              throw std::invalid_argument("policy 'threshold': pc must be in [0, 1]");
             if (!(dv > 0.0)) throw std::invalid_argument("policy 'threshold': dv must be positive");
             if (!(lead > 0.0)) throw std::invalid_argument("policy 'threshold': lead_hours must be positive");
             if (!(wait > 0.0)) throw std::invalid_argument("policy 'threshold': wait_days must be positive");

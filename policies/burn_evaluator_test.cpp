@@ -1,0 +1,111 @@
+// The planners' linear (STM) prediction of a burn against the full dynamics: the burned orbit
+// propagated again and its encounter scored the same way.
+#include "cambench/policies/burn_evaluator.h"
+
+#include <gtest/gtest.h>
+
+#include "cambench/core/constants.h"
+#include "cambench/core/frames.h"
+#include "cambench/core/kepler.h"
+#include "test_support.h"
+
+namespace cambench {
+namespace {
+
+Scenario planted(const std::string& force_model) {
+  const double mu = default_constants().mu_m3ps2;
+  Scenario s;
+  s.id = "planted";
+  s.duration_s = 6000.0;
+  s.force_model = force_model;
+  s.mu_m3ps2 = mu;
+  const CartesianState p = elements_to_state({7.0e6, 0.001, 0.9, 0.3, 0.2, 0.1}, mu);
+  s.objects.push_back({"PROTECTED", p, 10.0, 10.0, {}, 0.0, {}});
+  // A debris passing 30 m radially from the protected object at t = 4000 s under the scenario's
+  // dynamics: built there and carried back.
+  const ForceModel model = ForceModel::parse(force_model);
+  Propagator forward(model, 0.0, {p});
+  forward.propagate_to(4000.0);
+  const CartesianState at = forward.state(0);
+  const Vec3 r_hat = at.position_m.normalized();
+  const CartesianState debris{at.position_m + 30.0 * r_hat,
+                              1.04 * (Eigen::AngleAxisd(1.7, r_hat) * at.velocity_mps)};
+  Propagator back(model, 4000.0, {debris});
+  back.propagate_to(0.0);
+  s.objects.push_back({"DEBRIS", back.state(0), 1.0, 0.0, {}, 0.0, 4000.0});
+  return s;
+}
+
+// The Pc and miss after a burn, through the full dynamics.
+double exact_pc(const Environment& env, const Observation& obs, double burn_time_s, const Vec3& dv_rtn) {
+  std::vector<CartesianState> states{obs.protected_object.state};
+  for (const ObservedObject& d : obs.debris) states.push_back(d.state);
+  Propagator p(env.predictor().force_model(), obs.time_s, states, env.predictor().propagator_options());
+  p.propagate_to(burn_time_s);
+  ObservedObject burned = obs.protected_object;
+  burned.state = p.state(0);
+  burned.state.velocity_mps += rtn_to_inertial(dv_rtn, burned.state);
+  std::vector<ObservedObject> debris = obs.debris;
+  debris[0].state = p.state(1);
+  const auto ahead = env.predictor().predict(burn_time_s, burned, debris, obs.hbr_m);
+  return ahead[0].pc;
+}
+
+TEST(BurnEvaluatorTest, LinearPredictionMatchesTheFullDynamics) {
+  for (const char* model : {"two-body", "j2"}) {
+    EnvironmentOptions o = EnvironmentOptions::preset_by_name("paper");
+    o.noise = false;
+    Environment env(o);
+    env.reset(planted(model), 1);
+    Observation obs = env.observation();
+    obs.predictions = env.predict(obs);
+    ASSERT_TRUE(obs.predictions[0].found);
+    ASSERT_GT(obs.predictions[0].pc, 1e-6) << "miss " << obs.predictions[0].miss_m;
+    EpisodeInfo info;
+    info.environment = &env.options();
+    info.predictor = &env.predictor();
+    const BurnEvaluator e(info, obs, {0.0, 1500.0}, obs.predictions);
+    EXPECT_NEAR(e.predicted_pc(0, Vec3::Zero()), obs.predictions[0].pc, 1e-15);
+    for (const Vec3& dv : {Vec3(0.0, 0.02, 0.0), Vec3(0.05, 0.0, 0.0), Vec3(0.0, -0.01, 0.03)}) {
+      for (int k = 0; k < 2; ++k) {
+        const double exact = exact_pc(env, obs, e.burn_time_s(k), dv);
+        const double linear = e.predicted_pc(k, dv);
+        EXPECT_NEAR(linear, exact, 0.02 * exact + 1e-12)
+            << model << " dv " << dv.transpose() << " epoch " << k;
+        EXPECT_NE(linear, obs.predictions[0].pc);  // the burn does move the encounter
+      }
+    }
+    // Fuel and element change of a burn: exact for the burn itself.
+    const Vec3 dv(0.01, 0.1, -0.02);
+    const RewardValues v = e.predict(0, dv);
+    EXPECT_NEAR(v[static_cast<std::size_t>(RewardComponent::kFuel)], dv.norm(), 1e-15);
+    const double mu = env.predictor().force_model().constants().mu_m3ps2;
+    const CartesianState x = obs.protected_object.state;
+    const KeplerianElements before = state_to_elements(x, mu);
+    const KeplerianElements after =
+        state_to_elements({x.position_m, x.velocity_mps + rtn_to_inertial(dv, x)}, mu);
+    EXPECT_NEAR(v[static_cast<std::size_t>(RewardComponent::kA)], std::abs(after.a_m - before.a_m), 1e-6);
+  }
+}
+
+TEST(BurnEvaluatorTest, CandidateEpochsStopBeforeTheLastRiskyEncounter) {
+  PlannerSchedule s;
+  s.candidates = 5;
+  s.spacing_s = 1000.0;
+  s.trigger_pc = 1e-6;
+  Observation obs;
+  obs.time_s = 500.0;
+  obs.end_s = 86400.0;
+  PredictedConjunction risky;
+  risky.found = true;
+  risky.tca_s = 3000.0;
+  risky.pc = 1e-3;
+  PredictedConjunction harmless = risky;
+  harmless.tca_s = 80000.0;
+  harmless.pc = 1e-9;
+  EXPECT_EQ(s.burn_times(obs, {risky, harmless}), (std::vector<double>{500.0, 1500.0, 2500.0}));
+  EXPECT_EQ(s.burn_times(obs, {harmless}), (std::vector<double>{500.0}));
+}
+
+}  // namespace
+}  // namespace cambench

@@ -1,0 +1,167 @@
+// The conformance suite every policy passes: each registered one with its defaults (and with
+// info=truth where it has that parameter), and the example plug-in loaded as a plug-in is loaded.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cambench/core/environment.h"
+#include "cambench/policies/plugin.h"
+#include "cambench/policies/registry.h"
+#include "cambench/scenarios/generator.h"
+
+namespace cambench {
+namespace {
+
+PolicyRegistry& registry_with_plugin() {
+  static PolicyRegistry* r = [] {
+    auto* registry = new PolicyRegistry;
+    register_builtin_policies(*registry);
+    load_plugin(CAMBENCH_EXAMPLE_PLUGIN, *registry);
+    return registry;
+  }();
+  return *r;
+}
+
+std::vector<std::string> specs() {
+  std::vector<std::string> out;
+  for (const PolicyInfo* p : registry_with_plugin().policies()) {
+    out.push_back(p->name);
+    for (const PolicyParameter& q : p->parameters) {
+      if (q.name == "info") out.push_back(p->name + "(info=truth)");
+    }
+  }
+  return out;
+}
+
+// Short scenarios with 0, 1 and 5 debris (planted hits, so that planners act).
+std::vector<Scenario> scenarios() {
+  std::vector<Scenario> out;
+  for (const char* n : {"1", "5"}) {
+    GeneratorOptions o;
+    o.set("window_days", "0.1");
+    o.set("n_debris", n);
+    o.set("pos_sigma_m", "200");
+    out.push_back(generate_scenario(o, 17, out.size()));
+  }
+  Scenario alone = out.front();
+  alone.id = "alone";
+  alone.objects.resize(1);
+  out.push_back(alone);
+  return out;
+}
+
+struct Trace {
+  std::vector<Action> actions;
+  EpisodeOutcome outcome;
+};
+
+// Drives one episode as the runner does; `garbage_truth` fills Observation::truth with nonsense for a
+// policy that did not ask for it, which must change nothing.
+Trace drive(const std::string& spec, const Scenario& scenario, std::uint64_t seed, const std::string& preset,
+            bool garbage_truth) {
+  const PolicyRegistry& registry = registry_with_plugin();
+  Environment env(EnvironmentOptions::preset_by_name(preset));
+  std::unique_ptr<Policy> policy = registry.make(spec);
+  env.reset(scenario, seed);
+  EpisodeInfo info;
+  info.scenario_id = scenario.id;
+  info.duration_s = scenario.duration_s;
+  info.n_debris = static_cast<int>(scenario.objects.size()) - 1;
+  info.fuel_budget_mps = scenario.objects[0].fuel_mps;
+  info.seed = seed * 7 + 1;
+  info.environment = &env.options();
+  info.predictor = &env.predictor();
+  info.feature_count = env.feature_count();
+  policy->reset(info);
+  const ObservationNeeds needs = policy->needs();
+  Trace trace;
+  while (!env.done()) {
+    Observation obs = env.observation();
+    if (needs.truth) {
+      obs.truth = env.truth();
+      obs.protected_object.state = (*obs.truth)[0];
+      for (std::size_t k = 0; k < obs.debris.size(); ++k) obs.debris[k].state = (*obs.truth)[k + 1];
+    } else if (garbage_truth) {
+      obs.truth =
+          std::vector<CartesianState>(scenario.objects.size(), CartesianState{Vec3(1, 2, 3), Vec3(4, 5, 6)});
+    }
+    if (needs.predictions || needs.features) obs.predictions = env.predict(obs);
+    if (needs.features) obs.features = env.features(obs);
+    const Action a = policy->act(obs);
+    EXPECT_TRUE(a.dv_mps.allFinite() && std::isfinite(a.wait_s)) << spec;
+    EXPECT_LE(a.dv_mps.norm(), obs.fuel_left_mps + 1e-12) << spec << ": asks for more fuel than is left";
+    trace.actions.push_back(a);
+    env.step(a);
+  }
+  trace.outcome = env.outcome();
+  return trace;
+}
+
+class PolicyConformanceTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PolicyConformanceTest, ValidActionsWithinTheFuelForZeroOneAndManyDebris) {
+  for (const char* preset : {"paper", "space-navigator"}) {
+    for (const Scenario& s : scenarios()) {
+      const Trace t = drive(GetParam(), s, 3, preset, false);
+      EXPECT_EQ(t.outcome.infeasible_actions, 0) << s.id;
+      EXPECT_LE(t.outcome.dv_mps, s.objects[0].fuel_mps + 1e-9);
+      EXPECT_GE(t.outcome.n_decisions, 1);
+    }
+  }
+}
+
+TEST_P(PolicyConformanceTest, DeterministicForASeed) {
+  const Scenario s = scenarios()[1];
+  const Trace a = drive(GetParam(), s, 5, "paper", false);
+  const Trace b = drive(GetParam(), s, 5, "paper", false);
+  ASSERT_EQ(a.actions.size(), b.actions.size());
+  for (std::size_t k = 0; k < a.actions.size(); ++k) {
+    EXPECT_EQ(a.actions[k].dv_mps, b.actions[k].dv_mps);
+    EXPECT_EQ(a.actions[k].wait_s, b.actions[k].wait_s);
+  }
+  EXPECT_EQ(a.outcome.reward.total, b.outcome.reward.total);
+}
+
+TEST_P(PolicyConformanceTest, ReadsTheTruthOnlyWithInfoTruth) {
+  const bool oracle = GetParam().find("info=truth") != std::string::npos;
+  EXPECT_EQ(registry_with_plugin().make(GetParam())->needs().truth, oracle);
+  if (oracle) return;
+  const Scenario s = scenarios()[1];
+  const Trace plain = drive(GetParam(), s, 8, "paper", false);
+  const Trace poisoned = drive(GetParam(), s, 8, "paper", true);
+  ASSERT_EQ(plain.actions.size(), poisoned.actions.size());
+  for (std::size_t k = 0; k < plain.actions.size(); ++k)
+    EXPECT_EQ(plain.actions[k].dv_mps, poisoned.actions[k].dv_mps);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPolicies, PolicyConformanceTest, ::testing::ValuesIn(specs()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name;
+                           for (char c : info.param)
+                             name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           return name;
+                         });
+
+TEST(PluginTest, BadPluginsAreRefusedWithTheirReason) {
+  PolicyRegistry r;
+  try {
+    load_plugin("/nonexistent/plugin.so", r);
+    FAIL();
+  } catch (const PluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/plugin.so: cannot be loaded"), std::string::npos);
+  }
+  // A shared library that is not a plug-in.
+  try {
+    load_plugin("libm.so.6", r);
+    FAIL();
+  } catch (const PluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a cambench plug-in"), std::string::npos) << e.what();
+  }
+  // The same plug-in twice: its policy name is taken.
+  load_plugin(CAMBENCH_EXAMPLE_PLUGIN, r);
+  EXPECT_TRUE(r.find("radial-kick"));
+  EXPECT_THROW(load_plugin(CAMBENCH_EXAMPLE_PLUGIN, r), PluginError);
+}
+
+}  // namespace
+}  // namespace cambench
