@@ -48,8 +48,8 @@ endif()
 if(CAMBENCH_BUILD_BENCHMARKS)
   add_executable(cambench_micro_bench micro/bench_main.cpp micro/propagation_bench.cpp
                  micro/collision_probability_bench.cpp micro/generator_bench.cpp
-                 micro/environment_bench.cpp)
-  target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing cambench_scenarios benchmark::benchmark
+                 micro/environment_bench.cpp micro/policy_bench.cpp)
+  target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing cambench_scenarios cambench_policies benchmark::benchmark
                         SUNDIALS::cvode)
 endif()
 
@@ -57,6 +57,10 @@ if(CAMBENCH_BUILD_TESTS)
   add_test(NAME analysis_plot_episodes
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/plot_episodes_test.sh $<TARGET_FILE:cambench>
                    ${Python3_EXECUTABLE})
+  # The plug-in tutorial shows the example plug-in's files; they must be the files.
+  add_test(NAME docs_embedded_files
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/check_embedded_files.py ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_SOURCE_DIR}/docs/plugins.md)
   add_test(NAME analysis_plot_trajectory
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/plot_trajectory_test.sh $<TARGET_FILE:cambench>
                    ${Python3_EXECUTABLE})

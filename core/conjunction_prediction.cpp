@@ -71,6 +71,16 @@ double ConjunctionPredictor::score(const CartesianState& primary, const Mat3& co
   return std::isfinite(r.pc) ? r.pc : 0.0;
 }
 
+Mat3 ConjunctionPredictor::covariance_at(const ObservedObject& object, double dt_s) const {
+  if (pc_model_.method == "chen-bai") return object.covariance.topLeftCorner<3, 3>();  // fixed sigmas
+  try {
+    const Mat6 phi = kepler_stm(object.state, model_.constants().mu_m3ps2, dt_s);
+    return (phi.topRows<3>() * object.covariance * phi.topRows<3>().transpose());
+  } catch (const std::invalid_argument&) {
+    return object.covariance.topLeftCorner<3, 3>();  // not a closed orbit: keep what is reported
+  }
+}
+
 std::vector<PredictedConjunction> ConjunctionPredictor::predict(double time_s,
                                                                 const ObservedObject& protected_object,
                                                                 const std::vector<ObservedObject>& debris,
@@ -96,8 +106,12 @@ std::vector<PredictedConjunction> ConjunctionPredictor::predict(double time_s,
     const ObservedObject& d = debris[static_cast<std::size_t>(ca.object - 1)];
     p.protected_at_tca = ca.primary;
     p.debris_at_tca = ca.secondary;
-    p.cov_protected_m2 = protected_object.covariance.topLeftCorner<3, 3>();
-    p.cov_debris_m2 = d.covariance.topLeftCorner<3, 3>();
+    // What is uncertain now, carried to the TCA: a velocity error of 0.5 m/s is kilometres a few
+    // hours on. The two-body STM (by differences of the analytic solution) maps the errors well
+    // enough for this over a day and costs microseconds, where variational equations would triple the
+    // prediction's cost.
+    p.cov_protected_m2 = covariance_at(protected_object, ca.tca_s - time_s);
+    p.cov_debris_m2 = covariance_at(d, ca.tca_s - time_s);
     p.radius_protected_m = protected_object.radius_m;
     p.radius_debris_m = d.radius_m;
     p.hbr_m = hbr_m[static_cast<std::size_t>(ca.object - 1)];

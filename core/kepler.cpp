@@ -200,3 +200,22 @@ CartesianState kepler_propagate(const CartesianState& state, double mu, double d
 }
 
 }  // namespace cambench
+
+namespace cambench {
+
+Mat6 kepler_stm(const CartesianState& state, double mu_m3ps2, double dt_s) {
+  Mat6 phi;
+  const Vec6 x = state.as_vector();
+  for (int j = 0; j < 6; ++j) {
+    const double h = j < 3 ? 1.0 : 1e-3;
+    Vec6 plus = x, minus = x;
+    plus[j] += h;
+    minus[j] -= h;
+    phi.col(j) = (kepler_propagate(CartesianState::from_vector(plus), mu_m3ps2, dt_s).as_vector() -
+                  kepler_propagate(CartesianState::from_vector(minus), mu_m3ps2, dt_s).as_vector()) /
+                 (2.0 * h);
+  }
+  return phi;
+}
+
+}  // namespace cambench

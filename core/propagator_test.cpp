@@ -252,6 +252,20 @@ TEST(PropagatorTest, NewtonIterationAlsoWorks) {
 
 // The state-transition matrix from the variational equations against central differences of whole
 // propagations, for each of the six initial-state directions.
+// The analytic two-body STM by differences (kepler_stm) agrees with CVODE's variational equations.
+TEST(PropagatorTest, KeplerStmMatchesTheVariationalEquations) {
+  const CartesianState s0 = elements_to_state({7.2e6, 0.05, 1.1, 0.4, 0.3, 2.0}, mu());
+  PropagatorOptions options;
+  options.compute_stm = true;
+  Propagator p(ForceModel::parse("two-body", egm96()), 0.0, {s0}, options);
+  for (double dt : {600.0, 20000.0, 86400.0}) {
+    p.propagate_to(dt);
+    const Mat6 numeric = p.stm(0);
+    const Mat6 analytic = kepler_stm(s0, mu(), dt);
+    EXPECT_LT((numeric - analytic).norm(), 1e-5 * numeric.norm()) << dt;
+  }
+}
+
 TEST(PropagatorTest, StateTransitionMatrixMatchesFiniteDifferences) {
   for (const char* spec : {"two-body", "j2", "zonal+drag(cd=2.2,area_to_mass=0.02)"}) {
     const ForceModel model = ForceModel::parse(spec, egm96());

@@ -48,7 +48,10 @@ double exact_pc(const Environment& env, const Observation& obs, double burn_time
   std::vector<ObservedObject> debris = obs.debris;
   debris[0].state = p.state(1);
   const auto ahead = env.predictor().predict(burn_time_s, burned, debris, obs.hbr_m);
-  return ahead[0].pc;
+  // Scored with the covariances known at the observation (those the linear prediction uses).
+  const PredictedConjunction& now = obs.predictions[0];
+  return env.predictor().score(ahead[0].protected_at_tca, now.cov_protected_m2, now.radius_protected_m,
+                               ahead[0].debris_at_tca, now.cov_debris_m2, now.radius_debris_m, now.hbr_m);
 }
 
 TEST(BurnEvaluatorTest, LinearPredictionMatchesTheFullDynamics) {

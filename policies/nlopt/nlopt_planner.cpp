@@ -55,9 +55,10 @@ class NloptPlanner final : public RecedingHorizonPlanner {
  public:
   NloptPlanner(PlannerSchedule schedule, bool truth, nlopt::algorithm algorithm,
                std::optional<nlopt::algorithm> local, bool min_fuel, double pc, int budget, double max_dv,
-               int starts)
+               int starts, bool limit_deviations)
       : RecedingHorizonPlanner(schedule, truth),
         starts_(starts),
+        limit_deviations_(limit_deviations),
         algorithm_(algorithm),
         local_(local),
         min_fuel_(min_fuel),
@@ -92,7 +93,7 @@ class NloptPlanner final : public RecedingHorizonPlanner {
                  1e3 * std::pow(std::max(0.0, dv.norm() - fuel), 2);
         }
         double violation = std::max(0.0, std::log10(std::max(v[0], 1e-300)) - std::log10(pc_));
-        for (int c = static_cast<int>(RewardComponent::kA); c < kRewardComponentCount; ++c) {
+        for (int c = static_cast<int>(RewardComponent::kA); limit_deviations_ && c < kRewardComponentCount; ++c) {
           violation += std::max(
               0.0, v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
         }
@@ -182,6 +183,7 @@ class NloptPlanner final : public RecedingHorizonPlanner {
   }
 
   int starts_;
+  bool limit_deviations_;
   nlopt::algorithm algorithm_;
   std::optional<nlopt::algorithm> local_;
   bool min_fuel_;
@@ -200,7 +202,8 @@ PolicyInfo nlopt_policy_info() {
       {"local", T::kString, "none", "an NLopt algorithm polishing the first one's result, or none"},
       {"objective", T::kString, "reward", "reward (maximise the predicted reward) or min-fuel"},
       {"pc", T::kNumber, "1e-4", "min-fuel: the predicted Pc to reach"},
-      {"budget", T::kInteger, "2000", "objective evaluations per decision, shared by the candidate epochs"},
+      {"deviations", T::kString, "limit", "min-fuel: limit (keep every element deviation within its threshold) or ignore"},
+      {"budget", T::kInteger, "1200", "objective evaluations per decision, shared by the candidate epochs"},
       {"max_dv", T::kNumber, "5", "bound on each delta-v component [m/s]"},
       {"starts", T::kInteger, "3", "starting points per epoch (the best of a coarse scan of the axes)"}};
   for (PolicyParameter& p : schedule_parameters()) parameters.push_back(std::move(p));
@@ -222,9 +225,13 @@ PolicyInfo nlopt_policy_info() {
         if (!(max_dv > 0.0)) throw std::invalid_argument("policy 'nlopt': max_dv must be positive");
         const long long starts = c.integer("starts");
         if (starts < 1 || starts > 24) throw std::invalid_argument("policy 'nlopt': starts must be in 1..24");
+        const std::string& deviations = c.string("deviations");
+        if (deviations != "limit" && deviations != "ignore")
+          throw std::invalid_argument("policy 'nlopt': parameter 'deviations': expected limit or ignore, got '" +
+                                      deviations + "'");
         return std::make_unique<NloptPlanner>(read_schedule(c), parse_info(c), algorithm, local,
                                               objective == "min-fuel", pc, static_cast<int>(budget), max_dv,
-                                              static_cast<int>(starts));
+                                              static_cast<int>(starts), deviations == "limit");
       }};
 }
 

@@ -57,8 +57,9 @@ class ConjunctionPredictor {
  public:
   ConjunctionPredictor(ForceModel model, PropagatorOptions options, PcModel pc_model, double end_s,
                        double end_margin_s, double screening_distance_m);
-  // One entry per debris, in debris order. The covariance of each object is its observed one, taken
-  // to hold at the TCA (the reported covariance already describes the knowledge at closest approach).
+  // One entry per debris, in debris order. Each object's reported 6x6 covariance is carried to the
+  // TCA with the two-body state-transition matrix (kepler_stm), so that the Pc is that of what is
+  // known now; with `chen-bai` the fixed sigmas are used as they are.
   std::vector<PredictedConjunction> predict(double time_s, const ObservedObject& protected_object,
                                             const std::vector<ObservedObject>& debris,
                                             const std::vector<double>& hbr_m) const;
@@ -75,6 +76,8 @@ class ConjunctionPredictor {
                double hbr_m, PcStatus* status = nullptr) const;
 
  private:
+  // The object's reported covariance carried dt ahead (position block, inertial).
+  Mat3 covariance_at(const ObservedObject& object, double dt_s) const;
   ForceModel model_;
   PropagatorOptions options_;
   PcModel pc_model_;

@@ -45,5 +45,9 @@ std::optional<std::string> orbit_problem(const KeplerianElements& elements, doub
 KeplerianElements kepler_advance(const KeplerianElements& elements, double mu_m3ps2, double dt_s);
 // Two-body propagation of a state by dt (analytic, via the elements).
 CartesianState kepler_propagate(const CartesianState& state, double mu_m3ps2, double dt_s);
+// Its state-transition matrix d state(dt) / d state(0), by central differences of kepler_propagate
+// (steps 1 m and 1 mm/s): a cheap, accurate map of state errors over hours, used to carry a reported
+// covariance to a predicted TCA. Throws std::invalid_argument like kepler_propagate.
+Mat6 kepler_stm(const CartesianState& state, double mu_m3ps2, double dt_s);
 
 }  // namespace cambench
