@@ -2,7 +2,9 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 
 namespace cambench::testing {
 
@@ -60,6 +62,13 @@ CartesianState planted_debris(const CartesianState& protected_t0, double tc_s, d
   const Vec3 r_hat = p.position_m.normalized();
   const Vec3 v = speed_ratio * (Eigen::AngleAxisd(theta_rad, r_hat) * p.velocity_mps);
   return kepler_propagate({p.position_m + miss_m * r_hat, v}, mu, -tc_s);
+}
+
+std::string read_file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace cambench::testing

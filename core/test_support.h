@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 
 #include "cambench/core/kepler.h"
 #include "cambench/core/types.h"
@@ -39,5 +40,8 @@ CartesianState rk4_j2(const CartesianState& start, double mu, double radius, dou
 // Returns its state at time 0.
 CartesianState planted_debris(const CartesianState& protected_t0, double tc_s, double theta_rad,
                               double miss_m, double mu, double speed_ratio = 1.04);
+
+// The whole content of a file ("" when it cannot be read: the comparison that follows fails).
+std::string read_file_bytes(const std::string& path);
 
 }  // namespace cambench::testing

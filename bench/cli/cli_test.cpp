@@ -14,6 +14,7 @@
 
 #include "cambench/core/constants.h"
 #include "cambench/core/kepler.h"
+#include "test_support.h"
 
 namespace {
 
@@ -271,12 +272,7 @@ TEST(CliTest, PcBadInputNamesTheProblem) {
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string slurp(const std::string& path) { return cambench::testing::read_file_bytes(path); }
 
 // A fresh folder name under the test's temporary directory, unique to this process.
 std::string temp_path(const std::string& name) {

@@ -45,7 +45,8 @@ void BM_PolicyDecision(benchmark::State& state, const char* spec) {
 BENCHMARK_CAPTURE(BM_PolicyDecision, noop, "noop")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PolicyDecision, threshold, "threshold(lead_hours=24)")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt, "nlopt")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt_cobyla, "nlopt(algorithm=LN_COBYLA,budget=300)")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt_cobyla, "nlopt(algorithm=LN_COBYLA,budget=300)")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PolicyDecision, cem, "cem")->Unit(benchmark::kMillisecond);
 
 }  // namespace

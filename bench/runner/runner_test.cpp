@@ -10,18 +10,14 @@
 
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
+#include "test_support.h"
 
 namespace cambench {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string slurp(const fs::path& p) { return testing::read_file_bytes(p.string()); }
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir =
