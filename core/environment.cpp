@@ -243,12 +243,12 @@ struct Environment::Impl {
   std::vector<double> nominal_tca_s;  // per debris
   std::vector<Vec6> bias;             // per debris, RTN: position then velocity
   std::vector<double> hbr_m;          // per debris
-  double end_s = 0.0;
-  double fuel_left_mps = 0.0;
+  Observation observation;
+  EpisodeOutcome outcome;
   RewardValues values{};
   ShapedReward shaped;
-  EpisodeOutcome outcome;
-  Observation observation;
+  double end_s = 0.0;
+  double fuel_left_mps = 0.0;
   bool done = true;
   bool started = false;
 
@@ -295,7 +295,7 @@ struct Environment::Impl {
     nominal_tca_s.assign(static_cast<std::size_t>(n_debris), std::numeric_limits<double>::quiet_NaN());
     bool all_known = true;
     for (int k = 0; k < n_debris; ++k) {
-      const auto& hint = scenario.objects[static_cast<std::size_t>(k + 1)].nominal_tca_s;
+      const auto& hint = scenario.objects[static_cast<std::size_t>(k) + 1].nominal_tca_s;
       if (hint)
         nominal_tca_s[static_cast<std::size_t>(k)] = *hint;
       else
@@ -481,7 +481,7 @@ StepResult Environment::step(const Action& action) {
       result.burned = true;
     }
   }
-  double next =
+  const double next =
       action.wait_s < 0.0 ? s.end_s : t + (action.wait_s == 0.0 ? s.options.base_step_s : action.wait_s);
   ++s.outcome.n_decisions;
   // Waits that add up to the window (10 x 86.4 s) may miss its end by rounding: that is the end.
@@ -489,7 +489,6 @@ StepResult Environment::step(const Action& action) {
     s.score(s.truth->propagate_to(next, Propagator::Landing::kInterpolated));
     s.update_deviations(Propagator::Landing::kInterpolated);
   } else {
-    next = s.end_s;
     s.score(s.truth->propagate_to(s.end_s, Propagator::Landing::kExact));
     s.update_deviations(Propagator::Landing::kExact);
     // Encounters just past the window's end still count (SPEC §5); the deviations are the window's.

@@ -1,6 +1,8 @@
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 matrix kernels used by the
 // 6x6 inverse below (Eigen/src/Core/arch/AVX512/PacketMath.h); the code is Eigen's, not ours.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 #include "cambench/policies/burn_evaluator.h"
 
@@ -50,7 +52,7 @@ BurnEvaluator::BurnEvaluator(const EpisodeInfo& info, const Observation& obs,
     const std::size_t i = index_of(t);
     burn_states_.push_back(states[i]);
     burn_elements_.push_back(state_to_elements(states[i], mu_m3ps2_));
-    phi_burn_inverse.push_back(phi[i].inverse());
+    phi_burn_inverse.emplace_back(phi[i].inverse());
   }
   for (const PredictedConjunction& c : ahead) {
     if (!c.found || c.tca_s <= obs.time_s) continue;

@@ -24,6 +24,7 @@ void check_value(const std::string& policy, const PolicyParameter& p, const std:
 
 std::vector<std::string> parameter_names(const std::vector<PolicyParameter>& parameters) {
   std::vector<std::string> names;
+  names.reserve(parameters.size());
   for (const PolicyParameter& p : parameters) names.push_back(p.name);
   return names;
 }
@@ -44,7 +45,9 @@ std::string_view to_string(PolicyParameter::Type type) {
 
 PolicyConfig::PolicyConfig(const Spec& spec, const std::vector<PolicyParameter>& parameters) : spec_(spec) {
   for (const PolicyParameter& p : parameters) values_.emplace_back(p.name, p.default_value);
-  for (const auto& [key, text] : spec.params) {
+  for (const auto& given : spec.params) {
+    const std::string& key = given.first;
+    const std::string& text = given.second;
     const auto it = std::find_if(parameters.begin(), parameters.end(),
                                  [&](const PolicyParameter& p) { return p.name == key; });
     if (it == parameters.end()) {

@@ -127,6 +127,7 @@ std::string pairwise_csv(const std::vector<EpisodeRow>& rows, const std::vector<
         kept.push_back(std::move(g));
       }
       std::vector<int> sizes;
+      sizes.reserve(kept.size());
       for (const auto& g : kept) sizes.push_back(static_cast<int>(g.size()));
       const Interval ci = bootstrap_interval(
           sizes,

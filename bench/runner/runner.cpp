@@ -391,6 +391,7 @@ RunReport run_benchmark(const RunOptions& o) {
     const std::size_t remaining = tasks.size() - first;
     const int n_threads = static_cast<int>(
         std::min<std::size_t>(static_cast<std::size_t>(o.threads), std::max<std::size_t>(remaining, 1)));
+    workers.reserve(static_cast<std::size_t>(n_threads));
     for (int k = 0; k < n_threads; ++k) workers.emplace_back(work);
     Progress progress("cambench run", static_cast<long>(tasks.size()), static_cast<long>(first), o.progress);
     // Rows are written in task order as soon as the next one is done, and flushed: a killed run loses

@@ -21,6 +21,7 @@ nlopt::algorithm algorithm_by_name(const std::string& name, const char* paramete
   const int a = nlopt_algorithm_from_string(name.c_str());
   if (a < 0) {
     std::vector<std::string> names;
+    names.reserve(NLOPT_NUM_ALGORITHMS);
     for (int k = 0; k < NLOPT_NUM_ALGORITHMS; ++k)
       names.emplace_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(k)));
     throw std::invalid_argument(std::string("policy 'nlopt': parameter '") + parameter +
@@ -93,7 +94,8 @@ class NloptPlanner final : public RecedingHorizonPlanner {
                  1e3 * std::pow(std::max(0.0, dv.norm() - fuel), 2);
         }
         double violation = std::max(0.0, std::log10(std::max(v[0], 1e-300)) - std::log10(pc_));
-        for (int c = static_cast<int>(RewardComponent::kA); limit_deviations_ && c < kRewardComponentCount; ++c) {
+        for (int c = static_cast<int>(RewardComponent::kA); limit_deviations_ && c < kRewardComponentCount;
+             ++c) {
           violation += std::max(
               0.0, v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
         }
@@ -202,7 +204,8 @@ PolicyInfo nlopt_policy_info() {
       {"local", T::kString, "none", "an NLopt algorithm polishing the first one's result, or none"},
       {"objective", T::kString, "reward", "reward (maximise the predicted reward) or min-fuel"},
       {"pc", T::kNumber, "1e-4", "min-fuel: the predicted Pc to reach"},
-      {"deviations", T::kString, "limit", "min-fuel: limit (keep every element deviation within its threshold) or ignore"},
+      {"deviations", T::kString, "limit",
+       "min-fuel: limit (keep every element deviation within its threshold) or ignore"},
       {"budget", T::kInteger, "1200", "objective evaluations per decision, shared by the candidate epochs"},
       {"max_dv", T::kNumber, "5", "bound on each delta-v component [m/s]"},
       {"starts", T::kInteger, "3", "starting points per epoch (the best of a coarse scan of the axes)"}};
@@ -227,8 +230,8 @@ PolicyInfo nlopt_policy_info() {
         if (starts < 1 || starts > 24) throw std::invalid_argument("policy 'nlopt': starts must be in 1..24");
         const std::string& deviations = c.string("deviations");
         if (deviations != "limit" && deviations != "ignore")
-          throw std::invalid_argument("policy 'nlopt': parameter 'deviations': expected limit or ignore, got '" +
-                                      deviations + "'");
+          throw std::invalid_argument(
+              "policy 'nlopt': parameter 'deviations': expected limit or ignore, got '" + deviations + "'");
         return std::make_unique<NloptPlanner>(read_schedule(c), parse_info(c), algorithm, local,
                                               objective == "min-fuel", pc, static_cast<int>(budget), max_dv,
                                               static_cast<int>(starts), deviations == "limit");

@@ -25,7 +25,7 @@ Vec3 direction_rtn(const std::string& name) {
 
 class ThresholdPolicy final : public Policy {
  public:
-  ThresholdPolicy(double pc, double dv, Vec3 direction, double lead_s, int max_burns, double wait_s,
+  ThresholdPolicy(double pc, double dv, const Vec3& direction, double lead_s, int max_burns, double wait_s,
                   bool truth)
       : pc_(pc),
         dv_(dv),

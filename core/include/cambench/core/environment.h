@@ -34,8 +34,8 @@ inline constexpr std::array<double, 5> kDiscreteActionValues{0.0, 0.01, 0.05, 0.
 Action discrete_action(int index);
 
 struct ObservedObject {
-  CartesianState state;
   Mat6 covariance = Mat6::Zero();  // what the observer believes: inertial position/velocity covariance
+  CartesianState state;
   double radius_m = 0.0;
 };
 
@@ -78,10 +78,10 @@ struct EnvironmentOptions {
 };
 
 struct Observation {
+  ObservedObject protected_object;
   double time_s = 0.0;
   double end_s = 0.0;
   int decision = 0;  // 0 at the first decision
-  ObservedObject protected_object;
   std::vector<ObservedObject> debris;
   std::vector<double> hbr_m;  // combined hard-body radius with each debris
   double fuel_left_mps = 0.0;
