@@ -30,6 +30,11 @@ std::vector<std::string> specs() {
       if (q.name == "info") out.push_back(p->name + "(info=truth)");
     }
   }
+  // nlopt's other modes: a stochastic global algorithm with a local polish (seeded: deterministic),
+  // a gradient-based one (finite differences), and the min-fuel objective.
+  out.emplace_back("nlopt(algorithm=GN_ISRES,local=LN_COBYLA,budget=200)");
+  out.emplace_back("nlopt(algorithm=LD_MMA,budget=100)");
+  out.emplace_back("nlopt(objective=min-fuel,deviations=ignore)");
   return out;
 }
 

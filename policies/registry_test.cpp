@@ -26,6 +26,20 @@ TEST(PolicyRegistryTest, UnknownNamesAndParametersListTheValidOnes) {
   EXPECT_NE(error_of([&] { r.make("noop(wait_days"); }), "");
 }
 
+TEST(PolicyRegistryTest, PolicyParameterValuesAreChecked) {
+  const PolicyRegistry& r = PolicyRegistry::global();
+  const std::string unknown = error_of([&] { r.make("nlopt(algorithm=LN_FASTEST)"); });
+  EXPECT_NE(unknown.find("unknown algorithm 'LN_FASTEST' (valid: GN_DIRECT,"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("LN_COBYLA"), std::string::npos);
+  EXPECT_NE(error_of([&] { r.make("nlopt(objective=cheap)"); }).find("expected reward or min-fuel"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { r.make("threshold(direction=up)"); }).find("expected R, T, N"), std::string::npos);
+  EXPECT_NE(error_of([&] { r.make("cem(info=oracle)"); }).find("expected observation or truth"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { r.make("cem(elites=100)"); }).find("elites"), std::string::npos);
+  EXPECT_NO_THROW(r.make("threshold(direction=-N,pc=1e-5)"));
+}
+
 TEST(PolicyRegistryTest, DuplicateAndBadRegistrationsFail) {
   PolicyRegistry r;
   register_builtin_policies(r);
