@@ -270,9 +270,13 @@ Scenario scenario_from_json_line(std::string_view line, const std::string& file,
 std::vector<Scenario> read_bank(const std::string& path) {
   const std::optional<std::string> text = detail::read_text_file(path);
   if (!text) throw BankError(path + ": cannot open the file");
+  return parse_bank(*text, path);
+}
+
+std::vector<Scenario> parse_bank(std::string_view text, const std::string& path) {
   std::vector<Scenario> bank;
   int line_number = 0;
-  for (const std::string_view line : split(*text, '\n')) {
+  for (const std::string_view line : split(text, '\n')) {
     ++line_number;
     if (detail::trim_line(line).empty()) continue;
     bank.push_back(scenario_from_json_line(line, path, line_number));

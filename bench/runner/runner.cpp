@@ -302,8 +302,9 @@ RunReport run_benchmark(const RunOptions& o) {
   }
   std::string why;
   if (!env_options.IsValid(&why)) throw RunUsageError("--env: " + why);
+  // Read once: the bytes hashed into the run record are the bytes parsed.
   const std::string bank_bytes = read_file(o.bank_path);
-  const std::vector<Scenario> bank = read_bank(o.bank_path);
+  const std::vector<Scenario> bank = parse_bank(bank_bytes, o.bank_path);
   if (bank.empty()) throw RunUsageError("--bank: " + o.bank_path + " holds no scenario");
   std::set<std::string> ids;
   for (const Scenario& s : bank) {

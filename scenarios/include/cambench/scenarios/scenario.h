@@ -31,6 +31,8 @@ std::string scenario_to_json_line(const Scenario& scenario);
 Scenario scenario_from_json_line(std::string_view line, const std::string& file, int line_number);
 
 std::vector<Scenario> read_bank(const std::string& path);
+// The same from a bank's text already read (errors name `path`).
+std::vector<Scenario> parse_bank(std::string_view text, const std::string& path);
 // Writes to PATH.tmp and renames, so a failure never leaves a half-written bank (a device or pipe such
 // as /dev/stdout is written directly).
 void write_bank(const std::string& path, const std::vector<Scenario>& scenarios);
