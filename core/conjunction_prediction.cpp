@@ -87,14 +87,14 @@ std::vector<PredictedConjunction> ConjunctionPredictor::predict(double time_s,
                                                                 const std::vector<double>& hbr_m) const {
   std::vector<PredictedConjunction> out(debris.size());
   for (std::size_t k = 0; k < debris.size(); ++k) out[k].debris = static_cast<int>(k);
-  const double horizon_s = end_s_ + end_margin_s_;
-  if (debris.empty() || !(horizon_s > time_s)) return out;
+  const double horizon = horizon_s();
+  if (debris.empty() || !(horizon > time_s)) return out;
   std::vector<CartesianState> states{protected_object.state};
   for (const ObservedObject& d : debris) states.push_back(d.state);
   Propagator propagator(model_, time_s, std::move(states), options_);
   propagator.watch_closest_approaches(0);
   // The closest of each debris' approaches ahead.
-  for (const ClosestApproach& ca : propagator.propagate_to(horizon_s, Propagator::Landing::kInterpolated)) {
+  for (const ClosestApproach& ca : propagator.propagate_to(horizon, Propagator::Landing::kInterpolated)) {
     PredictedConjunction& p = out[static_cast<std::size_t>(ca.object - 1)];
     if (p.found && p.miss_m <= ca.miss_m) continue;
     p.found = true;

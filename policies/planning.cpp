@@ -4,8 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cambench/core/frames.h"
-
 namespace cambench {
 
 bool parse_info(const PolicyConfig& config) {
@@ -74,11 +72,9 @@ Action RecedingHorizonPlanner::act(const Observation& obs) {
     wait.wait_s = evaluator.burn_time_s(plan.burn) - obs.time_s;
     return wait;
   }
-  // The exact re-check: the burned state through the full dynamics.
+  // The exact re-check: the burned state through the full dynamics (epoch 0 is now).
   ObservedObject burned = obs.protected_object;
-  burned.state.velocity_mps += info_.environment->dv_frame == EnvironmentOptions::DvFrame::kRtn
-                                   ? rtn_basis(burned.state.position_m, burned.state.velocity_mps) * plan.dv
-                                   : plan.dv;
+  burned.state.velocity_mps += evaluator.to_inertial(0, plan.dv);
   std::vector<double> exact;
   for (const PredictedConjunction& c : info_.predictor->predict(obs.time_s, burned, obs.debris, obs.hbr_m)) {
     if (c.found && c.tca_s > obs.time_s) exact.push_back(c.pc);

@@ -66,9 +66,7 @@ class ConjunctionPredictor {
   const ForceModel& force_model() const { return model_; }
   const PcModel& pc_model() const { return pc_model_; }
   const PropagatorOptions& propagator_options() const { return options_; }
-  double end_s() const { return end_s_; }
-  double horizon_s() const { return end_s_ + end_margin_s_; }
-  double screening_distance_m() const { return screening_distance_m_; }
+  double horizon_s() const { return end_s_ + end_margin_s_; }  // the window's end plus the margin
   // The Pc of an encounter as predicted (0 beyond the screening distance); states need not be exactly
   // at TCA: the miss is taken normal to the relative velocity.
   double score(const CartesianState& primary, const Mat3& cov_primary_m2, double radius_primary_m,

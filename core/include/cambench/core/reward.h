@@ -46,7 +46,6 @@ class ShapedReward {
   explicit ShapedReward(RewardThresholds thresholds = {}) : thresholds_(thresholds) {}
   // The reward for reaching a state whose component values are `values`.
   double step(const RewardValues& values);
-  double previous_total() const { return previous_; }
 
  private:
   RewardThresholds thresholds_;

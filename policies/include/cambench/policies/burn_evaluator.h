@@ -28,6 +28,8 @@ class BurnEvaluator {
   double burn_time_s(int k) const { return burn_times_s_[static_cast<std::size_t>(k)]; }
   // The protected object's predicted state just before the k-th candidate burn.
   const CartesianState& state_at_burn(int k) const { return burn_states_[static_cast<std::size_t>(k)]; }
+  // A burn given in the environment's dv frame, in inertial axes at the k-th candidate epoch.
+  Vec3 to_inertial(int k, const Vec3& dv) const;
 
   // Predicted reward component values after a burn dv (in the environment's dv frame) at candidate k:
   // Pc of the conjunctions still ahead of the observation, fuel used so far plus |dv|, and the
@@ -43,7 +45,6 @@ class BurnEvaluator {
   double fuel_left_mps() const { return fuel_left_mps_; }
 
  private:
-  Vec3 to_inertial(int k, const Vec3& dv) const;
   struct Encounter {
     PredictedConjunction conjunction;
     std::vector<Mat6> phi_from_burn;  // Phi(tca, t_b) for each candidate burn before the TCA
