@@ -20,6 +20,14 @@ long long parse_whole_number(std::string_view text, std::string_view option) {
   }
 }
 
+std::pair<std::string, std::string> split_key_value(std::string_view text, std::string_view option) {
+  const auto eq = text.find('=');
+  if (eq == std::string_view::npos) {
+    throw UsageError(std::string(option) + ": '" + std::string(text) + "' is not key=value");
+  }
+  return {std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
+}
+
 std::vector<double> parse_number_list(std::string_view text, std::string_view option,
                                       const std::vector<std::string>& names) {
   const std::vector<std::string_view> fields = split(text, ',');

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace cambench::cli {
@@ -23,6 +24,8 @@ class UsageError : public std::runtime_error {
 double parse_number(std::string_view text, std::string_view option);
 // A whole number, or a UsageError naming the option.
 long long parse_whole_number(std::string_view text, std::string_view option);
+// `key=value` split at the first '=', or a UsageError naming the option.
+std::pair<std::string, std::string> split_key_value(std::string_view text, std::string_view option);
 // Exactly `names.size()` comma-separated finite numbers; errors name the option and the field.
 std::vector<double> parse_number_list(std::string_view text, std::string_view option,
                                       const std::vector<std::string>& names);

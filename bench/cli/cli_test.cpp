@@ -325,6 +325,9 @@ TEST(CliTest, RunRefusesBadInputAndWritesNothing) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("unknown environment key 'nosie' (valid: dv_frame, pc_method"), std::string::npos)
       << r.err;
+  r = run("run --bank " + good + " --policy noop --env noise --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--env: 'noise' is not key=value"), std::string::npos) << r.err;
   r = run("run --bank " + good + " --policy noop --env f_min=x --out " + out);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("f_min"), std::string::npos) << r.err;

@@ -30,10 +30,9 @@ int run_generate(const GenerateArgs& args) {
   if (threads < 1 || threads > 256) throw UsageError("--threads: must be in 1..256");
   GeneratorOptions options;
   for (const std::string& p : args.params) {
-    const auto eq = p.find('=');
-    if (eq == std::string::npos) throw UsageError("--param: '" + p + "' is not key=value");
+    const auto [key, value] = split_key_value(p, "--param");
     try {
-      options.set(p.substr(0, eq), p.substr(eq + 1));
+      options.set(key, value);
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--param: ") + e.what());
     }

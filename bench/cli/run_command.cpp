@@ -46,11 +46,7 @@ int run_run(const RunArgs& args, const std::string& command_line) {
   if (threads < 1 || threads > 256) throw UsageError("--threads: must be in 1..256");
   o.threads = static_cast<int>(threads);
   o.preset = args.preset;
-  for (const std::string& kv : args.env) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos) throw UsageError("--env: '" + kv + "' is not key=value");
-    o.environment.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  for (const std::string& kv : args.env) o.environment.push_back(split_key_value(kv, "--env"));
   o.out_dir = args.out;
   o.timings = !args.no_timings;
   o.progress = !args.quiet;
