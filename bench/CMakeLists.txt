@@ -11,10 +11,12 @@ configure_file(cli/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cambench_v
 # The runner and reporter: episodes, statistics, CSV tables, provenance.
 add_library(cambench_runner STATIC
   runner/episode_table.cpp
+  runner/files.cpp
   runner/progress.cpp
   runner/reports.cpp
   runner/runner.cpp
-  runner/statistics.cpp)
+  runner/statistics.cpp
+  runner/training.cpp)
 target_include_directories(cambench_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner)
 target_link_libraries(cambench_runner PUBLIC cambench_policies PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
@@ -24,7 +26,8 @@ add_library(cambench_cli STATIC
   cli/import_command.cpp
   cli/pc_command.cpp
   cli/propagate_command.cpp
-  cli/run_command.cpp)
+  cli/run_command.cpp
+  cli/train_command.cpp)
 target_include_directories(cambench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cambench_cli PUBLIC cambench_core cambench_scenarios cambench_runner CLI11::CLI11)
 
@@ -48,9 +51,11 @@ endif()
 if(CAMBENCH_BUILD_BENCHMARKS)
   add_executable(cambench_micro_bench micro/bench_main.cpp micro/propagation_bench.cpp
                  micro/collision_probability_bench.cpp micro/generator_bench.cpp
-                 micro/environment_bench.cpp micro/policy_bench.cpp)
+                 micro/environment_bench.cpp micro/policy_bench.cpp micro/drqn_bench.cpp)
   target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing cambench_scenarios cambench_policies benchmark::benchmark
                         SUNDIALS::cvode)
+  # The DRQN's network internals (policies/drqn/*.h) are private to the policies library.
+  target_include_directories(cambench_micro_bench PRIVATE ${PROJECT_SOURCE_DIR}/policies)
 endif()
 
 if(CAMBENCH_BUILD_TESTS)

@@ -1,6 +1,7 @@
 #include "cambench/core/random.h"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace cambench {
@@ -24,6 +25,21 @@ std::uint64_t derive_seed(std::uint64_t master_seed, std::uint64_t index, std::u
   mixed = splitmix64(state);
   state = mixed ^ purpose;
   return splitmix64(state);
+}
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::string hex64(std::uint64_t value) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
+  return buffer;
 }
 
 Random::Random(std::uint64_t seed) {

@@ -8,6 +8,14 @@
 namespace cambench {
 namespace {
 
+// FNV-1a 64 reference values (the algorithm's published test vectors: "" and "a").
+TEST(RandomTest, Fnv1a64MatchesItsReferenceValues) {
+  EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(hex64(0xaf63dc4c8601ec8cULL), "af63dc4c8601ec8c");
+  EXPECT_EQ(hex64(1), "0000000000000001");
+}
+
 TEST(RandomTest, SplitMix64MatchesItsPublishedSequence) {
   std::uint64_t state = 0;
   EXPECT_EQ(splitmix64(state), 0xe220a8397b1dcdafULL);

@@ -5,6 +5,10 @@ add_library(cambench_policies
   plugin.cpp
   registry.cpp
   cem/cem_planner.cpp
+  drqn/drqn.cpp
+  drqn/episode_replay.cpp
+  drqn/lstm_q_network.cpp
+  drqn/td_learning.cpp
   nlopt/nlopt_planner.cpp
   noop/noop.cpp
   threshold/threshold.cpp
@@ -14,7 +18,7 @@ target_include_directories(cambench_policies
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cambench_policies PUBLIC cambench_core cambench_scenarios ${CMAKE_DL_LIBS}
-                      PRIVATE NLopt::nlopt_cxx)
+                      PRIVATE NLopt::nlopt_cxx nlohmann_json::nlohmann_json)
 set_target_properties(cambench_policies PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME policies)
 
 # The example plug-in, built here for the conformance test (and out of tree by a test of the
@@ -27,7 +31,22 @@ if(CAMBENCH_BUILD_TESTS)
     LIBS cambench_policies cambench_core_testing)
   target_compile_definitions(cambench_policies_test PRIVATE
     CAMBENCH_EXAMPLE_PLUGIN="$<TARGET_FILE:radial_kick>")
+  target_include_directories(cambench_policies_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(cambench_policies_test radial_kick)
+  cambench_add_test(cambench_drqn_test
+    SOURCES drqn/lstm_q_network_test.cpp drqn/memory_task_test.cpp
+    LIBS cambench_policies cambench_core_testing)
+  target_include_directories(cambench_drqn_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+  # The network against PyTorch (python3-torch; skips without it): Q-values through `cambench
+  # q-values`, one learning step's gradients through this helper.
+  add_executable(cambench_drqn_torch_check drqn/torch_check_main.cpp)
+  target_link_libraries(cambench_drqn_torch_check PRIVATE cambench_policies nlohmann_json::nlohmann_json)
+  target_include_directories(cambench_drqn_torch_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME drqn_torch_cross_check
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/drqn/torch_cross_check.py
+                   $<TARGET_FILE:cambench> $<TARGET_FILE:cambench_drqn_torch_check>)
+  set_tests_properties(drqn_torch_cross_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 if(CAMBENCH_BUILD_TESTS)

@@ -7,6 +7,7 @@ void register_builtin_policies(PolicyRegistry& registry) {
   registry.add(threshold_policy_info());
   registry.add(nlopt_policy_info());
   registry.add(cem_policy_info());
+  registry.add(drqn_policy_info());
 }
 
 }  // namespace cambench

@@ -9,5 +9,6 @@ PolicyInfo noop_policy_info();
 PolicyInfo threshold_policy_info();
 PolicyInfo nlopt_policy_info();
 PolicyInfo cem_policy_info();
+PolicyInfo drqn_policy_info();  // declared with its classes in cambench/policies/drqn.h
 
 }  // namespace cambench

@@ -1,13 +1,17 @@
 // The conformance suite every policy passes: each registered one with its defaults (and with
 // info=truth where it has that parameter), and the example plug-in loaded as a plug-in is loaded.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "cambench/core/environment.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/policies/registry.h"
 #include "cambench/scenarios/generator.h"
+#include "drqn/model_file.h"
 
 namespace cambench {
 namespace {
@@ -22,10 +26,29 @@ PolicyRegistry& registry_with_plugin() {
   return *r;
 }
 
+// A drqn model with random weights for the paper preset's 43 features (both presets give the same
+// feature definition). Written to a temporary name and renamed: test processes run in parallel.
+std::string drqn_model_path() {
+  namespace fs = std::filesystem;
+  static const std::string path = [] {
+    const fs::path target = fs::temp_directory_path() / "cambench_conformance_drqn.json";
+    const fs::path tmp = target.string() + "." + std::to_string(::getpid());
+    {
+      std::ofstream out(tmp);
+      out << drqn::model_file_text(drqn::LstmQParameters<float>::initial(43, 32, kDiscreteActionCount, 5),
+                                   EnvironmentOptions::preset_by_name("paper"), DrqnOptions{}, "");
+    }
+    fs::rename(tmp, target);
+    return target.string();
+  }();
+  return path;
+}
+
 std::vector<std::string> specs() {
   std::vector<std::string> out;
   for (const PolicyInfo* p : registry_with_plugin().policies()) {
-    out.push_back(p->name);
+    // drqn runs a trained model (random weights here: the contract is the same).
+    out.push_back(p->name == "drqn" ? "drqn(model=" + drqn_model_path() + ")" : p->name);
     for (const PolicyParameter& q : p->parameters) {
       if (q.name == "info") out.push_back(p->name + "(info=truth)");
     }

@@ -132,4 +132,10 @@ std::unique_ptr<Policy> PolicyRegistry::make(const PolicyConfig& config) const {
   return info->make(config);
 }
 
+std::string PolicyRegistry::describe(const PolicyConfig& config) const {
+  const PolicyInfo* info = find(config.spec().name);
+  if (!info) throw std::invalid_argument("unknown policy '" + config.spec().name + "'");
+  return info->describe ? info->describe(config) : std::string();
+}
+
 }  // namespace cambench

@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "cambench/policies/drqn.h"
+
 namespace cambench {
 namespace {
 
@@ -19,7 +21,7 @@ std::string error_of(const std::function<void()>& f) {
 TEST(PolicyRegistryTest, UnknownNamesAndParametersListTheValidOnes) {
   const PolicyRegistry& r = PolicyRegistry::global();
   EXPECT_EQ(error_of([&] { r.make("nothing"); }),
-            "unknown policy 'nothing' (valid: cem, nlopt, noop, threshold)");
+            "unknown policy 'nothing' (valid: cem, drqn, nlopt, noop, threshold)");
   EXPECT_EQ(error_of([&] { r.make("noop(wait=1)"); }),
             "policy 'noop': unknown parameter 'wait' (valid: wait_days)");
   EXPECT_NE(error_of([&] { r.make("noop(wait_days=soon)"); }).find("wait_days"), std::string::npos);
@@ -38,6 +40,17 @@ TEST(PolicyRegistryTest, PolicyParameterValuesAreChecked) {
             std::string::npos);
   EXPECT_NE(error_of([&] { r.make("cem(elites=100)"); }).find("elites"), std::string::npos);
   EXPECT_NO_THROW(r.make("threshold(direction=-N,pc=1e-5)"));
+  // drqn runs a model; its training parameters belong to `cambench train`.
+  EXPECT_NE(error_of([&] { r.make("drqn"); }).find("parameter 'model' is needed"), std::string::npos);
+  EXPECT_NE(error_of([&] { r.make("drqn(model=m.json,lr=1e-3)"); }).find("'lr' is for training"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              DrqnOptions::from_config(r.configure("drqn(initial_state=random)"));
+            }).find("zero or stored"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { DrqnOptions::from_config(r.configure("drqn(tau=0)")); }).find("tau"),
+            std::string::npos);
+  EXPECT_EQ(DrqnOptions::from_config(r.configure("drqn(lr=1e-3,initial_state=stored)")).learning_rate, 1e-3);
 }
 
 TEST(PolicyRegistryTest, DuplicateAndBadRegistrationsFail) {
@@ -49,7 +62,7 @@ TEST(PolicyRegistryTest, DuplicateAndBadRegistrationsFail) {
                  {{"x", PolicyParameter::Type::kInteger, "1.5", ""}},
                  [](const PolicyConfig&) -> std::unique_ptr<Policy> { return nullptr; }};
   EXPECT_NE(error_of([&] { r.add(bad); }).find("'x'"), std::string::npos);
-  EXPECT_EQ(r.names(), (std::vector<std::string>{"cem", "nlopt", "noop", "threshold"}));
+  EXPECT_EQ(r.names(), (std::vector<std::string>{"cem", "drqn", "nlopt", "noop", "threshold"}));
 }
 
 TEST(PolicyRegistryTest, DefaultsAndGivenValues) {

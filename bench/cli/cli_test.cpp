@@ -377,4 +377,98 @@ TEST(CliTest, RunResumesAfterSigkill) {
   EXPECT_FALSE(std::filesystem::exists(partial));
 }
 
+// The text of a model file from "state_dict" to the next field ("training", sorted after it): the
+// weights, without the provenance that names the date.
+std::string weights_of(const std::string& model) {
+  const auto a = model.find("\"state_dict\"");
+  const auto b = model.find("\"training\"");
+  return a == std::string::npos || b == std::string::npos ? std::string() : model.substr(a, b - a);
+}
+
+// cambench train: a model, training.csv beside it and checkpoints, the same files for the same seed;
+// the model runs as drqn(model=...) in cambench run and answers cambench q-values.
+TEST(CliTest, TrainRunAndQValues) {
+  const std::string bank = temp_path("train_bank") + ".jsonl";
+  ASSERT_EQ(run("generate --count 3 --seed 5 --param window_days=0.2 --out " + bank).exit_code, 0);
+  const std::string spec = "'drqn(hidden=16,batch=4,unroll=4,learning_starts=1,train_every=1)'";
+  const std::string a = temp_path("train_a"), b = temp_path("train_b");
+  for (const std::string& dir : {a, b}) {
+    const Result r =
+        run("train --policy " + spec + " --bank " + bank +
+            " --episodes 6 --seed 1 --checkpoint-every 3 --no-timings --quiet --out " + dir + "/model.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const std::string training = slurp(a + "/training.csv");
+  EXPECT_EQ(training.rfind("episode,scenario_id,return,mean_loss,epsilon,steps,learning_steps,wall_s\n", 0),
+            0u);
+  EXPECT_EQ(std::count(training.begin(), training.end(), '\n'), 7);
+  EXPECT_EQ(training, slurp(b + "/training.csv"));
+  const std::string model = slurp(a + "/model.json");
+  EXPECT_NE(model.find("\"lstm.weight_ih_l0\": [["), std::string::npos);
+  EXPECT_NE(model.find("\"initial_state\": \"zero\""), std::string::npos);
+  EXPECT_FALSE(weights_of(model).empty());
+  EXPECT_EQ(weights_of(model), weights_of(slurp(b + "/model.json")));
+  EXPECT_TRUE(std::filesystem::exists(a + "/checkpoints/episode-000003.json"));
+  EXPECT_FALSE(std::filesystem::exists(a + "/training.csv.partial"));
+
+  const std::string out = temp_path("train_run");
+  Result r = run("run --bank " + bank + " --policy 'drqn(model=" + a +
+                 "/model.json)' --policy noop --quiet --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(slurp(out + "/provenance.json").find("greedy: epsilon 0"), std::string::npos);
+  EXPECT_EQ(first_row_field(slurp(out + "/episodes.csv"), "status"), "ok");
+
+  const std::string features = temp_path("features") + ".csv";
+  {
+    std::ofstream f(features);
+    for (int row = 0; row < 2; ++row) {
+      for (int k = 0; k < 43; ++k) f << (k ? "," : "") << 0.01 * (k + row);
+      f << "\n";
+    }
+  }
+  r = run("q-values --model " + a + "/model.json --input " + features);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);
+  EXPECT_EQ(r.out.rfind("row,greedy_action,q0,q1,", 0), 0u);
+  EXPECT_NE(r.out.find(",q624\n"), std::string::npos);
+  std::ofstream(features, std::ios::app) << "1,2,3\n";
+  r = run("q-values --model " + a + "/model.json --input " + features);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(features + ":3: 3 fields, the model takes 43 features"), std::string::npos) << r.err;
+}
+
+TEST(CliTest, TrainRefusesBadInputAndSweeps) {
+  const std::string bank = temp_path("sweep_bank") + ".jsonl";
+  ASSERT_EQ(run("generate --count 2 --seed 6 --param window_days=0.1 --out " + bank).exit_code, 0);
+  const std::string out = temp_path("sweep");
+  const std::string common = " --bank " + bank + " --episodes 3 --quiet --out " + out + "/model.json";
+  Result r = run("train --policy noop" + common);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("only drqn(...) is trained"), std::string::npos) << r.err;
+  r = run("train --policy 'drqn(model=x.json)'" + common);
+  EXPECT_EQ(r.exit_code, 2);
+  r = run("train --policy 'drqn(lr=-1)'" + common);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("lr must be positive"), std::string::npos) << r.err;
+  r = run("train --policy drqn --sweep lr" + common);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--sweep: 'lr' is not key=value1,value2"), std::string::npos) << r.err;
+  r = run("train --policy drqn --sweep 'hiden=8,16'" + common);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown parameter 'hiden'"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  r = run(
+      "train --policy 'drqn(hidden=8,batch=2,unroll=2,learning_starts=1)' --sweep 'lr=1e-3,1e-2;tau=0.1,1' "
+      "--threads 2 --no-timings" +
+      common);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string sweep = slurp(out + "/sweep.csv");
+  EXPECT_EQ(sweep.rfind("point,lr,tau,policy,final_return,final_loss,wall_s\n0,1e-3,0.1,", 0), 0u) << sweep;
+  EXPECT_EQ(std::count(sweep.begin(), sweep.end(), '\n'), 5);
+  EXPECT_TRUE(std::filesystem::exists(out + "/sweep/3/model.json"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/model.json"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/training.csv"));
+}
+
 }  // namespace

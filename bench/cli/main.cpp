@@ -12,6 +12,7 @@
 #include "pc_command.h"
 #include "propagate_command.h"
 #include "run_command.h"
+#include "train_command.h"
 
 namespace {
 
@@ -33,6 +34,8 @@ int run(int argc, char** argv) {
   for (int k = 0; k < argc; ++k) command_line += (k ? " " : "") + std::string(argv[k]);
   commands["run"] = add_run_command(app, command_line);
   commands["policies"] = add_policies_command(app);
+  commands["train"] = add_train_command(app, command_line);
+  commands["q-values"] = add_q_values_command(app);
 
   try {
     app.parse(argc, argv);

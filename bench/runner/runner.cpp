@@ -1,7 +1,5 @@
 #include "runner.h"
 
-#include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -22,6 +20,7 @@
 #include "cambench/core/random.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/scenarios/scenario.h"
+#include "files.h"
 #include "progress.h"
 #include "reports.h"
 
@@ -38,56 +37,6 @@ constexpr const char* kStateFile = ".cambench-run.json";
 constexpr const char* kEpisodes = "episodes.csv";
 constexpr const char* kPartial = "episodes.csv.partial";
 
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
-std::string hex(std::uint64_t v) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
-  return buffer;
-}
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Writes PATH.tmp and renames it, so that a reader never sees half a file.
-void write_atomically(const fs::path& path, const std::string& content) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << content;
-    out.flush();
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot be written");
-  }
-  fs::rename(tmp, path);
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
-
-std::string host_name() {
-  char buffer[256] = {};
-  if (gethostname(buffer, sizeof buffer - 1) != 0) return "unknown";
-  return buffer;
-}
-
 struct Task {
   std::size_t policy;
   std::size_t scenario;
@@ -96,11 +45,18 @@ struct Task {
 
 // Everything that decides the rows: a resumed run must match it.
 Json run_fingerprint(const RunOptions& o, const std::string& bank_bytes, std::size_t scenarios,
-                     const std::vector<std::string>& policies, const EnvironmentOptions& env) {
+                     const std::vector<std::string>& policies, const std::vector<std::string>& details,
+                     const EnvironmentOptions& env) {
   Json j;
   j["schema"] = "cambench.run/1";
-  j["bank"] = {{"fnv1a64", hex(fnv1a64(bank_bytes))}, {"scenarios", scenarios}};
+  j["bank"] = {{"fnv1a64", hex64(fnv1a64(bank_bytes))}, {"scenarios", scenarios}};
   j["policies"] = policies;
+  // What decides a policy beyond its spec (a model file's hash), for the policies that say.
+  Json d = Json::object();
+  for (std::size_t k = 0; k < policies.size(); ++k) {
+    if (!details[k].empty()) d[policies[k]] = details[k];
+  }
+  j["policy_details"] = std::move(d);
   j["plugins"] = o.plugins;
   j["seeds"] = {{"first", o.first_seed}, {"last", o.last_seed}};
   j["preset"] = o.preset;
@@ -287,6 +243,14 @@ RunReport run_benchmark(const RunOptions& o) {
       throw RunUsageError("--policy: '" + canonical + "' is given twice");
     policies.push_back(canonical);
   }
+  std::vector<std::string> details;
+  for (const PolicyConfig& c : configs) {
+    try {
+      details.push_back(registry.describe(c));
+    } catch (const std::invalid_argument& e) {
+      throw RunUsageError(std::string("--policy: ") + e.what());
+    }
+  }
   EnvironmentOptions env_options;
   try {
     env_options = EnvironmentOptions::preset_by_name(o.preset);
@@ -322,7 +286,7 @@ RunReport run_benchmark(const RunOptions& o) {
 
   // The output folder: new, or a run of this same configuration to resume.
   const fs::path dir(o.out_dir);
-  const Json fingerprint = run_fingerprint(o, bank_bytes, bank.size(), policies, env_options);
+  const Json fingerprint = run_fingerprint(o, bank_bytes, bank.size(), policies, details, env_options);
   const fs::path state = dir / kStateFile, episodes = dir / kEpisodes, partial = dir / kPartial;
   std::vector<EpisodeRow> rows;
   std::uintmax_t valid_bytes = 0;

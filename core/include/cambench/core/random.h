@@ -4,6 +4,8 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
+#include <string_view>
 
 namespace cambench {
 
@@ -14,6 +16,11 @@ std::uint64_t splitmix64(std::uint64_t& state);
 // SplitMix64's mixing, so neighbouring indices or purposes give unrelated streams, and the stream of
 // item k does not depend on how many items there are or which thread draws it.
 std::uint64_t derive_seed(std::uint64_t master_seed, std::uint64_t index, std::uint64_t purpose);
+
+// FNV-1a (64 bit) of bytes: a stable fingerprint of files and ids (not cryptographic), and its
+// 16-digit lower-case hex form.
+std::uint64_t fnv1a64(std::string_view bytes);
+std::string hex64(std::uint64_t value);
 
 class Random {
  public:

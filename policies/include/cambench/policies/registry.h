@@ -43,6 +43,9 @@ struct PolicyInfo {
   std::string doc;
   std::vector<PolicyParameter> parameters;
   std::function<std::unique_ptr<Policy>(const PolicyConfig&)> make;
+  // Optional: what decides a configured policy's behaviour beyond its spec (a model file's hash),
+  // recorded in a run's fingerprint and provenance; empty when nothing does.
+  std::function<std::string(const PolicyConfig&)> describe = nullptr;
 };
 
 class PolicyRegistry {
@@ -60,6 +63,7 @@ class PolicyRegistry {
   PolicyConfig configure(std::string_view spec) const;
   std::unique_ptr<Policy> make(const PolicyConfig& config) const;
   std::unique_ptr<Policy> make(std::string_view spec) const { return make(configure(spec)); }
+  std::string describe(const PolicyConfig& config) const;  // PolicyInfo::describe, or empty
 
  private:
   std::vector<PolicyInfo> policies_;

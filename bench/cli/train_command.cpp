@@ -1,0 +1,169 @@
+#include "train_command.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include "cambench/core/environment.h"
+#include "cambench/core/format.h"
+#include "cambench/core/spec_string.h"
+#include "cambench/policies/drqn.h"
+#include "cambench_version.h"
+#include "cli_common.h"
+#include "training.h"
+
+namespace cambench::cli {
+namespace {
+
+struct TrainArgs {
+  std::string policy = "drqn";
+  std::string bank;
+  std::string episodes = "200";
+  std::string seed = "0";
+  std::string out;
+  std::string preset = "paper";
+  std::vector<std::string> env;
+  std::string checkpoint_every = "50";
+  std::string sweep;
+  std::string threads = "1";
+  bool no_timings = false;
+  bool quiet = false;
+};
+
+int run_train(const TrainArgs& args, const std::string& command_line) {
+  TrainOptions o;
+  o.policy = args.policy;
+  o.bank_path = args.bank;
+  const long long episodes = parse_whole_number(args.episodes, "--episodes");
+  if (episodes < 1 || episodes > 10000000) throw UsageError("--episodes: must be in 1..10000000");
+  o.episodes = static_cast<int>(episodes);
+  const long long seed = parse_whole_number(args.seed, "--seed");
+  if (seed < 0) throw UsageError("--seed: must be >= 0");
+  o.seed = static_cast<std::uint64_t>(seed);
+  o.model_path = args.out;
+  o.preset = args.preset;
+  for (const std::string& kv : args.env) o.environment.push_back(split_key_value(kv, "--env"));
+  const long long every = parse_whole_number(args.checkpoint_every, "--checkpoint-every");
+  if (every < 0) throw UsageError("--checkpoint-every: must be >= 0");
+  o.checkpoint_every = static_cast<int>(every);
+  o.sweep = args.sweep;
+  const long long threads = parse_whole_number(args.threads, "--threads");
+  if (threads < 1 || threads > 256) throw UsageError("--threads: must be in 1..256");
+  o.threads = static_cast<int>(threads);
+  o.timings = !args.no_timings;
+  o.progress = !args.quiet;
+  o.command_line = command_line;
+  o.build = {CAMBENCH_VERSION, CAMBENCH_GIT_COMMIT, CAMBENCH_COMPILER, CAMBENCH_BUILD_TYPE, CAMBENCH_FLAGS};
+  TrainReport report;
+  try {
+    report = run_training(o);
+  } catch (const RunUsageError& e) {
+    throw UsageError(e.what());
+  }
+  std::cerr << "cambench train: " << report.episodes << " episode(s), mean return of the last fifth "
+            << format_double(report.final_return) << "; model " << args.out;
+  if (report.best >= 0) {
+    std::cerr << " (best of " << report.sweep.size()
+              << " sweep points: " << report.sweep[static_cast<std::size_t>(report.best)].policy << ")";
+  }
+  std::cerr << "\n";
+  return kExitOk;
+}
+
+std::string float_text(float v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", static_cast<double>(v));
+  return buffer;
+}
+
+// Feature rows: comma-separated numbers, one row per decision; a first line that is not all numbers
+// is a header and skipped; blank lines are skipped.
+int run_q_values(const std::string& model_path, const std::string& input_path) {
+  DrqnModel model = DrqnModel::load(model_path);
+  std::ifstream in(input_path, std::ios::binary);
+  if (!in) throw std::runtime_error(input_path + ": cannot be read");
+  std::string out = "row,greedy_action";
+  for (int a = 0; a < model.action_count(); ++a) out += ",q" + std::to_string(a);
+  out += "\n";
+  std::string line;
+  int line_number = 0;
+  int row = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const std::vector<std::string_view> fields = split(line, ',');
+    std::vector<double> features;
+    features.reserve(fields.size());
+    bool numbers = true;
+    std::string error;
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      try {
+        features.push_back(parse_finite_double(fields[k], "field " + std::to_string(k + 1)));
+      } catch (const std::invalid_argument& e) {
+        numbers = false;
+        if (error.empty()) error = e.what();
+      }
+    }
+    if (!numbers && line_number == 1 && row == 0) continue;  // a header
+    const std::string where = input_path + ":" + std::to_string(line_number) + ": ";
+    if (!numbers) throw UsageError(where + error);
+    if (static_cast<int>(features.size()) != model.input_size()) {
+      throw UsageError(where + std::to_string(features.size()) + " fields, the model takes " +
+                       std::to_string(model.input_size()) + " features");
+    }
+    const std::vector<float>& q = model.step(features);
+    out += std::to_string(row) + "," + std::to_string(model.greedy_action());
+    for (float v : q) out += "," + float_text(v);
+    out += "\n";
+    ++row;
+  }
+  std::cout << out;
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> add_train_command(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<TrainArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "train", "Train a DRQN on a bank: MODEL.json, training.csv beside it, checkpoints/ (and sweep.csv)");
+  cmd->add_option("--policy", args->policy,
+                  "drqn spec with training parameters, e.g. drqn(lr=1e-4,batch=50)");
+  cmd->add_option("--bank", args->bank, "Scenario bank (JSON Lines); episodes cycle through it")->required();
+  cmd->add_option("--episodes", args->episodes, "Training episodes (default 200, the paper's)");
+  cmd->add_option("--seed", args->seed,
+                  "Master seed: initial weights, noise, exploration, replay (default 0)");
+  cmd->add_option("--out", args->out, "Model file to write (JSON, PyTorch state_dict layout)")->required();
+  cmd->add_option(
+      "--preset", args->preset,
+      "Environment preset: " + join_names(EnvironmentOptions::preset_names()) + " (default paper)");
+  cmd->add_option("--env", args->env,
+                  "Environment override key=value (repeatable): " + join_names(EnvironmentOptions::keys()));
+  cmd->add_option("--checkpoint-every", args->checkpoint_every,
+                  "Write checkpoints/episode-N.json every N episodes (default 50; 0: none)");
+  cmd->add_option("--sweep", args->sweep,
+                  "Grid search, e.g. \"lr=1e-4,1e-3;batch=50,100\": one training per point under sweep/, "
+                  "sweep.csv, and the best point's model as --out");
+  cmd->add_option("--threads", args->threads, "Sweep points trained at once (default 1)");
+  cmd->add_flag("--no-timings", args->no_timings,
+                "Leave wall_s empty, so that the CSVs are byte-reproducible");
+  cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
+  return [args, command_line] { return run_train(*args, command_line); };
+}
+
+std::function<int()> add_q_values_command(CLI::App& app) {
+  auto model = std::make_shared<std::string>();
+  auto input = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand(
+      "q-values",
+      "A model's Q-values for rows of features (CSV), the recurrent state carried from row to row");
+  cmd->add_option("--model", *model, "Model file written by cambench train")->required();
+  cmd->add_option("--input", *input, "CSV of feature rows (a header line is allowed)")->required();
+  return [model, input] { return run_q_values(*model, *input); };
+}
+
+}  // namespace cambench::cli

@@ -1,0 +1,96 @@
+// DRQN speed (issue targets: a learning step, batch 64 x unroll 32, hidden 128, 625 actions, <= 10 ms
+// on one core; a greedy act <= 10 us). Inputs are the paper preset's 43 relative features (3 slots).
+// bench/drqn_torch_bench.py times the same learning step in PyTorch.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // Eigen's AVX-512 code, see lstm_q_network.cpp
+#endif
+
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "cambench/core/environment.h"
+#include "cambench/core/random.h"
+#include "cambench/policies/drqn.h"
+#include "drqn/lstm_q_network.h"
+#include "drqn/model_file.h"
+#include "drqn/td_learning.h"
+
+namespace cambench {
+namespace {
+
+constexpr int kInputs = 43;
+constexpr int kHidden = 128;
+
+drqn::SequenceBatch<float> random_batch(int batch, int steps) {
+  Random r(3);
+  drqn::SequenceBatch<float> b;
+  b.batch = batch;
+  b.steps = steps;
+  b.initial = drqn::LstmState<float>::zeros(kHidden, batch);
+  b.inputs = drqn::MatrixX<float>(kInputs, (steps + 1) * batch);
+  for (Eigen::Index k = 0; k < b.inputs.size(); ++k) b.inputs.data()[k] = static_cast<float>(r.normal());
+  for (int k = 0; k < steps * batch; ++k) {
+    b.actions.push_back(static_cast<int>(r.next_u64() % kDiscreteActionCount));
+    b.rewards.push_back(static_cast<float>(r.normal()));
+    b.terminal.push_back(k >= (steps - 1) * batch ? 1 : 0);
+    b.valid.push_back(1);
+  }
+  return b;
+}
+
+// One learning step: TD targets from the target network, loss and BPTT, gradient clipping, Adam and
+// the soft target update.
+void BM_DrqnTrainStep(benchmark::State& state) {
+  const int batch = static_cast<int>(state.range(0));
+  const int steps = static_cast<int>(state.range(1));
+  const bool double_dqn = state.range(2) != 0;
+  auto online = drqn::LstmQParameters<float>::initial(kInputs, kHidden, kDiscreteActionCount, 1);
+  auto target = drqn::LstmQParameters<float>::initial(kInputs, kHidden, kDiscreteActionCount, 2);
+  auto grads = drqn::LstmQParameters<float>::zeros(kInputs, kHidden, kDiscreteActionCount);
+  drqn::Adam<float> adam(online, {});
+  const drqn::SequenceBatch<float> b = random_batch(batch, steps);
+  drqn::TdOptions td;
+  td.double_dqn = double_dqn;
+  drqn::TdWorkspace<float> workspace;
+  for (auto _ : state) {
+    grads.set_zero();
+    const drqn::TdResult r = drqn::td_loss_and_gradient(online, target, b, td, &grads, &workspace);
+    drqn::clip_gradient_norm(10.0, &grads);
+    adam.step(grads, &online);
+    drqn::soft_update(online, 0.1, &target);
+    benchmark::DoNotOptimize(r.loss);
+  }
+  state.SetItemsProcessed(state.iterations() * batch * steps);
+}
+BENCHMARK(BM_DrqnTrainStep)
+    ->Args({64, 32, 0})
+    ->Args({64, 32, 1})
+    ->Args({100, 32, 0})
+    ->Unit(benchmark::kMillisecond);
+
+// A greedy decision of a loaded model: one LSTM step and the head, argmax.
+void BM_DrqnAct(benchmark::State& state) {
+  const auto p = drqn::LstmQParameters<float>::initial(kInputs, kHidden, kDiscreteActionCount, 4);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "cambench_bench_drqn_model.json").string();
+  {
+    std::ofstream out(path);
+    out << drqn::model_file_text(p, EnvironmentOptions::preset_by_name("paper"), DrqnOptions{}, "");
+  }
+  DrqnModel model = DrqnModel::load(path);
+  std::filesystem::remove(path);
+  std::vector<double> features(kInputs);
+  Random r(5);
+  for (double& f : features) f = r.normal();
+  for (auto _ : state) {
+    model.step(features);
+    benchmark::DoNotOptimize(model.greedy_action());
+  }
+}
+BENCHMARK(BM_DrqnAct)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace cambench

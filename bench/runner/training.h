@@ -1,0 +1,55 @@
+// `cambench train`: trains a DRQN on a bank and writes the model file, training.csv beside it and
+// periodic checkpoints; with a sweep, one training per grid point, sweep.csv, and the best point's
+// model as the result.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "runner.h"
+
+namespace cambench {
+
+struct TrainOptions {
+  std::string policy = "drqn";  // a drqn spec with training parameters
+  std::string bank_path;
+  int episodes = 200;
+  std::uint64_t seed = 0;
+  std::string model_path;  // MODEL.json; training.csv, checkpoints/ and sweep/ go beside it
+  std::string preset = "paper";
+  std::vector<std::pair<std::string, std::string>> environment;
+  int checkpoint_every = 50;  // episodes; 0: none
+  // Grid search: "key=v1,v2;key2=w1,w2" over drqn parameters (every combination).
+  std::string sweep;
+  int threads = 1;      // sweep points trained at once (each is deterministic on its own)
+  bool timings = true;  // false: training.csv's wall_s left empty (byte-reproducible files)
+  bool progress = true;
+  std::string command_line;
+  BuildInfo build;
+};
+
+struct SweepPoint {
+  std::vector<std::pair<std::string, std::string>> values;  // the swept keys' values
+  std::string policy;                                       // the full spec trained
+  double final_return = 0.0;                                // mean return over the last fifth of the episodes
+  double final_loss = 0.0;  // mean of the episodes' mean losses there (NaN without learning)
+  double wall_s = 0.0;
+};
+
+struct TrainReport {
+  int episodes = 0;
+  double final_return = 0.0;
+  std::vector<SweepPoint> sweep;  // empty without --sweep
+  int best = -1;                  // index into sweep
+};
+
+// Throws RunUsageError for bad options (exit 2), std::runtime_error for failures.
+TrainReport run_training(const TrainOptions& options);
+
+// The grid of a --sweep text, in row-major order (the last key varies fastest); throws RunUsageError
+// naming the malformed part.
+std::vector<std::vector<std::pair<std::string, std::string>>> parse_sweep(const std::string& text);
+
+}  // namespace cambench

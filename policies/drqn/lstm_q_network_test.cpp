@@ -1,0 +1,194 @@
+// The DRQN network's hand-written backpropagation against central finite differences in double, for
+// every parameter, and the optimiser and target updates against their formulas.
+// GCC 12 warns "may be used uninitialized" inside Eigen's AVX-512 packet code (Eigen/src/Core/arch/
+// AVX512/PacketMath.h) instantiated by these float products; the code is Eigen's, not ours.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+#include "drqn/lstm_q_network.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cambench/core/random.h"
+#include "drqn/td_learning.h"
+
+namespace cambench::drqn {
+namespace {
+
+constexpr int kInput = 5;
+constexpr int kHidden = 4;
+constexpr int kActions = 7;
+
+// A batch exercising everything the loss handles: burn-in with steps before the episode's start, a
+// stored initial state, terminal transitions and padding.
+SequenceBatch<double> random_batch(int batch, int steps, int burn_in, std::uint64_t seed) {
+  Random r(seed);
+  SequenceBatch<double> b;
+  b.batch = batch;
+  b.steps = steps;
+  b.burn_in = burn_in;
+  b.initial = LstmState<double>::zeros(kHidden, batch);
+  for (Eigen::Index k = 0; k < b.initial.h.size(); ++k) {
+    b.initial.h.data()[k] = 0.5 * r.normal();
+    b.initial.c.data()[k] = r.normal();
+  }
+  b.burn_in_inputs = MatrixX<double>(kInput, burn_in * batch);
+  for (Eigen::Index k = 0; k < b.burn_in_inputs.size(); ++k) b.burn_in_inputs.data()[k] = r.normal();
+  for (int k = 0; k < burn_in * batch; ++k) b.burn_in_valid.push_back(k >= batch || k % 2 == 1 ? 1 : 0);
+  b.inputs = MatrixX<double>(kInput, (steps + 1) * batch);
+  for (Eigen::Index k = 0; k < b.inputs.size(); ++k) b.inputs.data()[k] = r.normal();
+  for (int t = 0; t < steps; ++t) {
+    for (int j = 0; j < batch; ++j) {
+      b.actions.push_back(static_cast<int>(r.next_u64() % kActions));
+      b.rewards.push_back(2.0 * r.normal());
+      // Sequence 0 ends one step early (then padding), sequence 1 at its last step.
+      const bool end0 = j == 0 && t == steps - 2;
+      const bool end1 = j == 1 && t == steps - 1;
+      b.terminal.push_back(end0 || end1 ? 1 : 0);
+      b.valid.push_back(j == 0 && t == steps - 1 ? 0 : 1);
+    }
+  }
+  return b;
+}
+
+LstmQParameters<double> random_parameters(std::uint64_t seed) {
+  return LstmQParameters<double>::initial(kInput, kHidden, kActions, seed);
+}
+
+// Relative error; below 1e-6 (a loss of order 1) the difference itself must be under 1e-12.
+double relative_error(double a, double b) {
+  return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-6});
+}
+
+template <typename Loss>
+void expect_gradient_matches(LstmQParameters<double> p, const LstmQParameters<double>& grads, Loss loss) {
+  LstmQParameters<double> g = grads;
+  auto pv = p.views();
+  auto gv = g.views();
+  int checked = 0;
+  double worst = 0.0;
+  for (std::size_t a = 0; a < pv.size(); ++a) {
+    for (Eigen::Index k = 0; k < pv[a].rows * pv[a].cols; ++k) {
+      const double saved = pv[a].data[k];
+      // Five-point central difference: truncation O(h^4), so h can be large enough that rounding
+      // stays far below the tolerance.
+      const double h = 1e-3 * std::max(1.0, std::abs(saved));
+      const auto at = [&](double x) {
+        pv[a].data[k] = x;
+        return loss(p);
+      };
+      const double numeric =
+          (-at(saved + 2 * h) + 8 * at(saved + h) - 8 * at(saved - h) + at(saved - 2 * h)) / (12 * h);
+      pv[a].data[k] = saved;
+      const double err = relative_error(gv[a].data[k], numeric);
+      worst = std::max(worst, err);
+      EXPECT_LE(err, 1e-6) << pv[a].name << "[" << k << "]: analytic " << gv[a].data[k] << ", numeric "
+                           << numeric;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, static_cast<int>(p.size()));
+  ::testing::Test::RecordProperty("worst_relative_error", std::to_string(worst));
+}
+
+class TdGradientTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(TdGradientTest, EveryParameterMatchesFiniteDifferences) {
+  const LstmQParameters<double> online = random_parameters(1);
+  const LstmQParameters<double> target = random_parameters(2);
+  const SequenceBatch<double> batch = random_batch(3, 6, 2, 3);
+  TdOptions options;
+  options.double_dqn = GetParam();
+  options.huber_delta = 1.5;  // both branches of the Huber loss occur with these rewards
+  LstmQParameters<double> grads = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
+  const TdResult result = td_loss_and_gradient(online, target, batch, options, &grads);
+  EXPECT_EQ(result.transitions, 3 * 6 - 1);
+  EXPECT_NEAR(result.loss, td_loss(online, target, batch, options), 1e-12);
+  expect_gradient_matches(online, grads, [&](const LstmQParameters<double>& p) {
+    return td_loss(p, target, batch, options, &online);
+  });
+}
+
+INSTANTIATE_TEST_SUITE_P(PlainAndDoubleDqn, TdGradientTest, ::testing::Bool());
+
+// A loss on every Q-value (the dense head path) through a long sequence.
+TEST(LstmGradientTest, DenseHeadThroughTime) {
+  const LstmQParameters<double> p0 = random_parameters(4);
+  const int steps = 9;
+  const int batch = 2;
+  Random r(5);
+  MatrixX<double> inputs(kInput, steps * batch);
+  for (Eigen::Index k = 0; k < inputs.size(); ++k) inputs.data()[k] = r.normal();
+  MatrixX<double> weights(kActions, steps * batch);
+  for (Eigen::Index k = 0; k < weights.size(); ++k) weights.data()[k] = r.normal();
+  const auto loss = [&](const LstmQParameters<double>& p) {
+    LstmTrace<double> trace;
+    lstm_forward(p, inputs, steps, LstmState<double>::zeros(kHidden, batch), &trace);
+    return (weights.array() * head_forward<double>(p, trace.outputs()).array()).sum();
+  };
+  LstmTrace<double> trace;
+  lstm_forward(p0, inputs, steps, LstmState<double>::zeros(kHidden, batch), &trace);
+  LstmQParameters<double> grads = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
+  const MatrixX<double> d_hidden = head_backward<double>(p0, trace.outputs(), weights, &grads);
+  lstm_backward(p0, inputs, trace, d_hidden, &grads);
+  expect_gradient_matches(p0, grads, loss);
+}
+
+TEST(LstmForwardTest, StepByStepEqualsTheSequenceAndFloatAgreesWithDouble) {
+  const LstmQParameters<double> p = random_parameters(6);
+  const LstmQParameters<float> pf = p.cast<float>();
+  const int steps = 20;
+  Random r(7);
+  MatrixX<double> inputs(kInput, steps);
+  for (Eigen::Index k = 0; k < inputs.size(); ++k) inputs.data()[k] = r.normal();
+  LstmTrace<double> trace;
+  lstm_forward(p, inputs, steps, LstmState<double>::zeros(kHidden, 1), &trace);
+  LstmState<double> state = LstmState<double>::zeros(kHidden, 1);
+  LstmState<float> state_f = LstmState<float>::zeros(kHidden, 1);
+  for (int t = 0; t < steps; ++t) {
+    lstm_step(p, MatrixX<double>(inputs.col(t)), &state);
+    lstm_step(pf, MatrixX<float>(inputs.col(t).cast<float>()), &state_f);
+    EXPECT_LE((state.h - trace.outputs().col(t)).norm(), 1e-15);
+    EXPECT_LE((state.h - state_f.h.cast<double>()).norm(), 1e-6);
+  }
+  // Hidden outputs are bounded by |o tanh(c)| < 1.
+  EXPECT_LT(trace.outputs().cwiseAbs().maxCoeff(), 1.0);
+}
+
+TEST(AdamTest, FirstStepsFollowTorchFormula) {
+  LstmQParameters<double> p = random_parameters(8);
+  const LstmQParameters<double> start = p;
+  LstmQParameters<double> g = random_parameters(9);
+  Adam<double>::Options o;
+  o.learning_rate = 1e-3;
+  Adam<double> adam(p, o);
+  adam.step(g, &p);
+  // Step 1: m_hat = g, v_hat = g^2, so each parameter moves by lr * g / (|g| + eps).
+  const double expected =
+      start.weight_hh(3, 2) - 1e-3 * g.weight_hh(3, 2) / (std::abs(g.weight_hh(3, 2)) + 1e-8);
+  EXPECT_NEAR(p.weight_hh(3, 2), expected, 1e-15);
+  // Step 2 with the same gradient: the moments stay g and g^2 after bias correction.
+  const double before = p.head_bias[4];
+  adam.step(g, &p);
+  EXPECT_NEAR(p.head_bias[4], before - 1e-3 * g.head_bias[4] / (std::abs(g.head_bias[4]) + 1e-8), 1e-15);
+  EXPECT_EQ(adam.steps(), 2);
+}
+
+TEST(TargetUpdateTest, SoftUpdateAndClipping) {
+  const LstmQParameters<double> online = random_parameters(10);
+  LstmQParameters<double> target = random_parameters(11);
+  const double before = target.weight_ih(1, 1);
+  soft_update(online, 0.1, &target);
+  EXPECT_NEAR(target.weight_ih(1, 1), 0.1 * online.weight_ih(1, 1) + 0.9 * before, 1e-15);
+
+  LstmQParameters<double> g = random_parameters(12);
+  const double norm = clip_gradient_norm(0.5, &g);
+  EXPECT_GT(norm, 0.5);
+  EXPECT_NEAR(clip_gradient_norm(0.0, &g), 0.5, 1e-6);
+}
+
+}  // namespace
+}  // namespace cambench::drqn

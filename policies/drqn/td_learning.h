@@ -1,0 +1,68 @@
+// One DRQN learning step's arithmetic: the Huber loss on the TD errors of a batch of replayed
+// subsequences and its gradient with respect to the online network (the target network is held
+// fixed, as in DQN).
+#pragma once
+
+#include <vector>
+
+#include "drqn/lstm_q_network.h"
+
+namespace cambench::drqn {
+
+// B subsequences of `steps` transitions each, with `burn_in` steps before them. Column of sequence b
+// at step t: t * batch + b.
+template <typename Scalar>
+struct SequenceBatch {
+  int batch = 0;
+  int steps = 0;              // transitions with a loss (the unroll length)
+  int burn_in = 0;            // steps run before, without a loss, to warm the recurrent state up
+  LstmState<Scalar> initial;  // H x B: zero, or the state stored when the burn-in's first step was acted on
+  MatrixX<Scalar> burn_in_inputs;  // I x (burn_in B)
+  // Burn-in steps before the episode's start (a sequence starting near it) leave the state as is.
+  std::vector<char> burn_in_valid;  // burn_in B
+  MatrixX<Scalar>
+      inputs;  // I x ((steps + 1) B): observations o_s .. o_{s+steps} (the last for bootstrapping)
+  std::vector<int> actions;     // steps B
+  std::vector<Scalar> rewards;  // steps B
+  std::vector<char> terminal;   // steps B: the episode ended with this transition (no bootstrap)
+  std::vector<char> valid;      // steps B: 0 past the episode's end (padding)
+};
+
+struct TdOptions {
+  double gamma = 0.99;
+  double huber_delta = 1.0;
+  bool double_dqn = false;  // the next action chosen by the online network, valued by the target
+};
+
+struct TdResult {
+  double loss = 0.0;  // mean Huber loss over the valid transitions
+  int transitions = 0;
+  double mean_q = 0.0;  // mean Q of the actions taken
+};
+
+// The buffers of a learning step, kept between steps: reallocating these megabytes every step cost
+// a fifth of the step in page faults.
+template <typename Scalar>
+struct TdWorkspace {
+  LstmTrace<Scalar> online;
+  LstmTrace<Scalar> target;
+  MatrixX<Scalar> next_target_q;  // A x (T B)
+  MatrixX<Scalar> next_online_q;  // double DQN only
+  MatrixX<Scalar> d_outputs;      // H x ((T + 1) B)
+};
+
+// Loss and gradient (added to `grads`, which the caller zeroes) of the online network. No gradient
+// flows into the burn-in.
+template <typename Scalar>
+TdResult td_loss_and_gradient(const LstmQParameters<Scalar>& online, const LstmQParameters<Scalar>& target,
+                              const SequenceBatch<Scalar>& batch, const TdOptions& options,
+                              LstmQParameters<Scalar>* grads, TdWorkspace<Scalar>* workspace = nullptr);
+
+// The same loss without the gradient (finite-difference tests). The gradient stops at the burn-in
+// (its state is an input, as in R2D2), so the burn-in runs with `burn_in_online` (default: online).
+template <typename Scalar>
+double td_loss(const LstmQParameters<Scalar>& online, const LstmQParameters<Scalar>& target,
+               const SequenceBatch<Scalar>& batch, const TdOptions& options,
+               const LstmQParameters<Scalar>* burn_in_online = nullptr);
+
+}  // namespace cambench::drqn

@@ -1,0 +1,117 @@
+// The DRQN of the reference paper (SPEC §15): an LSTM Q-network over the environment's learning
+// features, trained by episodic replay, and its model files (PyTorch state_dict names and layout,
+// SPEC §11). The policy `drqn(model=FILE)` acts greedily with a trained model; `cambench train`
+// drives DrqnTrainer.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cambench/core/environment.h"
+#include "cambench/core/scenario.h"
+#include "cambench/policies/registry.h"
+
+namespace cambench {
+
+// Hyperparameters. Defaults are the paper's (Tables 2-3) where it gives them; the rest are stated.
+struct DrqnOptions {
+  int hidden = 128;
+  double learning_rate = 1e-4;
+  int batch = 0;  // sequences per learning step; 0: 50 on one scenario, 100 on several (the paper's two)
+  int replay_episodes = 1000;
+  double tau = 0.1;  // target <- tau online + (1 - tau) target after every learning step
+  double gamma = 0.99;
+  int unroll = 32;            // transitions per replayed sequence (the paper does not say)
+  int burn_in = 0;            // steps replayed before them without a loss, to warm the state up
+  bool stored_state = false;  // initial state of a sequence: the one stored while acting, else zero
+  bool double_dqn = false;
+  double huber_delta = 1.0;
+  double max_grad_norm = 10.0;  // 0: no clipping
+  double reward_scale = 0.01;   // the network learns reward * scale (Space Navigator's rewards reach 1e4)
+  double epsilon_start = 1.0;
+  double epsilon_end = 0.05;
+  double epsilon_decay = 0.5;  // fraction of the episodes over which epsilon falls linearly
+  int train_every = 4;         // environment steps per learning step
+  int learning_starts = 2;     // episodes in the replay before learning starts
+
+  // The drqn policy's parameters besides `model`, in spec syntax (names as in `drqn(...)`).
+  static std::vector<PolicyParameter> parameters();
+  static DrqnOptions from_config(const PolicyConfig& config);
+  bool IsValid(std::string* error) const;
+};
+
+// One row of training.csv.
+struct DrqnEpisodeRecord {
+  int episode = 0;
+  std::string scenario_id;
+  double episode_return = 0.0;  // the environment's reward (unscaled)
+  double mean_loss = 0.0;       // over this episode's learning steps; NaN when there was none
+  double epsilon = 0.0;
+  int steps = 0;
+  long long learning_steps = 0;  // cumulative
+  double wall_s = 0.0;           // since training began
+};
+std::string drqn_training_header();
+std::string drqn_training_line(const DrqnEpisodeRecord& record, bool timings);
+
+class DrqnTrainer {
+ public:
+  // Episodes cycle through `bank` in a seeded order reshuffled every pass; the observation noise of
+  // episode e and every random choice derive from `seed`. Throws std::invalid_argument for invalid
+  // options, an empty bank or a scenario the environment cannot run.
+  DrqnTrainer(std::vector<Scenario> bank, EnvironmentOptions environment, DrqnOptions options,
+              std::uint64_t seed, int episodes);
+  ~DrqnTrainer();
+  DrqnTrainer(const DrqnTrainer&) = delete;
+  DrqnTrainer& operator=(const DrqnTrainer&) = delete;
+
+  // Plays the next episode (epsilon-greedy), learning as it goes.
+  DrqnEpisodeRecord run_episode();
+  int episodes_done() const;
+  const DrqnOptions& options() const;  // with batch resolved
+
+  // The model file (SPEC §11) of the online network now: weights, hyperparameters, the feature
+  // definition (every environment key) and `provenance` (a JSON object text) under "training".
+  std::string model_json(std::string_view provenance_json) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A trained network loaded from its file, acting on feature vectors with its recurrent state.
+class DrqnModel {
+ public:
+  // Throws std::runtime_error naming the file and the field that is missing or malformed.
+  static DrqnModel load(const std::string& path);
+  static DrqnModel parse(std::string_view json_text, const std::string& path);
+  ~DrqnModel();
+  DrqnModel(DrqnModel&&) noexcept;
+  DrqnModel& operator=(DrqnModel&&) noexcept;
+
+  int input_size() const;
+  int hidden_size() const;
+  int action_count() const;
+  // The environment keys the model was trained with (its feature definition).
+  const std::vector<std::pair<std::string, std::string>>& environment() const;
+  // Empty when `options` produce the features this model was trained on, else what differs.
+  std::string feature_mismatch(const EnvironmentOptions& options) const;
+  const std::string& file_hash() const;  // FNV-1a 64 of the file's bytes, hex
+
+  void reset_state();
+  // Advances the state by one feature vector and returns the Q-values of every action.
+  const std::vector<float>& step(const std::vector<double>& features);
+  int greedy_action() const;  // of the last step (lowest index among ties)
+
+ private:
+  DrqnModel();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+PolicyInfo drqn_policy_info();
+
+}  // namespace cambench
