@@ -34,7 +34,7 @@ if(CAMBENCH_BUILD_TESTS)
   target_include_directories(cambench_policies_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(cambench_policies_test radial_kick)
   cambench_add_test(cambench_drqn_test
-    SOURCES drqn/lstm_q_network_test.cpp drqn/memory_task_test.cpp
+    SOURCES drqn/lstm_q_network_test.cpp drqn/memory_task_test.cpp drqn/model_file_test.cpp
     LIBS cambench_policies cambench_core_testing)
   target_include_directories(cambench_drqn_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -525,6 +525,16 @@ DrqnModel DrqnModel::load(const std::string& path) {
 
 namespace {
 
+// "FILE: field 'WHERE' WHAT", the loader's one error form.
+[[noreturn]] void field_error(const std::string& path, std::string_view where, std::string_view what) {
+  std::string m = path;
+  m += ": field '";
+  m += where;
+  m += "' ";
+  m += what;
+  throw std::runtime_error(m);
+}
+
 std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::string& path) {
   Json j;
   try {
@@ -563,20 +573,23 @@ std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::
     const bool matrix = v.cols > 1 || std::string_view(v.name).find("weight") != std::string_view::npos;
     const std::string shape = shape_text(v.rows, v.cols, matrix);
     if (!a.is_array() || static_cast<Eigen::Index>(a.size()) != v.rows)
-      throw std::runtime_error(path + ": field '" + where + "' must have shape " + shape);
+      field_error(path, where, "must have shape " + shape);
     for (Eigen::Index r = 0; r < v.rows; ++r) {
       const Json& row = a[static_cast<std::size_t>(r)];
+      const bool row_ok = !matrix || (row.is_array() && static_cast<Eigen::Index>(row.size()) == v.cols);
       for (Eigen::Index c = 0; c < v.cols; ++c) {
-        const Json& x = matrix ? (row.is_array() && static_cast<Eigen::Index>(row.size()) == v.cols
-                                      ? row[static_cast<std::size_t>(c)]
-                                      : Json())
-                               : row;
-        if (!x.is_number() || !std::isfinite(x.get<double>())) {
-          throw std::runtime_error(path + ": field '" + where + "' row " + std::to_string(r) + ": expected " +
-                                   (matrix ? std::to_string(v.cols) + " finite numbers" : "a finite number") +
-                                   " (shape " + shape + ")");
+        const Json* x = !row_ok ? nullptr : matrix ? &row[static_cast<std::size_t>(c)] : &row;
+        if (!x || !x->is_number() || !std::isfinite(x->get<double>())) {
+          std::string what = "row ";
+          what += std::to_string(r);
+          what += matrix ? ": expected " + std::to_string(v.cols) + " finite numbers"
+                         : std::string(": expected a finite number");
+          what += " (shape ";
+          what += shape;
+          what += ')';
+          field_error(path, where, what);
         }
-        out(r, c) = static_cast<float>(x.get<double>());
+        out(r, c) = static_cast<float>(x->get<double>());
       }
     }
   }
@@ -586,8 +599,7 @@ std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::
   const Json& env = field(features, "environment", "features.");
   if (!env.is_object()) throw std::runtime_error(path + ": field 'features.environment' must be an object");
   for (const auto& [key, value] : env.items()) {
-    if (!value.is_string())
-      throw std::runtime_error(path + ": field 'features.environment." + key + "' must be a string");
+    if (!value.is_string()) field_error(path, "features.environment." + key, "must be a string");
     loaded->environment.emplace_back(key, value.get<std::string>());
   }
   loaded->hash = hex64(fnv1a64(text));
@@ -632,7 +644,13 @@ std::string DrqnModel::feature_mismatch(const EnvironmentOptions& options) const
     }
     for (const auto& [k, v] : now) {
       if (k == key && v != trained) {
-        out += (out.empty() ? "" : ", ") + std::string(key) + "=" + v + " (trained with " + trained + ")";
+        if (!out.empty()) out += ", ";
+        out += key;
+        out += '=';
+        out += v;
+        out += " (trained with ";
+        out += trained;
+        out += ')';
       }
     }
   }

@@ -3,7 +3,9 @@
 
 1. Q-values: random weights written as a cambench model file, random feature rows; `cambench q-values`
    (state carried from row to row) against torch.nn.LSTM + torch.nn.Linear.
-2. One learning step: the Huber TD loss of a replayed batch (terminal transitions, padding) and its
+2. The other way: a model trained by `cambench train`, loaded into torch by load_in_torch.py (the
+   loader docs/drqn.md shows), gives the Q-values `cambench q-values` prints.
+3. One learning step: the Huber TD loss of a replayed batch (terminal transitions, padding) and its
    gradient for every parameter, cambench's (cambench_drqn_torch_check) against torch's autograd,
    for plain and double DQN targets.
 
@@ -82,6 +84,31 @@ def check_q_values(cambench, tmp):
     return err <= 1e-5 and agree == 40
 
 
+def check_trained_model_in_torch(cambench, tmp):
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from load_in_torch import load_drqn
+    bank, model = os.path.join(tmp, "bank.jsonl"), os.path.join(tmp, "trained", "model.json")
+    subprocess.run([cambench, "generate", "--count", "2", "--seed", "3", "--param", "window_days=0.1",
+                    "--out", bank], check=True, capture_output=True)
+    subprocess.run([cambench, "train", "--policy", "drqn(hidden=32,batch=4,unroll=4,learning_starts=1)",
+                    "--bank", bank, "--episodes", "4", "--quiet", "--out", model], check=True, capture_output=True)
+    lstm, head = load_drqn(model)
+    torch.manual_seed(3)
+    x = torch.randn(12, 1, lstm.input_size)
+    features = os.path.join(tmp, "trained_features.csv")
+    with open(features, "w") as f:
+        for row in x[:, 0, :].tolist():
+            f.write(",".join(repr(v) for v in row) + "\n")
+    out = subprocess.run([cambench, "q-values", "--model", model, "--input", features],
+                         check=True, capture_output=True, text=True).stdout.splitlines()
+    ours = torch.tensor([[float(v) for v in line.split(",")[2:]] for line in out[1:]])
+    with torch.no_grad():
+        theirs = head(lstm(x)[0])[:, 0, :]
+    err = worst(ours, theirs)
+    print(f"trained model loaded with load_in_torch.py: worst error {err:.2e} of max |Q| over 12 rows")
+    return err <= 1e-5
+
+
 def check_gradients(helper, tmp, double_dqn):
     torch.manual_seed(2)
     online, target = Network(), Network()
@@ -147,6 +174,7 @@ def main():
     torch.set_num_threads(1)
     with tempfile.TemporaryDirectory() as tmp:
         ok = check_q_values(cambench, tmp)
+        ok = check_trained_model_in_torch(cambench, tmp) and ok
         ok = check_gradients(helper, tmp, False) and ok
         ok = check_gradients(helper, tmp, True) and ok
     print("OK" if ok else "FAILED")
