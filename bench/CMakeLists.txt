@@ -15,6 +15,7 @@ add_library(cambench_runner STATIC
   runner/progress.cpp
   runner/reports.cpp
   runner/runner.cpp
+  runner/reproduce.cpp
   runner/statistics.cpp
   runner/training.cpp)
 target_include_directories(cambench_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner)
@@ -27,9 +28,12 @@ add_library(cambench_cli STATIC
   cli/pc_command.cpp
   cli/propagate_command.cpp
   cli/run_command.cpp
+  cli/reproduce_command.cpp
   cli/train_command.cpp)
 target_include_directories(cambench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cambench_cli PUBLIC cambench_core cambench_scenarios cambench_runner CLI11::CLI11)
+# reproduce runs the analysis scripts of this source tree unless told another folder.
+target_compile_definitions(cambench_cli PRIVATE CAMBENCH_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis")
 
 add_executable(cambench cli/main.cpp)
 target_link_libraries(cambench PRIVATE cambench_cli)
@@ -65,7 +69,16 @@ if(CAMBENCH_BUILD_TESTS)
   # The plug-in tutorial shows the example plug-in's files; they must be the files.
   add_test(NAME docs_embedded_files
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/check_embedded_files.py ${PROJECT_SOURCE_DIR}
-                   ${PROJECT_SOURCE_DIR}/docs/plugins.md)
+                   ${PROJECT_SOURCE_DIR}/docs/plugins.md ${PROJECT_SOURCE_DIR}/docs/drqn.md)
+  # The user guide's examples, run as written.
+  add_test(NAME docs_guide_examples
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/run_examples.py $<TARGET_FILE:cambench>
+                   ${CAMBENCH_SHARED_DIR} ${PROJECT_SOURCE_DIR}/docs/guide.md)
+  set_tests_properties(docs_guide_examples PROPERTIES TIMEOUT 1200 LABELS end-to-end)
+  # The paper reproduction, quick, twice: identical outputs, valid figures, tables equal to the CSVs.
+  add_test(NAME reproduce_quick
+           COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/reproduce_test.sh $<TARGET_FILE:cambench> ${Python3_EXECUTABLE})
+  set_tests_properties(reproduce_quick PROPERTIES TIMEOUT 1800 LABELS end-to-end)
   add_test(NAME analysis_plot_trajectory
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/plot_trajectory_test.sh $<TARGET_FILE:cambench>
                    ${Python3_EXECUTABLE})

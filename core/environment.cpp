@@ -369,18 +369,26 @@ struct Environment::Impl {
       const auto k = static_cast<std::size_t>(ca.object - 1);
       if (std::isnan(outcome.min_miss_m) || ca.miss_m < outcome.min_miss_m) outcome.min_miss_m = ca.miss_m;
       if (ca.miss_m < hbr_m[k]) outcome.collision = true;
-      if (ca.miss_m >= options.screening_distance_m) continue;
       // At TCA the reported covariance is f_min^2 S_epi + S_ale.
       const Mat3 to_inertial = rtn_basis(ca.secondary.position_m, ca.secondary.velocity_mps);
       const Mat3 cov_debris =
           to_inertial * debris_variances_rtn(options.f_min).head<3>().asDiagonal() * to_inertial.transpose();
-      const PcResult r = options.pc.evaluate(ca.primary, protected_covariance().topLeftCorner<3, 3>(),
-                                             scenario.objects[0].radius_m, ca.secondary, cov_debris,
-                                             scenario.objects[k + 1].radius_m, hbr_m[k]);
-      if (!std::isfinite(r.pc))
-        throw std::runtime_error("Pc of the conjunction with debris " + std::to_string(k) +
-                                 " at t = " + format_double(ca.tca_s) + " s: " + r.message);
-      outcome.conjunctions.push_back({static_cast<int>(k), ca.tca_s, ca.miss_m, r.pc, r.status});
+      const Mat3 cov_protected = protected_covariance().topLeftCorner<3, 3>();
+      ScoredConjunction scored{
+          static_cast<int>(k),        ca.tca_s, ca.miss_m, 0.0, PcStatus::kOk, ca.primary, ca.secondary,
+          cov_protected + cov_debris, hbr_m[k]};
+      if (ca.miss_m < options.screening_distance_m) {
+        const PcResult r =
+            options.pc.evaluate(ca.primary, cov_protected, scenario.objects[0].radius_m, ca.secondary,
+                                cov_debris, scenario.objects[k + 1].radius_m, hbr_m[k]);
+        if (!std::isfinite(r.pc))
+          throw std::runtime_error("Pc of the conjunction with debris " + std::to_string(k) +
+                                   " at t = " + format_double(ca.tca_s) + " s: " + r.message);
+        scored.pc = r.pc;
+        scored.status = r.status;
+        outcome.conjunctions.push_back(scored);
+      }
+      outcome.closest_approaches.push_back(std::move(scored));
     }
     std::vector<double> p;
     for (const ScoredConjunction& c : outcome.conjunctions) p.push_back(c.pc);

@@ -11,6 +11,7 @@
 #include "import_command.h"
 #include "pc_command.h"
 #include "propagate_command.h"
+#include "reproduce_command.h"
 #include "run_command.h"
 #include "train_command.h"
 
@@ -36,6 +37,7 @@ int run(int argc, char** argv) {
   commands["policies"] = add_policies_command(app);
   commands["train"] = add_train_command(app, command_line);
   commands["q-values"] = add_q_values_command(app);
+  commands["reproduce"] = add_reproduce_command(app, command_line);
 
   try {
     app.parse(argc, argv);

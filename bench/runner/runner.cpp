@@ -143,7 +143,8 @@ std::uint64_t episode_policy_seed(const std::string& scenario_id, std::uint64_t 
 }
 
 EpisodeRow run_episode(Environment& env, const PolicyRegistry& registry, const PolicyConfig& config,
-                       const Scenario& scenario, std::uint64_t seed, bool timings) {
+                       const Scenario& scenario, std::uint64_t seed, bool timings,
+                       const DecisionObserver& observer) {
   EpisodeRow row;
   row.policy = config.spec().to_string();
   row.scenario_id = scenario.id;
@@ -182,6 +183,7 @@ EpisodeRow run_episode(Environment& env, const PolicyRegistry& registry, const P
       const auto start = std::chrono::steady_clock::now();
       const Action action = policy->act(*observation);
       decision_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (observer) observer(*observation, action, env);
       env.step(action);
     }
     const EpisodeOutcome& out = env.outcome();

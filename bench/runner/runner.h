@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <stdexcept>
 #include <string>
@@ -55,10 +56,14 @@ struct RunReport {
 
 RunReport run_benchmark(const RunOptions& options);
 
+// Called at each decision with what the policy saw and what it answered, before the step.
+using DecisionObserver = std::function<void(const Observation&, const Action&, const Environment&)>;
+
 // One episode: the policy driven through the environment from reset to the end. Failures of the
 // episode (propagation, the policy throwing) become an error row; the message says what happened.
 EpisodeRow run_episode(Environment& environment, const PolicyRegistry& registry, const PolicyConfig& policy,
-                       const Scenario& scenario, std::uint64_t seed, bool timings);
+                       const Scenario& scenario, std::uint64_t seed, bool timings,
+                       const DecisionObserver& observer = nullptr);
 
 // Seeds of the noise (common to all policies) and of a policy's own randomness for (scenario, seed).
 std::uint64_t episode_noise_seed(const std::string& scenario_id, std::uint64_t seed);

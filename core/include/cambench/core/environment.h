@@ -102,8 +102,14 @@ struct ScoredConjunction {
   int debris = -1;
   double tca_s = 0.0;
   double miss_m = 0.0;
-  double pc = 0.0;
+  double pc = 0.0;  // 0 beyond the screening distance
   PcStatus status = PcStatus::kOk;
+  // The true states at TCA and the combined position covariance the Pc uses (inertial), for plots
+  // of the encounter plane.
+  CartesianState protected_at_tca;
+  CartesianState debris_at_tca;
+  Mat3 covariance_m2 = Mat3::Zero();
+  double hbr_m = 0.0;
 };
 
 struct EpisodeOutcome {
@@ -116,8 +122,9 @@ struct EpisodeOutcome {
   int infeasible_actions = 0;
   RewardValues values{};
   RewardBreakdown reward;
-  double shaped_return = 0.0;  // sum of the step rewards (= reward.total up to rounding)
-  std::vector<ScoredConjunction> conjunctions;
+  double shaped_return = 0.0;                   // sum of the step rewards (= reward.total up to rounding)
+  std::vector<ScoredConjunction> conjunctions;  // those within the screening distance (they carry Pc)
+  std::vector<ScoredConjunction> closest_approaches;  // every closest approach of the truth
 };
 
 struct StepResult {

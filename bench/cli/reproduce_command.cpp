@@ -1,0 +1,72 @@
+#include "reproduce_command.h"
+
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "cambench_version.h"
+#include "cli_common.h"
+#include "reproduce.h"
+
+namespace cambench::cli {
+namespace {
+
+struct ReproduceArgs {
+  bool quick = false;
+  std::string out;
+  std::string seed = "2023";
+  std::string threads;
+  bool quiet = false;
+  bool no_analysis = false;
+  std::string python = "/usr/bin/python3";
+  std::string analysis_dir = CAMBENCH_ANALYSIS_DIR;
+};
+
+int run_reproduce(const ReproduceArgs& args, const std::string& command_line) {
+  ReproduceOptions o;
+  o.quick = args.quick;
+  o.out_dir = args.out;
+  const long long seed = parse_whole_number(args.seed, "--seed");
+  if (seed < 0) throw UsageError("--seed: must be >= 0");
+  o.seed = static_cast<std::uint64_t>(seed);
+  const long long threads = args.threads.empty() ? std::max(1U, std::thread::hardware_concurrency())
+                                                 : parse_whole_number(args.threads, "--threads");
+  if (threads < 1 || threads > 256) throw UsageError("--threads: must be in 1..256");
+  o.threads = static_cast<int>(threads);
+  o.progress = !args.quiet;
+  o.analysis = !args.no_analysis;
+  o.python = args.python;
+  o.analysis_dir = args.analysis_dir;
+  o.command_line = command_line;
+  o.build = {CAMBENCH_VERSION, CAMBENCH_GIT_COMMIT, CAMBENCH_COMPILER, CAMBENCH_BUILD_TYPE, CAMBENCH_FLAGS};
+  try {
+    run_reproduction(o);
+  } catch (const RunUsageError& e) {
+    throw UsageError(e.what());
+  }
+  std::cerr << "cambench reproduce: done; " << args.out << "/tables/summary.md, " << args.out
+            << "/figures/\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> add_reproduce_command(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<ReproduceArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "reproduce",
+      "The paper's experiments end to end: banks, DRQN trainings, grid search, benchmark, figures");
+  cmd->add_flag("--quick", args->quick, "Small sizes: a few minutes on 2 cores (what the quickstart runs)");
+  cmd->add_option("--out", args->out, "Folder for everything (an interrupted reproduction resumes)")
+      ->required();
+  cmd->add_option("--seed", args->seed, "Master seed (default 2023)");
+  cmd->add_option("--threads", args->threads, "Worker threads (default: the machine's cores)");
+  cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
+  cmd->add_flag("--no-analysis", args->no_analysis, "Skip the figures and tables (analysis/)");
+  cmd->add_option("--python", args->python, "Python for analysis/ (default /usr/bin/python3)");
+  cmd->add_option("--analysis-dir", args->analysis_dir,
+                  "The analysis scripts' folder (default: the source tree's)");
+  return [args, command_line] { return run_reproduce(*args, command_line); };
+}
+
+}  // namespace cambench::cli

@@ -1,0 +1,48 @@
+// `cambench reproduce` (SPEC §14): the paper's experiments end to end in one folder — banks, the
+// DRQN trained on 1 and on many environments, a hyperparameter grid, every policy on a held-out
+// bank, the encounter geometry of one maneuver, then the analysis scripts' figures and tables.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "runner.h"
+
+namespace cambench {
+
+struct ReproduceOptions {
+  bool quick = false;  // minutes instead of the full sizes (ReproducePlan::quick)
+  std::string out_dir;
+  std::uint64_t seed = 2023;  // master seed of the banks, trainings and episodes
+  int threads = 2;
+  bool progress = true;
+  bool analysis = true;  // run analysis/ (figures, tables) at the end
+  std::string python = "/usr/bin/python3";
+  std::string analysis_dir;  // the scripts' folder (the source tree's analysis/)
+  std::string command_line;
+  BuildInfo build;
+};
+
+// The sizes of a reproduction.
+struct ReproducePlan {
+  int training_scenarios = 200;  // the "200 environments" bank (randomised generator)
+  int heldout_scenarios = 1000;  // randomised, another seed
+  int seeds = 3;                 // evaluation seeds 0..seeds-1
+  int episodes = 200;            // per training (the paper's)
+  int sweep_episodes = 100;      // per grid point
+  std::string sweep = "tau=0.01,0.1,1;lr=1e-4,1e-3";
+  static ReproducePlan full();
+  static ReproducePlan quick();
+};
+
+// One scenario's most dangerous true encounter under noop ("before") and the same debris' closest
+// approach in the policy's episode ("after"), with the policy's first burn: JSON with both encounter
+// planes (miss and the combined covariance the reward's Pc uses) in the "before" plane's axes.
+// `burned`: the policy burned and the encounter exists.
+std::string encounter_geometry_json(const Scenario& scenario, const std::string& policy_spec,
+                                    std::uint64_t seed, const EnvironmentOptions& environment, bool* burned);
+
+// Throws RunUsageError for bad options, std::runtime_error for failures (a step's output names it).
+void run_reproduction(const ReproduceOptions& options);
+
+}  // namespace cambench

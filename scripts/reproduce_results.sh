@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Regenerates results/ from a full `cambench reproduce` (SPEC §14; about an hour on 2 cores): runs it
+# in out/reproduce (kept: an interrupted run resumes there) and copies its small outputs — the
+# summary, pairwise and training CSVs, the grid search, figures, tables, encounter geometry and
+# provenance — into results/, replacing what was there. results/ is never edited by hand.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash scripts/setup.sh
+cmake --preset release > /dev/null
+cmake --build --preset release -j "${CAMBENCH_JOBS:-$(nproc)}" --target cambench
+out=${CAMBENCH_REPRODUCE_DIR:-out/reproduce}
+build/release/bench/cambench reproduce --threads "$(nproc)" --out "$out"
+
+rm -rf results
+mkdir -p results/run results/sweep
+cp "$out"/run/{summary.csv,pairwise.csv,provenance.json} results/run/
+for d in "$out"/drqn-*env; do
+  mkdir -p "results/$(basename "$d")"
+  cp "$d/training.csv" "results/$(basename "$d")/"
+done
+cp "$out"/sweep/sweep.csv results/sweep/
+cp -r "$out"/figures "$out"/tables results/
+cp "$out"/geometry.json "$out"/reproduce.json results/
+echo "results/ regenerated from $out"
