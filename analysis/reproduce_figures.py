@@ -30,6 +30,14 @@ FUEL_THRESHOLD = 10.0  # m/s, SPEC §8's fuel threshold
 PC_FLOOR = 1e-12      # Pc 0 drawn here on the log axis
 
 
+def short(policy):
+    """A label: `drqn(model=drqn-1env/model.json)` becomes `drqn 1env`; other specs stay."""
+    if policy.startswith("drqn(model=") and policy.endswith(")"):
+        model = policy[len("drqn(model="):-1]
+        return "drqn " + os.path.basename(os.path.dirname(model)).replace("drqn-", "")
+    return policy
+
+
 def read_csv(path):
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
@@ -107,8 +115,9 @@ def returns(root, by_policy):
     for k, values in enumerate(data, start=1):
         spread = [k + 0.25 * ((7 * j) % 13 / 13 - 0.5) for j in range(len(values))]  # deterministic jitter
         ax.scatter(spread, values, s=4, alpha=0.35)
-    ax.set_xticks(range(1, len(names) + 1), [n.replace("(", "\n(") for n in names], fontsize=8)
+    ax.set_xticks(range(1, len(names) + 1), [short(n).replace("(", "\n(") for n in names], fontsize=8)
     ax.set_yscale("symlog", linthresh=1)
+    ax.set_ylim(top=0.5)  # returns are never positive
     ax.set_ylabel("episode return (symlog)")
     ax.set_title("Returns on the held-out bank (box: quartiles, whiskers: 5-95 %)")
     ax.grid(alpha=0.3, axis="y")
@@ -118,12 +127,14 @@ def returns(root, by_policy):
 def pc_vs_dv(root, by_policy):
     fig, ax = plt.subplots(figsize=(8, 5.5))
     for name, eps in by_policy.items():
-        ax.scatter([e[2] for e in eps], [max(e[1], PC_FLOOR) for e in eps], s=6, alpha=0.5, label=name)
+        ax.scatter([e[2] for e in eps], [max(e[1], PC_FLOOR) for e in eps], s=6, alpha=0.5, label=short(name))
     ax.axhline(PC_THRESHOLD, color="k", linestyle="--", linewidth=1)
     ax.axvline(FUEL_THRESHOLD, color="k", linestyle=":", linewidth=1)
     ax.text(0.01, PC_THRESHOLD * 1.5, "Pc threshold 1e-4", fontsize=8)
     ax.set_yscale("log")
     ax.set_xscale("symlog", linthresh=0.01)
+    largest = max([e[2] for eps in by_policy.values() for e in eps] + [FUEL_THRESHOLD])
+    ax.set_xlim(0, 1.3 * largest)  # delta-v is never negative
     ax.set_xlabel("delta-v used [m/s] (fuel threshold 10 m/s dotted)")
     ax.set_ylabel(f"final total Pc (0 drawn at {PC_FLOOR:g})")
     ax.legend(fontsize=7, markerscale=2)
@@ -143,7 +154,7 @@ def wilson(successes, n, z=1.959963984540054):
 def rates(root):
     path = os.path.join(root, "run", "summary.csv")
     rows = read_csv(path)
-    names = [r["policy"] for r in rows]
+    names = [short(r["policy"]) for r in rows]
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), sharey=True)
     for ax, key, title in ((axes[0], "collision_rate", "collision rate"),
                            (axes[1], "thresholds_met_rate", "thresholds met")):
