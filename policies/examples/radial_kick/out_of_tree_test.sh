@@ -15,7 +15,10 @@ plugin="$work/build/radial_kick.so"
 [ -f "$plugin" ] || { echo "no plug-in built"; exit 1; }
 
 cambench="$work/prefix/bin/cambench"
-"$cambench" policies --plugin "$plugin" | grep -q '^radial-kick,dv,number,0.5,' || { echo "policy not listed"; exit 1; }
+# Captured first: `| grep -q` would stop reading at the match, and cambench's next write would then
+# die of SIGPIPE, failing the pipeline under pipefail whenever grep is the faster of the two.
+listing=$("$cambench" policies --plugin "$plugin")
+grep -q '^radial-kick,dv,number,0.5,' <<< "$listing" || { echo "policy not listed"; exit 1; }
 "$cambench" generate --count 2 --seed 4 --param window_days=0.1 --out "$work/bank.jsonl" 2> /dev/null
 "$cambench" run --bank "$work/bank.jsonl" --plugin "$plugin" --policy 'radial-kick(pc=1e-6)' --quiet \
   --out "$work/run" 2> /dev/null
