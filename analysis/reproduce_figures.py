@@ -210,26 +210,34 @@ def geometry(root):
         save(fig, root, "geometry.png")
         return
     b, a = g["before"], g.get("after")
-    ellipse(ax, b["x_m"], b["y_m"], b["cov_xx_m2"], b["cov_xy_m2"], b["cov_yy_m2"], "tab:red",
-            f"before: miss {b['miss_m']:.0f} m, Pc {b['pc']:.2e}")
-    points = [(b["x_m"], b["y_m"], b["cov_xx_m2"], b["cov_yy_m2"])]
-    if a:
-        ellipse(ax, a["x_m"], a["y_m"], a["cov_xx_m2"], a["cov_xy_m2"], a["cov_yy_m2"], "tab:blue",
-                f"after: miss {a['miss_m']:.0f} m, Pc {a['pc']:.2e}")
-        points.append((a["x_m"], a["y_m"], a["cov_xx_m2"], a["cov_yy_m2"]))
-    ax.add_patch(Circle((0, 0), g["hbr_m"], color="k", alpha=0.6, label=f"hard-body radius {g['hbr_m']:.1f} m"))
-    span = max(max(abs(x) + 3.2 * math.sqrt(cxx), abs(y) + 3.2 * math.sqrt(cyy)) for x, y, cxx, cyy in points)
-    ax.set_xlim(-span, span)
-    ax.set_ylim(-span, span)
-    ax.set_aspect("equal")
+    encounters = [(b, "tab:red", "before (noop)")] + ([(a, "tab:blue", "after (the policy)")] if a else [])
+
+    def draw(axis, which):
+        for e, color, label in which:
+            ellipse(axis, e["x_m"], e["y_m"], e["cov_xx_m2"], e["cov_xy_m2"], e["cov_yy_m2"], color,
+                    f"{label}: miss {e['miss_m']:.0f} m, Pc {e['pc']:.2e}")
+        axis.add_patch(Circle((0, 0), g["hbr_m"], color="k", alpha=0.6, label=f"hard-body radius {g['hbr_m']:.1f} m"))
+        span = 1.15 * max(max(abs(e["x_m"]) + 3.2 * math.sqrt(e["cov_xx_m2"]),
+                              abs(e["y_m"]) + 3.2 * math.sqrt(e["cov_yy_m2"]), 1.5 * g["hbr_m"]) for e, _, _ in which)
+        axis.set_xlim(-span, span)
+        axis.set_ylim(-span, span)
+        axis.set_aspect("equal")
+        axis.grid(alpha=0.3)
+
+    draw(ax, encounters)
+    ax.legend(fontsize=8, loc="upper left")
+    # The unmaneuvered encounter close up: its covariance ellipses and the hard-body radius.
+    inset = ax.inset_axes([0.57, 0.04, 0.4, 0.4])
+    draw(inset, encounters[:1])
+    inset.tick_params(labelsize=6)
+    inset.set_title("before, close up", fontsize=7)
     dv = g["burn"]["dv_mps"]
     ax.set_title(f"{g['scenario_id']}, seed {g['seed']}: {g['policy']}\n"
-                 f"burn at t = {g['burn']['time_s']:.0f} s, dv {g['burn']['dv_frame']} = "
-                 f"({dv[0]:g}, {dv[1]:g}, {dv[2]:g}) m/s", fontsize=9)
-    ax.set_xlabel("encounter plane x [m] (along the miss before the burn)")
+                 f"first of {g['outcome']['n_burns']} burns (total {g['outcome']['dv_mps']:.2f} m/s): "
+                 f"t = {g['burn']['time_s']:.0f} s, dv {g['burn']['dv_frame']} = ({dv[0]:g}, {dv[1]:g}, {dv[2]:g}) m/s",
+                 fontsize=9)
+    ax.set_xlabel("encounter plane x [m] (along noop's miss)")
     ax.set_ylabel("encounter plane y [m]")
-    ax.legend(fontsize=8, loc="upper right")
-    ax.grid(alpha=0.3)
     save(fig, root, "geometry.png")
 
 
