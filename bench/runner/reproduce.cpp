@@ -52,8 +52,9 @@ void step_line(bool progress, int step, int steps, const std::string& what) {
 }
 
 // A script of analysis/, run with the folder as its argument; its failure is ours.
-void run_script(const ReproduceOptions& o, const std::string& script, const fs::path& dir) {
-  const fs::path path = fs::path(o.analysis_dir) / script;
+void run_script(const ReproduceOptions& o, const fs::path& analysis_dir, const std::string& script,
+                const fs::path& dir) {
+  const fs::path path = analysis_dir / script;
   if (!fs::exists(path)) throw std::runtime_error(path.string() + ": the analysis script is missing");
   const auto quote = [](const std::string& s) {
     std::string q = "'";
@@ -130,6 +131,7 @@ void run_reproduction(const ReproduceOptions& o) {
   if (o.threads < 1) throw RunUsageError("--threads: must be at least 1");
   const ReproducePlan plan = o.quick ? ReproducePlan::quick() : ReproducePlan::full();
   const fs::path root = fs::absolute(o.out_dir);
+  const fs::path analysis_dir = fs::absolute(o.analysis_dir);  // before the working directory changes
   fs::create_directories(root);
   // Everything inside is named relative to the folder (policy specs name their model files), so
   // that two reproductions in different folders write the same CSVs.
@@ -265,8 +267,8 @@ void run_reproduction(const ReproduceOptions& o) {
   if (o.analysis) {
     t = std::chrono::steady_clock::now();
     step_line(o.progress, 7, n_steps, "figures and tables (analysis/)");
-    run_script(o, "reproduce_figures.py", root);
-    run_script(o, "reproduce_tables.py", root);
+    run_script(o, analysis_dir, "reproduce_figures.py", root);
+    run_script(o, analysis_dir, "reproduce_tables.py", root);
     done("analysis", t);
   }
 
