@@ -12,7 +12,6 @@
 
 Usage: reproduce_figures.py DIR
 """
-import csv
 import glob
 import json
 import math
@@ -24,6 +23,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Circle, Ellipse  # noqa: E402
+from reproduce_tables import read_csv  # noqa: E402  (beside this script)
 
 PC_THRESHOLD = 1e-4   # SPEC §8
 FUEL_THRESHOLD = 10.0  # m/s, SPEC §8's fuel threshold
@@ -36,14 +36,6 @@ def short(policy):
         model = policy[len("drqn(model="):-1]
         return "drqn " + os.path.basename(os.path.dirname(model)).replace("drqn-", "")
     return policy
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
-        sys.exit(f"{path}: no rows")
-    return rows
 
 
 def number(row, key, path):
