@@ -4,6 +4,7 @@ add_library(cambench_core
   conjunction_prediction.cpp
   constants.cpp
   environment.cpp
+  files.cpp
   force_model.cpp
   format.cpp
   frames.cpp

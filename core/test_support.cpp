@@ -2,9 +2,9 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <fstream>
 #include <numbers>
-#include <sstream>
+
+#include "cambench/core/files.h"
 
 namespace cambench::testing {
 
@@ -64,11 +64,6 @@ CartesianState planted_debris(const CartesianState& protected_t0, double tc_s, d
   return kepler_propagate({p.position_m + miss_m * r_hat, v}, mu, -tc_s);
 }
 
-std::string read_file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_file_bytes(const std::string& path) { return read_text_file(path).value_or(""); }
 
 }  // namespace cambench::testing

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "cambench/core/files.h"
 #include "cambench/core/frames.h"
 #include "cambench/core/spec_string.h"
 #include "cambench/core/time.h"
@@ -457,7 +458,7 @@ Encounter encounter_from_cdm(const Cdm& cdm, double hbr_m) {
 Cdm parse_cdm(std::string_view text, const std::string& source) { return Parser(text, source).parse(); }
 
 Cdm read_cdm_file(const std::string& path) {
-  const std::optional<std::string> text = detail::read_text_file(path);
+  const std::optional<std::string> text = read_text_file(path);
   if (!text) throw CdmError(path + ": cannot open the file");
   return parse_cdm(*text, path);
 }

@@ -2,12 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cambench/core/constants.h"
+#include "cambench/core/files.h"
 #include "cambench/core/force_model.h"
 #include "cambench/core/kepler.h"
 #include "cambench/core/spec_string.h"
@@ -268,7 +266,7 @@ Scenario scenario_from_json_line(std::string_view line, const std::string& file,
 }
 
 std::vector<Scenario> read_bank(const std::string& path) {
-  const std::optional<std::string> text = detail::read_text_file(path);
+  const std::optional<std::string> text = read_text_file(path);
   if (!text) throw BankError(path + ": cannot open the file");
   return parse_bank(*text, path);
 }
@@ -287,30 +285,10 @@ std::vector<Scenario> parse_bank(std::string_view text, const std::string& path)
 void write_bank(const std::string& path, const std::vector<Scenario>& scenarios) {
   std::string text;
   for (const Scenario& s : scenarios) text += scenario_to_json_line(s) + "\n";
-  // A device or pipe (/dev/stdout, a FIFO) is written in place: renaming onto it would replace it.
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
-    std::ofstream out(path, std::ios::binary);
-    out << text;
-    out.flush();
-    if (!out) throw BankError(path + ": writing failed");
-    return;
-  }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw BankError(path + ": cannot write " + tmp);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw BankError(path + ": writing " + tmp + " failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw BankError(path + ": cannot rename " + tmp + " into place");
+  try {
+    write_file_atomically(path, text);
+  } catch (const std::runtime_error& e) {
+    throw BankError(e.what());
   }
 }
 

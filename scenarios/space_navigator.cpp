@@ -1,5 +1,6 @@
 #include "cambench/scenarios/space_navigator.h"
 
+#include "cambench/core/files.h"
 #include "cambench/core/spec_string.h"
 #include "text_file.h"
 
@@ -108,7 +109,7 @@ SpaceNavigatorFile parse_space_navigator(std::string_view text, const std::strin
 }
 
 SpaceNavigatorFile read_space_navigator_file(const std::string& path) {
-  const std::optional<std::string> text = detail::read_text_file(path);
+  const std::optional<std::string> text = read_text_file(path);
   if (!text) throw SpaceNavigatorError(path + ": cannot open the file");
   return parse_space_navigator(*text, path);
 }

@@ -1,17 +1,6 @@
 #include "text_file.h"
 
-#include <fstream>
-#include <sstream>
-
 namespace cambench::detail {
-
-std::optional<std::string> read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
 
 std::string_view trim_line(std::string_view s) {
   const auto first = s.find_first_not_of(" \t\r");

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cambench/core/collision_probability.h"
+#include "cambench/core/files.h"
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
 #include "files.h"
@@ -261,7 +262,7 @@ void run_reproduction(const ReproduceOptions& o) {
       break;
     }
   }
-  write_atomically("geometry.json", geometry);
+  write_file_atomically("geometry.json", geometry);
   done("geometry", t);
 
   if (o.analysis) {
@@ -292,7 +293,7 @@ void run_reproduction(const ReproduceOptions& o) {
       10.0;
   record["host"] = host_name();
   record["date_utc"] = utc_now();
-  write_atomically("reproduce.json", record.dump(2) + "\n");
+  write_file_atomically("reproduce.json", record.dump(2) + "\n");
 }
 
 }  // namespace cambench

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "cambench/core/build_info.h"
+#include "cambench/core/files.h"
 #include "cambench/core/random.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/scenarios/scenario.h"
@@ -318,14 +319,14 @@ RunReport run_benchmark(const RunOptions& o) {
     throw RunUsageError(dir.string() + " holds results without a run record: give another --out");
   }
   fs::create_directories(dir);
-  if (!fs::exists(state)) write_atomically(state, fingerprint.dump(2) + "\n");
+  if (!fs::exists(state)) write_file_atomically(state, fingerprint.dump(2) + "\n");
 
   RunReport report;
   report.resumed = static_cast<long>(rows.size());
   if (!finished) {
     // Continue the table: drop a line cut short, or start it with its header.
     if (valid_bytes == 0) {
-      write_atomically(partial, episode_header() + "\n");
+      write_file_atomically(partial, episode_header() + "\n");
     } else {
       fs::resize_file(partial, valid_bytes);
     }
@@ -389,9 +390,9 @@ RunReport run_benchmark(const RunOptions& o) {
   }
   report.episodes = static_cast<long>(rows.size());
   for (const EpisodeRow& r : rows) report.errors += !r.ok;
-  write_atomically(dir / "summary.csv", summary_csv(rows, policies, o.bootstrap));
-  write_atomically(dir / "pairwise.csv", pairwise_csv(rows, policies, o.bootstrap));
-  write_atomically(dir / "provenance.json", provenance(o, fingerprint, report).dump(2) + "\n");
+  write_file_atomically(dir / "summary.csv", summary_csv(rows, policies, o.bootstrap));
+  write_file_atomically(dir / "pairwise.csv", pairwise_csv(rows, policies, o.bootstrap));
+  write_file_atomically(dir / "provenance.json", provenance(o, fingerprint, report).dump(2) + "\n");
   return report;
 }
 

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "cambench/core/files.h"
 #include "cambench/core/format.h"
 #include "cambench/core/random.h"
 #include "cambench/core/spec_string.h"
@@ -75,7 +76,7 @@ std::vector<DrqnEpisodeRecord> train_one(const Shared& s, const Job& job, Progre
       fs::create_directories(job.checkpoints);
       char name[32];
       std::snprintf(name, sizeof name, "episode-%06d.json", e + 1);
-      write_atomically(job.checkpoints / name, trainer.model_json(provenance));
+      write_file_atomically(job.checkpoints / name, trainer.model_json(provenance));
     }
     if (progress) {
       const std::lock_guard<std::mutex> lock(*progress_mutex);
@@ -83,7 +84,7 @@ std::vector<DrqnEpisodeRecord> train_one(const Shared& s, const Job& job, Progre
     }
   }
   csv.close();
-  write_atomically(job.model_path, trainer.model_json(provenance));
+  write_file_atomically(job.model_path, trainer.model_json(provenance));
   fs::rename(partial, job.training_csv);
   return rows;
 }
@@ -268,10 +269,10 @@ TrainReport run_training(const TrainOptions& o) {
     csv += "\n";
     report.sweep.push_back(std::move(p));
   }
-  write_atomically(dir / "sweep.csv", csv);
+  write_file_atomically(dir / "sweep.csv", csv);
   const Job& best = jobs[static_cast<std::size_t>(report.best)];
-  write_atomically(model, read_file(best.model_path));
-  write_atomically(dir / "training.csv", read_file(best.training_csv));
+  write_file_atomically(model, read_file(best.model_path));
+  write_file_atomically(dir / "training.csv", read_file(best.training_csv));
   report.final_return = report.sweep[static_cast<std::size_t>(report.best)].final_return;
   return report;
 }

@@ -12,14 +12,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 
+#include "cambench/core/files.h"
 #include "cambench/core/format.h"
 #include "cambench/core/random.h"
 #include "drqn/episode_replay.h"
@@ -509,11 +508,7 @@ DrqnModel DrqnModel::load(const std::string& path) {
       return copy;
     }
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  DrqnModel model = parse(s.str(), path);
+  DrqnModel model = parse(read_file(path), path);
   if (!key.empty()) {
     const std::lock_guard<std::mutex> lock(mutex);
     DrqnModel entry;
@@ -609,11 +604,7 @@ std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::
 }  // namespace
 
 LstmQParameters<float> drqn::read_model_parameters(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_model_file(s.str(), path)->parameters;
+  return parse_model_file(read_file(path), path)->parameters;
 }
 
 DrqnModel DrqnModel::parse(std::string_view text, const std::string& path) {
