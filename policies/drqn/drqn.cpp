@@ -101,7 +101,7 @@ std::string state_dict_text(LstmQParameters<float> p) {  // by value: views() ne
     out += v.name;
     out += "\": ";
     Eigen::Map<const MatrixX<float>> m(v.data, v.rows, v.cols);
-    const bool matrix = v.cols > 1 || std::string_view(v.name).find("weight") != std::string_view::npos;
+    const bool matrix = v.matrix;
     out += "[";
     for (Eigen::Index r = 0; r < v.rows; ++r) {
       if (r > 0) out += matrix ? ",\n      " : ",";
@@ -474,49 +474,23 @@ struct LoadedModel {
 
 }  // namespace
 
+// A model's weights (shared) and its own recurrent state and buffers.
 struct DrqnModel::Impl {
+  explicit Impl(std::shared_ptr<const LoadedModel> m)
+      : loaded(std::move(m)),
+        state(LstmState<float>::zeros(loaded->parameters.hidden_size(), 1)),
+        input(MatrixX<float>::Zero(loaded->parameters.input_size(), 1)),
+        q(static_cast<std::size_t>(loaded->parameters.action_count()), 0.0F) {}
   std::shared_ptr<const LoadedModel> loaded;
   LstmState<float> state;
   MatrixX<float> input;
   std::vector<float> q;
 };
 
-DrqnModel::DrqnModel() : impl_(std::make_unique<Impl>()) {}
+DrqnModel::DrqnModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DrqnModel::~DrqnModel() = default;
 DrqnModel::DrqnModel(DrqnModel&&) noexcept = default;
 DrqnModel& DrqnModel::operator=(DrqnModel&&) noexcept = default;
-
-DrqnModel DrqnModel::load(const std::string& path) {
-  // Cached by path, size and modification time: parsing a model takes milliseconds.
-  namespace fs = std::filesystem;
-  static std::mutex mutex;
-  static std::map<std::string, std::pair<std::string, DrqnModel>> cache;
-  std::error_code ec;
-  const auto size = fs::file_size(path, ec);
-  const auto mtime = fs::last_write_time(path, ec);
-  const std::string key =
-      ec ? std::string() : std::to_string(size) + "@" + std::to_string(mtime.time_since_epoch().count());
-  if (!key.empty()) {
-    const std::lock_guard<std::mutex> lock(mutex);
-    const auto it = cache.find(path);
-    if (it != cache.end() && it->second.first == key) {
-      DrqnModel copy;
-      copy.impl_->loaded = it->second.second.impl_->loaded;
-      copy.impl_->input = MatrixX<float>::Zero(copy.input_size(), 1);
-      copy.impl_->q.assign(static_cast<std::size_t>(copy.action_count()), 0.0F);
-      copy.reset_state();
-      return copy;
-    }
-  }
-  DrqnModel model = parse(read_file(path), path);
-  if (!key.empty()) {
-    const std::lock_guard<std::mutex> lock(mutex);
-    DrqnModel entry;
-    entry.impl_->loaded = model.impl_->loaded;
-    cache.insert_or_assign(path, std::make_pair(key, std::move(entry)));
-  }
-  return model;
-}
 
 namespace {
 
@@ -565,7 +539,7 @@ std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::
     const std::string where = std::string("state_dict.") + v.name;
     const Json& a = field(dict, v.name, "state_dict.");
     Eigen::Map<MatrixX<float>> out(v.data, v.rows, v.cols);
-    const bool matrix = v.cols > 1 || std::string_view(v.name).find("weight") != std::string_view::npos;
+    const bool matrix = v.matrix;
     const std::string shape = shape_text(v.rows, v.cols, matrix);
     if (!a.is_array() || static_cast<Eigen::Index>(a.size()) != v.rows)
       field_error(path, where, "must have shape " + shape);
@@ -607,14 +581,32 @@ LstmQParameters<float> drqn::read_model_parameters(const std::string& path) {
   return parse_model_file(read_file(path), path)->parameters;
 }
 
+DrqnModel DrqnModel::load(const std::string& path) {
+  // Cached by path, size and modification time: parsing a model takes milliseconds.
+  namespace fs = std::filesystem;
+  static std::mutex mutex;
+  static std::map<std::string, std::pair<std::string, std::shared_ptr<const LoadedModel>>> cache;
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  const auto mtime = fs::last_write_time(path, ec);
+  const std::string key =
+      ec ? std::string() : std::to_string(size) + "@" + std::to_string(mtime.time_since_epoch().count());
+  if (!key.empty()) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(path);
+    if (it != cache.end() && it->second.first == key)
+      return DrqnModel(std::make_unique<Impl>(it->second.second));
+  }
+  std::shared_ptr<const LoadedModel> loaded = parse_model_file(read_file(path), path);
+  if (!key.empty()) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    cache.insert_or_assign(path, std::make_pair(key, loaded));
+  }
+  return DrqnModel(std::make_unique<Impl>(std::move(loaded)));
+}
+
 DrqnModel DrqnModel::parse(std::string_view text, const std::string& path) {
-  DrqnModel model;
-  Impl& m = *model.impl_;
-  m.loaded = parse_model_file(text, path);
-  m.input = MatrixX<float>::Zero(model.input_size(), 1);
-  m.q.assign(static_cast<std::size_t>(model.action_count()), 0.0F);
-  model.reset_state();
-  return model;
+  return DrqnModel(std::make_unique<Impl>(parse_model_file(text, path)));
 }
 
 int DrqnModel::input_size() const { return impl_->loaded->parameters.input_size(); }

@@ -62,12 +62,12 @@ std::size_t LstmQParameters<Scalar>::size() const {
 
 template <typename Scalar>
 std::vector<typename LstmQParameters<Scalar>::View> LstmQParameters<Scalar>::views() {
-  return {{"lstm.weight_ih_l0", weight_ih.data(), weight_ih.rows(), weight_ih.cols()},
-          {"lstm.weight_hh_l0", weight_hh.data(), weight_hh.rows(), weight_hh.cols()},
-          {"lstm.bias_ih_l0", bias_ih.data(), bias_ih.rows(), 1},
-          {"lstm.bias_hh_l0", bias_hh.data(), bias_hh.rows(), 1},
-          {"head.weight", head_weight.data(), head_weight.rows(), head_weight.cols()},
-          {"head.bias", head_bias.data(), head_bias.rows(), 1}};
+  return {{"lstm.weight_ih_l0", weight_ih.data(), weight_ih.rows(), weight_ih.cols(), true},
+          {"lstm.weight_hh_l0", weight_hh.data(), weight_hh.rows(), weight_hh.cols(), true},
+          {"lstm.bias_ih_l0", bias_ih.data(), bias_ih.rows(), 1, false},
+          {"lstm.bias_hh_l0", bias_hh.data(), bias_hh.rows(), 1, false},
+          {"head.weight", head_weight.data(), head_weight.rows(), head_weight.cols(), true},
+          {"head.bias", head_bias.data(), head_bias.rows(), 1, false}};
 }
 
 template <typename Scalar>

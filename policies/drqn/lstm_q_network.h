@@ -45,6 +45,7 @@ struct LstmQParameters {
     Scalar* data;
     Eigen::Index rows;
     Eigen::Index cols;
+    bool matrix;  // 2-D in PyTorch (the weights); the biases are 1-D
   };
   std::vector<View> views();
   std::vector<const Scalar*> data() const;

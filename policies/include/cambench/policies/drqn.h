@@ -107,8 +107,8 @@ class DrqnModel {
   int greedy_action() const;  // of the last step (lowest index among ties)
 
  private:
-  DrqnModel();
   struct Impl;
+  explicit DrqnModel(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 
