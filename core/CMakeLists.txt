@@ -9,6 +9,7 @@ add_library(cambench_core
   format.cpp
   frames.cpp
   kepler.cpp
+  parallel.cpp
   propagator.cpp
   random.cpp
   reward.cpp
@@ -22,7 +23,7 @@ target_include_directories(cambench_core PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(cambench_core
   PUBLIC Eigen3::Eigen
-  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint SUNDIALS::sunnonlinsolnewton
+  PRIVATE Threads::Threads SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint SUNDIALS::sunnonlinsolnewton
           SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
 set_target_properties(cambench_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 target_compile_features(cambench_core PUBLIC cxx_std_20)

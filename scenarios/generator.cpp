@@ -1,16 +1,14 @@
 #include "cambench/scenarios/generator.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <numbers>
 #include <stdexcept>
-#include <thread>
 
 #include "cambench/core/constants.h"
 #include "cambench/core/format.h"
 #include "cambench/core/kepler.h"
+#include "cambench/core/parallel.h"
 #include "cambench/core/propagator.h"
 #include "cambench/core/random.h"
 #include "cambench/core/spec_string.h"
@@ -226,23 +224,9 @@ Scenario generate_scenario(const GeneratorOptions& base, std::uint64_t master_se
 std::vector<Scenario> generate_bank(const GeneratorOptions& options, std::uint64_t master_seed,
                                     std::int64_t count, int threads) {
   std::vector<Scenario> bank(static_cast<std::size_t>(std::max<std::int64_t>(count, 0)));
-  std::atomic<std::int64_t> next{0};
-  std::exception_ptr failure;
-  std::atomic<bool> failed{false};
-  const auto work = [&] {
-    for (std::int64_t k = next++; k < count && !failed; k = next++) {
-      try {
-        bank[static_cast<std::size_t>(k)] = generate_scenario(options, master_seed, k);
-      } catch (...) {
-        if (!failed.exchange(true)) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(threads, 1); ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(bank.size(), threads, [&](std::size_t k) {
+    bank[k] = generate_scenario(options, master_seed, static_cast<std::int64_t>(k));
+  });
   return bank;
 }
 

@@ -1,19 +1,17 @@
 #include "training.h"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "cambench/core/files.h"
 #include "cambench/core/format.h"
+#include "cambench/core/parallel.h"
 #include "cambench/core/random.h"
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/drqn.h"
@@ -168,7 +166,7 @@ TrainReport run_training(const TrainOptions& o) {
       throw RunUsageError(std::string("--policy: ") + e.what());
     }
   };
-  const Spec base = configure(o.policy).first;
+  const auto [base, base_options] = configure(o.policy);
 
   EnvironmentOptions environment;
   try {
@@ -185,8 +183,7 @@ TrainReport run_training(const TrainOptions& o) {
   const fs::path model(o.model_path);
   const fs::path dir = model.parent_path().empty() ? fs::path(".") : model.parent_path();
   if (o.sweep.empty()) {
-    const auto [spec, options] = configure(o.policy);
-    jobs.push_back({spec, options, model, dir / "training.csv", dir / "checkpoints"});
+    jobs.push_back({base, base_options, model, dir / "training.csv", dir / "checkpoints"});
   } else {
     grid = parse_sweep(o.sweep);
     for (std::size_t k = 0; k < grid.size(); ++k) {
@@ -208,28 +205,11 @@ TrainReport run_training(const TrainOptions& o) {
   long progress_done = 0;
   std::vector<std::vector<DrqnEpisodeRecord>> results(jobs.size());
   std::vector<double> walls(jobs.size(), 0.0);
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto worker = [&] {
-    for (std::size_t k = next++; k < jobs.size(); k = next++) {
-      try {
-        const auto started = std::chrono::steady_clock::now();
-        results[k] = train_one(shared, jobs[k], &progress, &progress_mutex, &progress_done);
-        walls[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = jobs.size();
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  const std::size_t n_threads = std::min<std::size_t>(static_cast<std::size_t>(o.threads), jobs.size());
-  for (std::size_t t = 1; t < n_threads; ++t) threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(jobs.size(), o.threads, [&](std::size_t k) {
+    const auto started = std::chrono::steady_clock::now();
+    results[k] = train_one(shared, jobs[k], &progress, &progress_mutex, &progress_done);
+    walls[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  });
   progress.finish();
 
   TrainReport report;
