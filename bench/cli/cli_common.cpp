@@ -20,6 +20,18 @@ long long parse_whole_number(std::string_view text, std::string_view option) {
   }
 }
 
+std::uint64_t parse_seed(std::string_view text, std::string_view option) {
+  const long long seed = parse_whole_number(text, option);
+  if (seed < 0) throw UsageError(std::string(option) + ": must not be negative");
+  return static_cast<std::uint64_t>(seed);
+}
+
+int parse_thread_count(std::string_view text) {
+  const long long threads = parse_whole_number(text, "--threads");
+  if (threads < 1 || threads > 256) throw UsageError("--threads: must be in 1..256");
+  return static_cast<int>(threads);
+}
+
 std::pair<std::string, std::string> split_key_value(std::string_view text, std::string_view option) {
   const auto eq = text.find('=');
   if (eq == std::string_view::npos) {

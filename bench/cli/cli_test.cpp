@@ -450,6 +450,12 @@ TEST(CliTest, TrainRefusesBadInputAndSweeps) {
   r = run("train --policy 'drqn(lr=-1)'" + common);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("lr must be positive"), std::string::npos) << r.err;
+  r = run("train --policy drqn --seed -1" + common);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--seed: must not be negative"), std::string::npos) << r.err;
+  r = run("train --policy drqn --threads 0" + common);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--threads: must be in 1..256"), std::string::npos) << r.err;
   r = run("train --policy drqn --sweep lr" + common);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--sweep: 'lr' is not key=value1,value2"), std::string::npos) << r.err;

@@ -24,10 +24,8 @@ struct GenerateArgs {
 int run_generate(const GenerateArgs& args) {
   const long long count = parse_whole_number(args.count, "--count");
   if (count < 1) throw UsageError("--count: must be at least 1");
-  const long long seed = parse_whole_number(args.seed, "--seed");
-  if (seed < 0) throw UsageError("--seed: must not be negative");
-  const long long threads = parse_whole_number(args.threads, "--threads");
-  if (threads < 1 || threads > 256) throw UsageError("--threads: must be in 1..256");
+  const std::uint64_t seed = parse_seed(args.seed);
+  const int threads = parse_thread_count(args.threads);
   GeneratorOptions options;
   for (const std::string& p : args.params) {
     const auto [key, value] = split_key_value(p, "--param");
@@ -39,8 +37,7 @@ int run_generate(const GenerateArgs& args) {
   }
   std::string why;
   if (!options.IsValid(&why)) throw UsageError("--param: " + why);
-  const std::vector<Scenario> bank =
-      generate_bank(options, static_cast<std::uint64_t>(seed), count, static_cast<int>(threads));
+  const std::vector<Scenario> bank = generate_bank(options, seed, count, threads);
   write_bank(args.out, bank);
   std::cerr << "cambench generate: wrote " << bank.size() << " scenario(s) to " << args.out << "\n";
   return kExitOk;

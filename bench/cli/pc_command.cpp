@@ -74,9 +74,7 @@ int run_pc(const PcArgs& args) {
   MonteCarloOptions mc;
   mc.samples = parse_whole_number(args.samples, "--samples");
   if (mc.samples <= 0) throw UsageError("--samples: must be positive");
-  const long long seed = parse_whole_number(args.seed, "--seed");
-  if (seed < 0) throw UsageError("--seed: must not be negative");
-  mc.seed = static_cast<std::uint64_t>(seed);
+  mc.seed = parse_seed(args.seed);
   std::optional<double> hbr_override;
   if (!args.hbr.empty()) {
     hbr_override = parse_number(args.hbr, "--hbr");

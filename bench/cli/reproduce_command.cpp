@@ -26,13 +26,9 @@ int run_reproduce(const ReproduceArgs& args, const std::string& command_line) {
   ReproduceOptions o;
   o.quick = args.quick;
   o.out_dir = args.out;
-  const long long seed = parse_whole_number(args.seed, "--seed");
-  if (seed < 0) throw UsageError("--seed: must be >= 0");
-  o.seed = static_cast<std::uint64_t>(seed);
-  const long long threads = args.threads.empty() ? std::max(1U, std::thread::hardware_concurrency())
-                                                 : parse_whole_number(args.threads, "--threads");
-  if (threads < 1 || threads > 256) throw UsageError("--threads: must be in 1..256");
-  o.threads = static_cast<int>(threads);
+  o.seed = parse_seed(args.seed);
+  o.threads = args.threads.empty() ? static_cast<int>(std::max(1U, std::thread::hardware_concurrency()))
+                                   : parse_thread_count(args.threads);
   o.progress = !args.quiet;
   o.analysis = !args.no_analysis;
   o.python = args.python;

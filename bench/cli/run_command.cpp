@@ -42,9 +42,7 @@ int run_run(const RunArgs& args, const std::string& command_line) {
   if (a < 0 || b < a) throw UsageError("--seeds: expected A:B with 0 <= A <= B, got '" + args.seeds + "'");
   o.first_seed = static_cast<std::uint64_t>(a);
   o.last_seed = static_cast<std::uint64_t>(b);
-  const long long threads = parse_whole_number(args.threads, "--threads");
-  if (threads < 1 || threads > 256) throw UsageError("--threads: must be in 1..256");
-  o.threads = static_cast<int>(threads);
+  o.threads = parse_thread_count(args.threads);
   o.preset = args.preset;
   for (const std::string& kv : args.env) o.environment.push_back(split_key_value(kv, "--env"));
   o.out_dir = args.out;

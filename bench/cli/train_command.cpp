@@ -40,9 +40,7 @@ int run_train(const TrainArgs& args, const std::string& command_line) {
   const long long episodes = parse_whole_number(args.episodes, "--episodes");
   if (episodes < 1 || episodes > 10000000) throw UsageError("--episodes: must be in 1..10000000");
   o.episodes = static_cast<int>(episodes);
-  const long long seed = parse_whole_number(args.seed, "--seed");
-  if (seed < 0) throw UsageError("--seed: must be >= 0");
-  o.seed = static_cast<std::uint64_t>(seed);
+  o.seed = parse_seed(args.seed);
   o.model_path = args.out;
   o.preset = args.preset;
   for (const std::string& kv : args.env) o.environment.push_back(split_key_value(kv, "--env"));
@@ -50,9 +48,7 @@ int run_train(const TrainArgs& args, const std::string& command_line) {
   if (every < 0) throw UsageError("--checkpoint-every: must be >= 0");
   o.checkpoint_every = static_cast<int>(every);
   o.sweep = args.sweep;
-  const long long threads = parse_whole_number(args.threads, "--threads");
-  if (threads < 1 || threads > 256) throw UsageError("--threads: must be in 1..256");
-  o.threads = static_cast<int>(threads);
+  o.threads = parse_thread_count(args.threads);
   o.timings = !args.no_timings;
   o.progress = !args.quiet;
   o.command_line = command_line;
