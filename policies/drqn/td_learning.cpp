@@ -78,6 +78,25 @@ double selected_q(const LstmQParameters<Scalar>& p, const LstmTrace<Scalar>& tra
                              p.head_bias[action]);
 }
 
+// The mean Huber loss of the TD errors Q(h_t, a_t) - y_t over the real transitions, and, when asked,
+// its derivative with respect to each of those Q-values.
+template <typename Scalar>
+double huber_loss(const LstmQParameters<Scalar>& online, const LstmTrace<Scalar>& trace, const Targets& t,
+                  double kappa, VectorX<Scalar>* d_q) {
+  double loss = 0.0;
+  for (std::size_t k = 0; k < t.actions.size(); ++k) {
+    const int a = t.actions[k];
+    if (a < 0) continue;
+    const double delta = selected_q(online, trace, static_cast<Eigen::Index>(k), a) - t.y[k];
+    const double abs_delta = std::abs(delta);
+    loss += abs_delta <= kappa ? 0.5 * delta * delta : kappa * (abs_delta - 0.5 * kappa);
+    if (d_q)
+      (*d_q)[static_cast<Eigen::Index>(k)] =
+          static_cast<Scalar>(std::clamp(delta, -kappa, kappa) / t.transitions);
+  }
+  return loss / t.transitions;
+}
+
 }  // namespace
 
 template <typename Scalar>
@@ -94,21 +113,7 @@ TdResult td_loss_and_gradient(const LstmQParameters<Scalar>& online, const LstmQ
   result.transitions = t.transitions;
   if (t.transitions == 0) return result;
   VectorX<Scalar> d_q = VectorX<Scalar>::Zero(n);
-  const double kappa = options.huber_delta;
-  double loss = 0.0;
-  double q_sum = 0.0;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const int a = t.actions[static_cast<std::size_t>(k)];
-    if (a < 0) continue;
-    const double q = selected_q(online, trace, k, a);
-    const double delta = q - t.y[static_cast<std::size_t>(k)];
-    const double abs_delta = std::abs(delta);
-    loss += abs_delta <= kappa ? 0.5 * delta * delta : kappa * (abs_delta - 0.5 * kappa);
-    d_q[k] = static_cast<Scalar>(std::clamp(delta, -kappa, kappa) / t.transitions);
-    q_sum += q;
-  }
-  result.loss = loss / t.transitions;
-  result.mean_q = q_sum / t.transitions;
+  result.loss = huber_loss(online, trace, t, options.huber_delta, &d_q);
   w.d_outputs.resize(online.hidden_size(), n + batch.batch);
   w.d_outputs.rightCols(batch.batch).setZero();  // the bootstrap step has no loss
   head_backward_selected<Scalar>(online, trace.h.middleCols(batch.batch, n), t.actions, d_q, grads,
@@ -121,23 +126,12 @@ template <typename Scalar>
 double td_loss(const LstmQParameters<Scalar>& online, const LstmQParameters<Scalar>& target,
                const SequenceBatch<Scalar>& batch, const TdOptions& options,
                const LstmQParameters<Scalar>* burn_in_online) {
-  const Eigen::Index n = static_cast<Eigen::Index>(batch.steps) * batch.batch;
   TdWorkspace<Scalar> w;
-  const LstmTrace<Scalar>& trace = w.online;
   lstm_forward(online, batch.inputs, batch.steps + 1,
                burned_in_state(burn_in_online ? *burn_in_online : online, batch), &w.online);
   const Targets t = td_targets(online, target, batch, options, &w);
   if (t.transitions == 0) return 0.0;
-  double loss = 0.0;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const int a = t.actions[static_cast<std::size_t>(k)];
-    if (a < 0) continue;
-    const double delta = selected_q(online, trace, k, a) - t.y[static_cast<std::size_t>(k)];
-    const double abs_delta = std::abs(delta);
-    loss += abs_delta <= options.huber_delta ? 0.5 * delta * delta
-                                             : options.huber_delta * (abs_delta - 0.5 * options.huber_delta);
-  }
-  return loss / t.transitions;
+  return huber_loss<Scalar>(online, w.online, t, options.huber_delta, nullptr);
 }
 
 template TdResult td_loss_and_gradient<float>(const LstmQParameters<float>&, const LstmQParameters<float>&,

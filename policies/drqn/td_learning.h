@@ -37,7 +37,6 @@ struct TdOptions {
 struct TdResult {
   double loss = 0.0;  // mean Huber loss over the valid transitions
   int transitions = 0;
-  double mean_q = 0.0;  // mean Q of the actions taken
 };
 
 // The buffers of a learning step, kept between steps: reallocating these megabytes every step cost
