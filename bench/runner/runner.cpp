@@ -219,6 +219,26 @@ EpisodeRow run_episode(Environment& env, const PolicyRegistry& registry, const P
   return row;
 }
 
+EnvironmentOptions environment_options(const std::string& preset,
+                                       const std::vector<std::pair<std::string, std::string>>& overrides) {
+  EnvironmentOptions options;
+  try {
+    options = EnvironmentOptions::preset_by_name(preset);
+  } catch (const std::invalid_argument& e) {
+    throw RunUsageError(std::string("--preset: ") + e.what());
+  }
+  for (const auto& [key, value] : overrides) {
+    try {
+      options.set(key, value);
+    } catch (const std::invalid_argument& e) {
+      throw RunUsageError(std::string("--env: ") + e.what());
+    }
+  }
+  std::string why;
+  if (!options.IsValid(&why)) throw RunUsageError("--env: " + why);
+  return options;
+}
+
 RunReport run_benchmark(const RunOptions& o) {
   // Everything is checked before anything is written.
   if (o.policies.empty()) throw RunUsageError("--policy: at least one policy is needed");
@@ -254,21 +274,7 @@ RunReport run_benchmark(const RunOptions& o) {
       throw RunUsageError(std::string("--policy: ") + e.what());
     }
   }
-  EnvironmentOptions env_options;
-  try {
-    env_options = EnvironmentOptions::preset_by_name(o.preset);
-  } catch (const std::invalid_argument& e) {
-    throw RunUsageError(std::string("--preset: ") + e.what());
-  }
-  for (const auto& [key, value] : o.environment) {
-    try {
-      env_options.set(key, value);
-    } catch (const std::invalid_argument& e) {
-      throw RunUsageError(std::string("--env: ") + e.what());
-    }
-  }
-  std::string why;
-  if (!env_options.IsValid(&why)) throw RunUsageError("--env: " + why);
+  const EnvironmentOptions env_options = environment_options(o.preset, o.environment);
   // Read once: the bytes hashed into the run record are the bytes parsed.
   const std::string bank_bytes = read_file(o.bank_path);
   const std::vector<Scenario> bank = parse_bank(bank_bytes, o.bank_path);

@@ -56,6 +56,10 @@ struct RunReport {
 
 RunReport run_benchmark(const RunOptions& options);
 
+// A preset with `--env` overrides applied, checked; throws RunUsageError naming --preset or --env.
+EnvironmentOptions environment_options(const std::string& preset,
+                                       const std::vector<std::pair<std::string, std::string>>& overrides);
+
 // Called at each decision with what the policy saw and what it answered, before the step.
 using DecisionObserver = std::function<void(const Observation&, const Action&, const Environment&)>;
 

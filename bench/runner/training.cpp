@@ -168,15 +168,7 @@ TrainReport run_training(const TrainOptions& o) {
   };
   const auto [base, base_options] = configure(o.policy);
 
-  EnvironmentOptions environment;
-  try {
-    environment = EnvironmentOptions::preset_by_name(o.preset);
-    for (const auto& [key, value] : o.environment) environment.set(key, value);
-  } catch (const std::invalid_argument& e) {
-    throw RunUsageError(std::string("--preset/--env: ") + e.what());
-  }
-  std::string why;
-  if (!environment.IsValid(&why)) throw RunUsageError("--env: " + why);
+  const EnvironmentOptions environment = environment_options(o.preset, o.environment);
 
   std::vector<Job> jobs;
   std::vector<std::vector<std::pair<std::string, std::string>>> grid;
