@@ -189,6 +189,8 @@ struct Propagator::Impl {
     if (!y || !abstol) throw PropagationError("cannot allocate CVODE vectors");
     // CVODE clones its work vectors from y, so they all inherit the short-vector kernels.
     if (options.short_vector_kernels) detail::use_short_vector_kernels(y.get());
+    if (options.error_norm == PropagatorOptions::ErrorNorm::kWorstObject)
+      detail::use_worst_block_norm(y.get());
     double* tol = N_VGetArrayPointer(abstol.get());
     for (int k = 0; k < n; ++k) {
       for (int j = 0; j < 3; ++j) {

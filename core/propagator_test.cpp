@@ -240,6 +240,31 @@ TEST(PropagatorTest, SeveralObjectsInOneStateEachStayAccurate) {
   }
 }
 
+// An eccentric orbit among 47 circular ones: SUNDIALS' norm over the whole state dilutes its error
+// test (15 cm after a day against Kepler, 3 cm alone); the worst object's norm holds it to about its
+// accuracy alone.
+TEST(PropagatorTest, WorstObjectNormKeepsEachObjectAsAccurateAsAlone) {
+  const KeplerianElements eccentric{8.0e6, 0.1, 0.9, 0.3, 0.5, 0.1};
+  std::vector<CartesianState> states{elements_to_state(eccentric, mu())};
+  for (int k = 0; k < 47; ++k) {
+    states.push_back(elements_to_state({7.0e6 + k * 1e3, 0.0, 0.2 + 0.05 * k, 0.1 * k, 0.0, 0.13 * k}, mu()));
+  }
+  const Vec3 exact = elements_to_state(kepler_advance(eccentric, mu(), kDay), mu()).position_m;
+  const auto error_m = [&](const std::vector<CartesianState>& start, PropagatorOptions::ErrorNorm norm) {
+    PropagatorOptions o;
+    o.error_norm = norm;
+    Propagator p(ForceModel(egm96()), 0.0, start, o);
+    p.propagate_to(kDay);
+    return (p.state(0).position_m - exact).norm();
+  };
+  using Norm = PropagatorOptions::ErrorNorm;
+  const double alone = error_m({states.front()}, Norm::kWholeState);
+  const double worst = error_m(states, Norm::kWorstObject);
+  EXPECT_LT(worst, 2.0 * alone);
+  EXPECT_GT(error_m(states, Norm::kWholeState), 2.0 * worst);
+  EXPECT_EQ(error_m({states.front()}, Norm::kWorstObject), alone);  // one object: the same norm
+}
+
 TEST(PropagatorTest, NewtonIterationAlsoWorks) {
   PropagatorOptions o;
   o.iteration = PropagatorOptions::Iteration::kNewton;

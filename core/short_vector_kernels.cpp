@@ -2,7 +2,9 @@
 
 #include <nvector/nvector_serial.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace cambench::detail {
 namespace {
@@ -80,9 +82,47 @@ sunrealtype weighted_rms_norm(N_Vector x, N_Vector w) {
   return std::sqrt(sum / static_cast<sunrealtype>(n));
 }
 
+// The largest weighted RMS norm of any 6-entry block: one object's state, or one column of its
+// state-transition matrix. A step passes CVODE's error test only if every object would pass it alone.
+sunrealtype worst_block_rms_norm(N_Vector x, N_Vector w) {
+  constexpr sunindextype kBlock = 6;
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* xd = NV_DATA_S(x);
+  const sunrealtype* wd = NV_DATA_S(w);
+  sunrealtype worst = 0.0;
+  for (sunindextype start = 0; start < n; start += kBlock) {
+    sunrealtype sum = 0.0;
+    for (sunindextype i = start; i < start + kBlock; ++i) {
+      const sunrealtype p = xd[i] * wd[i];
+      sum += p * p;
+    }
+    worst = std::max(worst, sum);
+  }
+  return std::sqrt(worst / static_cast<sunrealtype>(kBlock));
+}
+
+// A clone whose data starts on a cache line, so that the vector loops above never split a load or a
+// store across two lines (malloc aligns to 16 bytes). N_VDestroy_Serial frees it with free(), which
+// aligned_alloc's memory allows.
+N_Vector clone_aligned(N_Vector w) {
+  N_Vector v = N_VCloneEmpty_Serial(w);
+  if (v == nullptr) return nullptr;
+  constexpr std::size_t kLine = 64;
+  const std::size_t bytes = static_cast<std::size_t>(NV_LENGTH_S(w)) * sizeof(sunrealtype);
+  auto* data = static_cast<sunrealtype*>(std::aligned_alloc(kLine, (bytes + kLine - 1) / kLine * kLine));
+  if (data == nullptr && bytes > 0) {
+    N_VDestroy_Serial(v);
+    return nullptr;
+  }
+  NV_DATA_S(v) = data;
+  NV_OWN_DATA_S(v) = SUNTRUE;
+  return v;
+}
+
 }  // namespace
 
 void use_short_vector_kernels(N_Vector v) {
+  v->ops->nvclone = clone_aligned;
   v->ops->nvlinearsum = linear_sum;
   v->ops->nvscale = scale;
   v->ops->nvconst = set_constant;
@@ -92,5 +132,7 @@ void use_short_vector_kernels(N_Vector v) {
   v->ops->nvaddconst = add_constant;
   v->ops->nvwrmsnorm = weighted_rms_norm;
 }
+
+void use_worst_block_norm(N_Vector v) { v->ops->nvwrmsnorm = worst_block_rms_norm; }
 
 }  // namespace cambench::detail

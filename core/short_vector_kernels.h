@@ -13,4 +13,8 @@ namespace cambench::detail {
 // Replaces the hot operations of a serial N_Vector (and of every vector later cloned from it).
 void use_short_vector_kernels(N_Vector serial_vector);
 
+// Replaces the weighted RMS norm of a serial N_Vector whose length is a multiple of 6 by the largest
+// weighted RMS norm of its 6-entry blocks (PropagatorOptions::ErrorNorm::kWorstObject).
+void use_worst_block_norm(N_Vector serial_vector);
+
 }  // namespace cambench::detail

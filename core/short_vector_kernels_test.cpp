@@ -5,6 +5,10 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
 #include "test_support.h"
 
 namespace cambench {
@@ -80,6 +84,34 @@ TEST_F(ShortVectorKernelsTest, SameResultsAsSerial) {
   N_VConst(-2.0, fast);
   expect_equal(ref, fast);
   EXPECT_EQ(N_VWrmsNorm(x, w), N_VWrmsNorm(fx, fw));
+}
+
+// CVODE's work vectors are clones: theirs start on a cache line (and so do clones of clones).
+TEST_F(ShortVectorKernelsTest, ClonesAreCacheLineAligned) {
+  testing::TestRandom rng(2);
+  N_Vector v = make(true, rng);
+  N_Vector a = N_VClone(v);
+  vectors_.push_back(a);
+  N_Vector b = N_VClone(a);
+  vectors_.push_back(b);
+  for (N_Vector c : {a, b}) {
+    EXPECT_EQ(N_VGetLength(c), kLength);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(N_VGetArrayPointer(c)) % 64, 0u);
+  }
+}
+
+TEST_F(ShortVectorKernelsTest, WorstBlockNormIsTheLargestObjectNorm) {
+  testing::TestRandom rng(3);
+  N_Vector x = make(true, rng), w = make(true, rng);
+  detail::use_worst_block_norm(x);
+  double worst = 0.0;
+  for (int block = 0; block < kLength / 6; ++block) {
+    double sum = 0.0;
+    for (int i = 6 * block; i < 6 * block + 6; ++i) sum += std::pow(NV_Ith_S(x, i) * NV_Ith_S(w, i), 2);
+    worst = std::max(worst, std::sqrt(sum / 6.0));
+  }
+  EXPECT_NEAR(N_VWrmsNorm(x, w), worst, 1e-15 * worst);
+  EXPECT_GT(N_VWrmsNorm(x, w), N_VWrmsNorm(w, x));  // w keeps the whole-state norm
 }
 
 }  // namespace

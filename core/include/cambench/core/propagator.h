@@ -36,6 +36,12 @@ struct PropagatorOptions {
   // CVODE's vector kernels: the short-vector ones (same arithmetic, less dispatch) or, as a baseline
   // for benchmarks, NVECTOR_SERIAL's own.
   bool short_vector_kernels = true;
+  // The norm of CVODE's local error test. kWholeState is SUNDIALS' weighted RMS over the whole state, in
+  // which one object's error is diluted by the others'; kWorstObject takes the worst object's own RMS
+  // (and, with the STM, the worst column's), so each object of a shared state is integrated at least
+  // as accurately as it would be alone (the generator's batches, docs/propagation.md).
+  enum class ErrorNorm { kWholeState, kWorstObject };
+  ErrorNorm error_norm = ErrorNorm::kWholeState;
   // Reaching the Earth's surface ends the propagation with a PropagationError. Off for dynamics that
   // treat the Earth as a point (Space Navigator's scenarios have debris with perigees inside it).
   bool detect_surface_impact = true;
