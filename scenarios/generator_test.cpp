@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <set>
 
@@ -21,18 +22,25 @@ std::vector<std::string> lines(const std::vector<Scenario>& bank) {
   return out;
 }
 
+// Scenarios are integrated in batches of 256 consecutive indices: 300 scenarios are two batches, so
+// the two threads each make one.
 TEST(GeneratorTest, SameSeedSameBytesWhateverTheThreadsOrTheCount) {
   const GeneratorOptions o;
-  const std::vector<std::string> one = lines(generate_bank(o, 42, 8, 1));
-  const std::vector<std::string> two = lines(generate_bank(o, 42, 8, 2));
+  const std::vector<std::string> one = lines(generate_bank(o, 42, 300, 1));
+  const std::vector<std::string> two = lines(generate_bank(o, 42, 300, 2));
   EXPECT_EQ(one, two);
   const std::vector<std::string> shorter = lines(generate_bank(o, 42, 3, 2));
   for (std::size_t k = 0; k < shorter.size(); ++k) EXPECT_EQ(shorter[k], one[k]);
+  // A scenario alone is the bank's, in either batch.
+  for (std::int64_t index : {5, 290}) {
+    EXPECT_EQ(scenario_to_json_line(generate_scenario(o, 42, index)), one[static_cast<std::size_t>(index)]);
+  }
   const std::vector<std::string> other = lines(generate_bank(o, 43, 3, 1));
   for (std::size_t k = 0; k < other.size(); ++k) EXPECT_NE(other[k], one[k]);
   // And the lines are valid bank lines that read back to the same bytes.
-  for (const std::string& line : one)
-    EXPECT_EQ(scenario_to_json_line(scenario_from_json_line(line, "g", 1)), line);
+  for (std::size_t k = 0; k < 8; ++k) {
+    EXPECT_EQ(scenario_to_json_line(scenario_from_json_line(one[k], "g", 1)), one[k]);
+  }
 }
 
 // With pos_sigma = 0 every debris is planted on the protected object's position at its collision
@@ -40,8 +48,9 @@ TEST(GeneratorTest, SameSeedSameBytesWhateverTheThreadsOrTheCount) {
 TEST(GeneratorTest, PlantedDebrisHitTheProtectedObject) {
   GeneratorOptions o;
   o.n_debris = 4;
-  for (std::int64_t index = 0; index < 5; ++index) {
-    const Scenario s = generate_scenario(o, 7, index);
+  const std::vector<Scenario> bank = generate_bank(o, 7, 5);
+  for (std::size_t index = 0; index < bank.size(); ++index) {
+    const Scenario& s = bank[index];
     ASSERT_EQ(s.objects.size(), 5u);
     std::vector<CartesianState> states;
     for (const ScenarioObject& obj : s.objects) states.push_back(obj.state);
@@ -66,8 +75,7 @@ TEST(GeneratorTest, SpeedRatioAndEncounterAngleDistributions) {
   GeneratorOptions o;
   o.surface_impacts = 0;
   std::vector<double> ratios, angles;
-  for (std::int64_t index = 0; index < 60; ++index) {
-    const Scenario s = generate_scenario(o, 11, index);
+  for (const Scenario& s : generate_bank(o, 11, 60)) {
     std::vector<CartesianState> states;
     for (const ScenarioObject& obj : s.objects) states.push_back(obj.state);
     ConjunctionScreening screening;
@@ -105,8 +113,7 @@ TEST(GeneratorTest, SpeedRatioAndEncounterAngleDistributions) {
 
 TEST(GeneratorTest, SolidEarthKeepsPerigeesAboveTheFloor) {
   const GeneratorOptions o;  // surface_impacts = 1
-  for (std::int64_t index = 0; index < 20; ++index) {
-    const Scenario s = generate_scenario(o, 5, index);
+  for (const Scenario& s : generate_bank(o, 5, 20)) {
     EXPECT_TRUE(s.surface_impacts);
     for (const ScenarioObject& obj : s.objects) {
       const KeplerianElements e = state_to_elements(obj.state, s.mu_m3ps2);
@@ -119,8 +126,9 @@ TEST(GeneratorTest, RandomisedModeDrawsItsOwnParameters) {
   GeneratorOptions o;
   o.set("randomised", "1");
   std::set<std::size_t> counts;
+  const std::vector<Scenario> bank = generate_bank(o, 3, 30);
   for (std::int64_t index = 0; index < 30; ++index) {
-    const Scenario s = generate_scenario(o, 3, index);
+    const Scenario& s = bank[static_cast<std::size_t>(index)];
     counts.insert(s.objects.size() - 1);
     EXPECT_GE(s.duration_s, 0.5 * 86400);
     EXPECT_LE(s.duration_s, 2.0 * 86400);
@@ -135,6 +143,48 @@ TEST(GeneratorTest, RandomisedModeDrawsItsOwnParameters) {
     EXPECT_EQ(s.source.index, index);
   }
   EXPECT_GE(counts.size(), 4u);  // debris counts 1..5 all but surely appear in 30 draws
+}
+
+// Objects share integrations; one that fails there is carried alone, and the error names it. With
+// drag at 70 km every protected object falls within the day; the bank of two reports its first.
+TEST(GeneratorTest, AFailedPropagationNamesTheScenarioAndObject) {
+  GeneratorOptions o;
+  o.set("force_model", "j2+drag");
+  o.a_min_m = o.a_max_m = 6.4485e6;
+  o.e_max = 0.0;
+  try {
+    (void)generate_bank(o, 1, 2);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "generator: scenario 0 PROTECTED: object 0 fell below the Earth's surface"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// A scenario that cannot be made fails the banks that include it and no other. With a fixed speed
+// ratio the redraws cannot help, so the debris of a protected orbit below the floor cannot be planted.
+TEST(GeneratorTest, AScenarioThatCannotBeMadeFailsOnlyTheBanksWithIt) {
+  GeneratorOptions o;
+  o.vel_ratio_sigma = 0.0;
+  o.perigee_floor_m = 7.5e6;  // about half of the protected orbits (a ~ U(7000, 8000) km) lie below
+  long long failing = -1;
+  try {
+    (void)generate_bank(o, 2, 40);
+  } catch (const std::runtime_error& e) {
+    ASSERT_EQ(std::sscanf(e.what(), "generator: scenario %lld DEBRIS", &failing), 1) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no orbit above the perigee floor in 1000 draws"), std::string::npos)
+        << e.what();
+  }
+  ASSERT_GT(failing, 0);
+  const std::vector<Scenario> before = generate_bank(o, 2, failing);
+  ASSERT_EQ(before.size(), static_cast<std::size_t>(failing));
+  EXPECT_THROW((void)generate_scenario(o, 2, failing), std::runtime_error);
+  for (const Scenario& s : before) {
+    const KeplerianElements e = state_to_elements(s.objects.front().state, s.mu_m3ps2);
+    EXPECT_GT(e.a_m * (1 - e.e), 7.4e6) << s.id;  // their debris cleared the floor at the same radius
+  }
 }
 
 TEST(GeneratorTest, ParametersAreCheckedByName) {

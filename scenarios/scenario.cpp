@@ -282,11 +282,15 @@ std::vector<Scenario> parse_bank(std::string_view text, const std::string& path)
   return bank;
 }
 
-void write_bank(const std::string& path, const std::vector<Scenario>& scenarios) {
+std::string bank_text(const std::vector<Scenario>& scenarios) {
   std::string text;
   for (const Scenario& s : scenarios) text += scenario_to_json_line(s) + "\n";
+  return text;
+}
+
+void write_bank(const std::string& path, const std::vector<Scenario>& scenarios) {
   try {
-    write_file_atomically(path, text);
+    write_file_atomically(path, bank_text(scenarios));
   } catch (const std::runtime_error& e) {
     throw BankError(e.what());
   }

@@ -46,13 +46,18 @@ struct GeneratorOptions {
   bool IsValid(std::string* error) const;
 };
 
-inline constexpr const char* kGeneratorName = "cambench.retrograde/1";
+inline constexpr const char* kGeneratorName = "cambench.retrograde/2";
 
+// Version 2 integrates the objects of 256 consecutive scenarios in shared CVODE states (version 1:
+// each object alone); the random draws are those of version 1 and the states agree to centimetres.
+//
 // Scenario `index` of the bank of `master_seed`. Its random numbers come from
-// derive_seed(master_seed, index, .), so it depends on neither the bank's size nor the thread.
+// derive_seed(master_seed, index, .) and its objects are integrated together with those of the other
+// scenarios of its batch (indices 256 m .. 256 m + 255), so it depends on neither the bank's size nor
+// the thread count. Computes the whole batch: use generate_bank for more than one scenario.
 Scenario generate_scenario(const GeneratorOptions& options, std::uint64_t master_seed, std::int64_t index);
 
-// The whole bank, scenario k from generate_scenario(options, seed, k), on `threads` workers.
+// The first `count` scenarios of the bank, the same as generate_scenario's, on `threads` workers.
 std::vector<Scenario> generate_bank(const GeneratorOptions& options, std::uint64_t master_seed,
                                     std::int64_t count, int threads = 1);
 

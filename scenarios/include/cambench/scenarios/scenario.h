@@ -36,5 +36,7 @@ std::vector<Scenario> parse_bank(std::string_view text, const std::string& path)
 // Writes to PATH.tmp and renames, so a failure never leaves a half-written bank (a device or pipe such
 // as /dev/stdout is written directly).
 void write_bank(const std::string& path, const std::vector<Scenario>& scenarios);
+// The bytes write_bank writes: one line per scenario.
+std::string bank_text(const std::vector<Scenario>& scenarios);
 
 }  // namespace cambench
