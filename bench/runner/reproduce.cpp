@@ -132,7 +132,8 @@ void run_reproduction(const ReproduceOptions& o) {
   if (o.threads < 1) throw RunUsageError("--threads: must be at least 1");
   const ReproducePlan plan = o.quick ? ReproducePlan::quick() : ReproducePlan::full();
   const fs::path root = fs::absolute(o.out_dir);
-  const fs::path analysis_dir = fs::absolute(o.analysis_dir);  // before the working directory changes
+  // Before the working directory changes; empty (none given) stays empty.
+  const fs::path analysis_dir = o.analysis_dir.empty() ? fs::path() : fs::absolute(o.analysis_dir);
   fs::create_directories(root);
   // Everything inside is named relative to the folder (policy specs name their model files), so
   // that two reproductions in different folders write the same CSVs.
@@ -163,11 +164,23 @@ void run_reproduction(const ReproduceOptions& o) {
   auto t = std::chrono::steady_clock::now();
   step_line(o.progress, 1, n_steps, "banks");
   fs::create_directories("banks");
+  // A folder that holds other banks (a reproduction by another version or plan) holds trainings and
+  // a run made on them: resuming there would mix the two, so it is refused.
+  const auto write_new_bank = [&](const std::string& path, const std::vector<Scenario>& bank) {
+    const std::string text = bank_text(bank);
+    const std::optional<std::string> before = read_text_file(path);
+    if (before && *before != text) {
+      throw std::runtime_error((root / path).string() +
+                               " is not the bank this reproduction generates (made by another version of "
+                               "cambench, or with other options?): reproduce into a new --out folder");
+    }
+    write_file_atomically(path, text);
+  };
   GeneratorOptions mixed;
   mixed.randomised = 1;
-  write_bank("banks/train.jsonl", generate_bank(mixed, o.seed + 1, plan.training_scenarios, o.threads));
-  write_bank("banks/heldout.jsonl", generate_bank(mixed, o.seed + 2, plan.heldout_scenarios, o.threads));
-  write_bank("banks/one.jsonl", generate_bank(GeneratorOptions{}, o.seed + 3, 1, 1));
+  write_new_bank("banks/train.jsonl", generate_bank(mixed, o.seed + 1, plan.training_scenarios, o.threads));
+  write_new_bank("banks/heldout.jsonl", generate_bank(mixed, o.seed + 2, plan.heldout_scenarios, o.threads));
+  write_new_bank("banks/one.jsonl", generate_bank(GeneratorOptions{}, o.seed + 3, 1, 1));
   done("banks", t);
 
   // 2-4. Trainings, kept when a previous (interrupted) reproduction finished them: the model file is

@@ -10,6 +10,7 @@
 
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
+#include "reproduce.h"
 #include "test_support.h"
 
 namespace cambench {
@@ -138,6 +139,30 @@ TEST(RunnerTest, AnotherConfigurationInTheSameFolderIsRefused) {
     EXPECT_NE(std::string(e.what()).find("(seeds differ)"), std::string::npos) << e.what();
   }
   EXPECT_EQ(slurp(dir / "episodes.csv"), before);
+}
+
+// A reproduction resumes in its folder, but not over banks another version (or plan) generated: its
+// trainings and run belong to them. Refused before anything is written or trained.
+TEST(RunnerTest, AReproductionRefusesAFolderWithOtherBanks) {
+  const fs::path dir = fresh_dir("reproduce");
+  fs::create_directories(dir / "banks");
+  write_bank((dir / "banks" / "train.jsonl").string(), generate_bank(GeneratorOptions{}, 1, 2));
+  const std::string before = slurp(dir / "banks" / "train.jsonl");
+  ReproduceOptions o;
+  o.quick = true;
+  o.out_dir = dir.string();
+  o.progress = false;
+  o.analysis = false;
+  try {
+    run_reproduction(o);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("banks/train.jsonl is not the bank this reproduction generates"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(slurp(dir / "banks" / "train.jsonl"), before);
+  EXPECT_FALSE(fs::exists(dir / "drqn-1env"));
 }
 
 TEST(RunnerTest, BadInputWritesNothing) {
