@@ -209,8 +209,7 @@ CartesianState debris_at_collision(const Draft& d, std::uint64_t master_seed, in
     for (int attempt = 0;; ++attempt) {
       if (perigee_clear(v * ratio)) break;
       if (attempt == 1000) {
-        throw std::runtime_error("generator: scenario " + std::to_string(d.index) + " debris " +
-                                 std::to_string(k) + ": no orbit above the perigee floor in 1000 draws");
+        throw std::runtime_error("no orbit above the perigee floor in 1000 draws");
       }
       ratio = 1.0 + d.options.vel_ratio_sigma * redraw.normal();
     }

@@ -182,6 +182,16 @@ TEST(CliTest, GenerateIsDeterministicAndChecksItsParameters) {
       << bad.err;
   EXPECT_EQ(run("generate --count 0 --seed 1 --out " + a).exit_code, 2);
   EXPECT_EQ(run("generate --count 2 --seed 1 --param window_days=-1 --out " + a).exit_code, 2);
+  // A scenario that cannot be made (a fixed speed ratio cannot clear this floor for about half of
+  // the protected orbits): exit 1 naming it, and no bank.
+  const std::string never = a + ".never";
+  const Result unmade =
+      run("generate --count 40 --seed 2 --param vel_ratio_sigma=0 --param perigee_floor_m=7.5e6 --out " + never);
+  EXPECT_EQ(unmade.exit_code, 1);
+  EXPECT_NE(unmade.err.find("generator: scenario 1 DEBRIS2: no orbit above the perigee floor in 1000 draws"),
+            std::string::npos)
+      << unmade.err;
+  EXPECT_FALSE(std::ifstream(never).good());
 }
 
 TEST(CliTest, ImportSpaceNavigatorFiles) {
