@@ -10,7 +10,7 @@
 namespace cambench {
 namespace {
 
-constexpr std::int64_t kScenarios = 512;  // four of the generator's batches
+constexpr std::int64_t kScenarios = 512;  // two of the generator's batches
 
 // What `cambench generate` does on one thread, bank of kScenarios.
 void BM_GenerateBank(benchmark::State& state) {

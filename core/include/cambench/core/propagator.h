@@ -38,8 +38,9 @@ struct PropagatorOptions {
   bool short_vector_kernels = true;
   // The norm of CVODE's local error test. kWholeState is SUNDIALS' weighted RMS over the whole state, in
   // which one object's error is diluted by the others'; kWorstObject takes the worst object's own RMS
-  // (and, with the STM, the worst column's), so each object of a shared state is integrated at least
-  // as accurately as it would be alone (the generator's batches, docs/propagation.md).
+  // (and, with the STM, the worst column's), so a step passes only if every object's own test would,
+  // and each object of a shared state keeps about its accuracy alone (the generator's batches,
+  // docs/propagation.md).
   enum class ErrorNorm { kWholeState, kWorstObject };
   ErrorNorm error_norm = ErrorNorm::kWholeState;
   // Reaching the Earth's surface ends the propagation with a PropagationError. Off for dynamics that
