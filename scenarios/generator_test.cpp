@@ -68,6 +68,24 @@ TEST(GeneratorTest, PlantedDebrisHitTheProtectedObject) {
   }
 }
 
+// Under two-body dynamics Kepler's solution is exact: carried analytically from the epoch, every
+// planted debris of a whole batch (256 scenarios, shared integrations) meets the protected object at
+// its collision time within 5 cm (measured: median 0.6 mm, largest 1.5 cm).
+TEST(GeneratorTest, PlantedHitsAgreeWithKeplerUnderTwoBody) {
+  GeneratorOptions o;
+  o.set("force_model", "two-body");
+  double worst_m = 0.0;
+  for (const Scenario& s : generate_bank(o, 3, 256)) {
+    for (std::size_t k = 1; k < s.objects.size(); ++k) {
+      const double tc_s = *s.objects[k].nominal_tca_s;
+      const Vec3 protected_m = kepler_propagate(s.objects.front().state, s.mu_m3ps2, tc_s).position_m;
+      const Vec3 debris_m = kepler_propagate(s.objects[k].state, s.mu_m3ps2, tc_s).position_m;
+      worst_m = std::max(worst_m, (debris_m - protected_m).norm());
+    }
+  }
+  EXPECT_LT(worst_m, 0.05);
+}
+
 // The speed ratio and the encounter angle at the planted collisions follow the stated laws:
 // ratio ~ N(1, 0.05) (point-mass Earth: no redraws), angle uniform on [i_t, pi - i_t]. Moments
 // within 5 standard errors (false-alarm rate ~1e-6 per check), all angles inside the bounds.
