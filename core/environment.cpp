@@ -10,15 +10,12 @@
 #include "cambench/core/format.h"
 #include "cambench/core/frames.h"
 #include "cambench/core/random.h"
+#include "cambench/core/seed_purposes.h"
 #include "cambench/core/spec_string.h"
 
 namespace cambench {
 
 namespace {
-
-// Purposes of the episode's random streams (derive_seed's third argument).
-constexpr std::uint64_t kBiasStream = 1;
-constexpr std::uint64_t kObservationStream = 2;
 
 Action make_action(double dv_r, double dv_t, double dv_n, double wait_days) {
   Action a;
@@ -334,7 +331,7 @@ struct Environment::Impl {
     obs.features.clear();
     obs.truth.reset();
     const auto& states = truth->states();
-    Random noise(derive_seed(seed, static_cast<std::uint64_t>(decision), kObservationStream));
+    Random noise(derive_seed(seed, static_cast<std::uint64_t>(decision), seed_purpose::kObservationNoise));
     const auto draw = [&](double sigma) { return options.noise ? sigma * noise.normal() : 0.0; };
 
     obs.protected_object.radius_m = scenario.objects[0].radius_m;
@@ -441,7 +438,7 @@ void Environment::reset(const Scenario& scenario, std::uint64_t episode_seed) {
   }
   s.find_nominal_tcas();
   // The epistemic bias of each debris, drawn first and in debris order.
-  Random bias(derive_seed(episode_seed, 0, kBiasStream));
+  Random bias(derive_seed(episode_seed, 0, seed_purpose::kObservationBias));
   Vec6 sigma;
   sigma << s.options.bias_position_sigma_m, s.options.bias_velocity_sigma_mps;
   s.bias.assign(n_debris, Vec6::Zero());

@@ -8,10 +8,11 @@
 #include <fstream>
 
 #include "cambench/core/environment.h"
+#include "cambench/policies/episode.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/policies/registry.h"
 #include "cambench/scenarios/generator.h"
-#include "drqn/model_file.h"
+#include "cambench/policies/drqn_model_file.h"
 
 namespace cambench {
 namespace {
@@ -83,45 +84,39 @@ struct Trace {
   EpisodeOutcome outcome;
 };
 
-// Drives one episode as the runner does; `garbage_truth` fills Observation::truth with nonsense for a
-// policy that did not ask for it, which must change nothing.
+// A policy seen through a wrapper that fills Observation::truth with nonsense before each decision:
+// a policy that did not ask for the truth must act the same.
+class PoisonedTruth final : public Policy {
+ public:
+  explicit PoisonedTruth(std::unique_ptr<Policy> inner) : inner_(std::move(inner)) {}
+  ObservationNeeds needs() const override { return inner_->needs(); }
+  void reset(const EpisodeInfo& info) override { inner_->reset(info); }
+  Action act(const Observation& observation) override {
+    Observation poisoned = observation;
+    poisoned.truth = std::vector<CartesianState>(observation.debris.size() + 1,
+                                                 CartesianState{Vec3(1, 2, 3), Vec3(4, 5, 6)});
+    return inner_->act(poisoned);
+  }
+
+ private:
+  std::unique_ptr<Policy> inner_;
+};
+
+// One episode as the runner plays it (play_episode, the runner's seeds for (scenario, seed)).
 Trace drive(const std::string& spec, const Scenario& scenario, std::uint64_t seed, const std::string& preset,
-            bool garbage_truth) {
-  const PolicyRegistry& registry = registry_with_plugin();
+            bool poisoned_truth) {
   Environment env(EnvironmentOptions::preset_by_name(preset));
-  std::unique_ptr<Policy> policy = registry.make(spec);
-  env.reset(scenario, seed);
-  EpisodeInfo info;
-  info.scenario_id = scenario.id;
-  info.duration_s = scenario.duration_s;
-  info.n_debris = static_cast<int>(scenario.objects.size()) - 1;
-  info.fuel_budget_mps = scenario.objects[0].fuel_mps;
-  info.seed = seed * 7 + 1;
-  info.environment = &env.options();
-  info.predictor = &env.predictor();
-  info.feature_count = env.feature_count();
-  policy->reset(info);
-  const ObservationNeeds needs = policy->needs();
+  std::unique_ptr<Policy> policy = registry_with_plugin().make(spec);
+  if (poisoned_truth) policy = std::make_unique<PoisonedTruth>(std::move(policy));
   Trace trace;
-  while (!env.done()) {
-    Observation obs = env.observation();
-    if (needs.truth) {
-      obs.truth = env.truth();
-      obs.protected_object.state = (*obs.truth)[0];
-      for (std::size_t k = 0; k < obs.debris.size(); ++k) obs.debris[k].state = (*obs.truth)[k + 1];
-    } else if (garbage_truth) {
-      obs.truth =
-          std::vector<CartesianState>(scenario.objects.size(), CartesianState{Vec3(1, 2, 3), Vec3(4, 5, 6)});
-    }
-    if (needs.predictions || needs.features) obs.predictions = env.predict(obs);
-    if (needs.features) obs.features = env.features(obs);
-    const Action a = policy->act(obs);
+  EpisodeHooks hooks;
+  hooks.on_decision = [&](const Observation& obs, const Action& a, const Environment&) {
     EXPECT_TRUE(a.dv_mps.allFinite() && std::isfinite(a.wait_s)) << spec;
     EXPECT_LE(a.dv_mps.norm(), obs.fuel_left_mps + 1e-12) << spec << ": asks for more fuel than is left";
     trace.actions.push_back(a);
-    env.step(a);
-  }
-  trace.outcome = env.outcome();
+  };
+  trace.outcome = *play_episode(env, *policy, scenario, EpisodeSeeds::for_scenario(scenario.id, seed), hooks)
+                       .outcome;
   return trace;
 }
 

@@ -12,6 +12,7 @@
 #include "cambench/core/parallel.h"
 #include "cambench/core/propagator.h"
 #include "cambench/core/random.h"
+#include "cambench/core/seed_purposes.h"
 #include "cambench/core/spec_string.h"
 
 namespace cambench {
@@ -43,10 +44,6 @@ constexpr Field kFields[] = {
     {"perigee_floor_m", &GeneratorOptions::perigee_floor_m},
     {"randomised", &GeneratorOptions::randomised},
 };
-
-// Purposes of the derived streams.
-constexpr std::uint64_t kStreamScenario = 0;
-constexpr std::uint64_t kStreamRandomised = 1;
 
 // Scenarios are made in fixed batches of consecutive indices whose objects share integrations of up
 // to kObjectsPerIntegration objects: a scenario depends on its batch (nothing outside indices
@@ -139,14 +136,14 @@ Draft draft_scenario(const GeneratorOptions& base, std::uint64_t master_seed, st
   GeneratorOptions& o = d.options;
   o = base;
   if (o.randomised == 1.0) {
-    Random meta(derive_seed(master_seed, static_cast<std::uint64_t>(index), kStreamRandomised));
+    Random meta(derive_seed(master_seed, static_cast<std::uint64_t>(index), seed_purpose::kRandomisedParameters));
     o.n_debris = 1.0 + std::floor(5.0 * meta.uniform());
     o.window_days = uniform(meta, 0.5, 2.0);
     o.pos_sigma_m = uniform(meta, 0.0, 3000.0);
     o.vel_ratio_sigma = uniform(meta, 0.0, 0.1);
     o.i_t_rad = uniform(meta, 0.2, 0.8);
   }
-  Random rng(derive_seed(master_seed, static_cast<std::uint64_t>(index), kStreamScenario));
+  Random rng(derive_seed(master_seed, static_cast<std::uint64_t>(index), seed_purpose::kScenario));
   const Constants& constants = constants_by_name("egm96");
   const double mu = constants.mu_m3ps2;
   const double window_s = o.window_days * 86400.0;
@@ -197,7 +194,7 @@ CartesianState debris_at_collision(const Draft& d, std::uint64_t master_seed, in
   double ratio = p.speed_ratio;
   if (d.scenario.surface_impacts) {
     Random redraw(
-        derive_seed(master_seed, static_cast<std::uint64_t>(d.index), 100 + static_cast<std::uint64_t>(k)));
+        derive_seed(master_seed, static_cast<std::uint64_t>(d.index), seed_purpose::kDebrisBase + static_cast<std::uint64_t>(k)));
     const auto perigee_clear = [&](const Vec3& velocity) {
       try {
         const KeplerianElements e = state_to_elements({debris.position_m, velocity}, mu);

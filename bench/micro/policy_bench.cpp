@@ -1,11 +1,17 @@
-// Decision latency of the policies (SPEC §13 targets: threshold <= 50 us, nlopt <= 20 ms median on
-// one core): one act() on the first observation of a generated scenario (1 day, 3 debris, J2; the
-// paper's preset without noise, so that the planted hits are seen and every policy plans),
-// predictions supplied as the runner supplies them.
+// Decision latency of the policies (design §13 targets: threshold <= 50 us, nlopt <= 20 ms median on
+// one core): one act() at the first decision of a generated scenario (1 day, 3 debris, J2; the paper's
+// preset without noise) where a conjunction ahead is predicted above the Pc threshold, so that every
+// policy plans. Early in an episode the reported covariance, carried a day ahead, dilutes the Pc of
+// even a planted hit below the threshold; the episode coasts in base steps until it rises. The
+// observation is made by the episode driver as a benchmark run makes it.
 // The prediction itself (the environment's work, not the policy's) is BM_RelativeFeatures' cost.
 #include <benchmark/benchmark.h>
 
+#include <string>
+
 #include "cambench/core/environment.h"
+#include "cambench/core/format.h"
+#include "cambench/policies/episode.h"
 #include "cambench/policies/registry.h"
 #include "cambench/scenarios/generator.h"
 
@@ -17,23 +23,28 @@ void BM_PolicyDecision(benchmark::State& state, const char* spec) {
   options.noise = false;
   Environment env(options);
   const Scenario scenario = generate_scenario(GeneratorOptions{}, 1, 0);
-  env.reset(scenario, 1);
-  Observation obs = env.observation();
-  obs.predictions = env.predict(obs);
+  const EpisodeSeeds seeds = EpisodeSeeds::for_scenario(scenario.id, 0);
+  env.reset(scenario, seeds.noise);
   const PolicyRegistry& registry = PolicyRegistry::global();
-  EpisodeInfo info;
-  info.scenario_id = scenario.id;
-  info.duration_s = scenario.duration_s;
-  info.n_debris = 3;
-  info.fuel_budget_mps = 10.0;
-  info.environment = &env.options();
-  info.predictor = &env.predictor();
+  ObservationNeeds needs = registry.make(spec)->needs();
+  needs.predictions = true;  // for the check below; the planners ask for them anyway
+  Observation scratch;
   double pc_ahead = 0.0;
-  for (const PredictedConjunction& c : obs.predictions) pc_ahead = std::max(pc_ahead, c.pc);
-  if (!(pc_ahead > 1e-4)) {
-    state.SkipWithError("no risky conjunction ahead: the planners would not plan");
+  while (!env.done()) {
+    for (const PredictedConjunction& c : observation_for(needs, env, &scratch).predictions)
+      pc_ahead = std::max(pc_ahead, c.pc);
+    if (pc_ahead > env.options().thresholds[RewardComponent::kPc]) break;
+    env.step(Action{});
+  }
+  if (env.done()) {
+    state.SkipWithError(("no risky conjunction ahead in the whole episode (largest predicted Pc " +
+                         format_double(pc_ahead) + "): the planners would not plan")
+                            .c_str());
     return;
   }
+  const Observation& obs = scratch;
+  state.counters["decision"] = obs.decision;
+  const EpisodeInfo info = episode_info(env, seeds.policy);
   for (auto _ : state) {
     state.PauseTiming();
     std::unique_ptr<Policy> policy = registry.make(spec);

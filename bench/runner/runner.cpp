@@ -19,6 +19,7 @@
 #include "cambench/core/build_info.h"
 #include "cambench/core/files.h"
 #include "cambench/core/random.h"
+#include "cambench/policies/episode.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/scenarios/scenario.h"
 #include "files.h"
@@ -32,8 +33,6 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-constexpr std::uint64_t kNoisePurpose = 0x6e6f697365;     // "noise"
-constexpr std::uint64_t kPolicyPurpose = 0x706f6c696379;  // "policy"
 constexpr const char* kStateFile = ".cambench-run.json";
 constexpr const char* kEpisodes = "episodes.csv";
 constexpr const char* kPartial = "episodes.csv.partial";
@@ -135,14 +134,6 @@ Json provenance(const RunOptions& o, const Json& fingerprint, const RunReport& r
 
 }  // namespace
 
-std::uint64_t episode_noise_seed(const std::string& scenario_id, std::uint64_t seed) {
-  return derive_seed(seed, fnv1a64(scenario_id), kNoisePurpose);
-}
-
-std::uint64_t episode_policy_seed(const std::string& scenario_id, std::uint64_t seed) {
-  return derive_seed(seed, fnv1a64(scenario_id), kPolicyPurpose);
-}
-
 EpisodeRow run_episode(Environment& env, const PolicyRegistry& registry, const PolicyConfig& config,
                        const Scenario& scenario, std::uint64_t seed, bool timings,
                        const DecisionObserver& observer) {
@@ -152,42 +143,11 @@ EpisodeRow run_episode(Environment& env, const PolicyRegistry& registry, const P
   row.seed = seed;
   try {
     std::unique_ptr<Policy> policy = registry.make(config);
-    const ObservationNeeds needs = policy->needs();
-    env.reset(scenario, episode_noise_seed(scenario.id, seed));
-    EpisodeInfo info;
-    info.scenario_id = scenario.id;
-    info.duration_s = scenario.duration_s;
-    info.n_debris = static_cast<int>(scenario.objects.size()) - 1;
-    info.fuel_budget_mps = scenario.objects[0].fuel_mps;
-    info.seed = episode_policy_seed(scenario.id, seed);
-    info.environment = &env.options();
-    info.predictor = &env.predictor();
-    info.feature_count = env.feature_count();
-    policy->reset(info);
-    double decision_s = 0.0;
-    Observation extended;
-    while (!env.done()) {
-      const Observation* observation = &env.observation();
-      if (needs.predictions || needs.features || needs.truth) {
-        extended = *observation;
-        if (needs.truth) {
-          extended.truth = env.truth();
-          extended.protected_object.state = (*extended.truth)[0];
-          for (std::size_t k = 0; k < extended.debris.size(); ++k) {
-            extended.debris[k].state = (*extended.truth)[k + 1];
-          }
-        }
-        if (needs.predictions || needs.features) extended.predictions = env.predict(extended);
-        if (needs.features) extended.features = env.features(extended);
-        observation = &extended;
-      }
-      const auto start = std::chrono::steady_clock::now();
-      const Action action = policy->act(*observation);
-      decision_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (observer) observer(*observation, action, env);
-      env.step(action);
-    }
-    const EpisodeOutcome& out = env.outcome();
+    EpisodeHooks hooks;
+    hooks.on_decision = observer;
+    const EpisodeSummary played =
+        play_episode(env, *policy, scenario, EpisodeSeeds::for_scenario(scenario.id, seed), hooks);
+    const EpisodeOutcome& out = *played.outcome;
     const auto v = [&](RewardComponent c) { return out.values[static_cast<std::size_t>(c)]; };
     row.return_value = out.reward.total;
     row.pc_total = out.pc_total;
@@ -205,8 +165,8 @@ EpisodeRow run_episode(Environment& env, const PolicyRegistry& registry, const P
     row.infeasible_actions = out.infeasible_actions;
     row.n_conjunctions = static_cast<int>(out.conjunctions.size());
     row.reward_components = out.reward.components;
-    if (timings) row.decision_us_mean = 1e6 * decision_s / std::max(1, out.n_decisions);
-    if (needs.truth) row.message = "oracle: the policy saw the true states";
+    if (timings) row.decision_us_mean = 1e6 * played.decision_s / std::max(1, out.n_decisions);
+    if (played.oracle) row.message = "oracle: the policy saw the true states";
   } catch (const std::exception& e) {
     EpisodeRow failed;
     failed.policy = row.policy;

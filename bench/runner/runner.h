@@ -69,8 +69,4 @@ EpisodeRow run_episode(Environment& environment, const PolicyRegistry& registry,
                        const Scenario& scenario, std::uint64_t seed, bool timings,
                        const DecisionObserver& observer = nullptr);
 
-// Seeds of the noise (common to all policies) and of a policy's own randomness for (scenario, seed).
-std::uint64_t episode_noise_seed(const std::string& scenario_id, std::uint64_t seed);
-std::uint64_t episode_policy_seed(const std::string& scenario_id, std::uint64_t seed);
-
 }  // namespace cambench

@@ -11,7 +11,7 @@
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
 #include "reproduce.h"
-#include "test_support.h"
+#include "cambench/testing/test_support.h"
 
 namespace cambench {
 namespace {
@@ -188,14 +188,6 @@ TEST(RunnerTest, BadInputWritesNothing) {
   o.bank_path = bank.string();
   EXPECT_THROW(run_benchmark(o), BankError);
   EXPECT_FALSE(fs::exists(dir));
-}
-
-// Policies see the same noise for the same (scenario, seed): common random numbers.
-TEST(RunnerTest, SeedsAreCommonToAllPoliciesAndDistinctAcrossScenarios) {
-  EXPECT_EQ(episode_noise_seed("gen-5-0", 3), episode_noise_seed("gen-5-0", 3));
-  EXPECT_NE(episode_noise_seed("gen-5-0", 3), episode_noise_seed("gen-5-1", 3));
-  EXPECT_NE(episode_noise_seed("gen-5-0", 3), episode_noise_seed("gen-5-0", 4));
-  EXPECT_NE(episode_noise_seed("gen-5-0", 3), episode_policy_seed("gen-5-0", 3));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "builtin.h"
 #include "cambench/core/random.h"
+#include "cambench/core/seed_purposes.h"
 #include "planning.h"
 
 namespace cambench {
@@ -27,7 +28,7 @@ class CemPlanner final : public RecedingHorizonPlanner {
 
  protected:
   Plan optimise(const BurnEvaluator& e, const Observation& obs) override {
-    Random rng(derive_seed(info().seed, static_cast<std::uint64_t>(decision()), 0x63656d));
+    Random rng(derive_seed(info().seed, static_cast<std::uint64_t>(decision()), seed_purpose::kCemSamples));
     const int epochs = e.burn_time_count();
     // The search distribution: epoch index (continuous, rounded) and delta-v, independent Gaussians.
     Eigen::Vector4d mean(0.0, 0.0, 0.0, 0.0), sd(0.5 * (epochs - 1), sigma_, sigma_, sigma_);

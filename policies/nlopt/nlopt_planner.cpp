@@ -10,6 +10,7 @@
 
 #include "builtin.h"
 #include "cambench/core/random.h"
+#include "cambench/core/seed_purposes.h"
 #include "cambench/core/spec_string.h"
 #include "planning.h"
 
@@ -171,7 +172,8 @@ class NloptPlanner final : public RecedingHorizonPlanner {
     opt.set_initial_step(std::vector<double>(3, std::min(0.05, max_dv_)));
     // Stochastic algorithms draw from NLopt's generator: seed it per episode, decision and epoch.
     nlopt::srand(
-        derive_seed(info().seed, static_cast<std::uint64_t>(decision()), static_cast<std::uint64_t>(epoch)));
+        derive_seed(info().seed, static_cast<std::uint64_t>(decision()),
+                    seed_purpose::kNloptRestartBase + static_cast<std::uint64_t>(epoch)));
     std::vector<double> x{start[0], start[1], start[2]};
     for (double& xi : x) xi = std::clamp(xi, -max_dv_, max_dv_);
     double value = 0.0;
