@@ -69,12 +69,14 @@ add_subdirectory(policies)
 add_subdirectory(bench)
 
 # The installed package, for plug-in authors: find_package(cambench) gives cambench::core,
-# cambench::scenarios and cambench::policies (static libraries, position-independent, with headers).
+# cambench::scenarios, cambench::drqn and cambench::policies (static libraries, position-independent,
+# with headers).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS cambench_core cambench_scenarios cambench_policies EXPORT cambenchTargets
+install(TARGETS cambench_core cambench_scenarios cambench_drqn cambench_policies EXPORT cambenchTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY core/include/ scenarios/include/ policies/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY core/include/ scenarios/include/ policies/drqn/include/ policies/include/
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS cambench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT cambenchTargets NAMESPACE cambench:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cambench)
 configure_package_config_file(cmake/cambenchConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/cambenchConfig.cmake

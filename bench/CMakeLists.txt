@@ -19,7 +19,7 @@ add_library(cambench_runner STATIC
   runner/statistics.cpp
   runner/training.cpp)
 target_include_directories(cambench_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner)
-target_link_libraries(cambench_runner PUBLIC cambench_policies PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(cambench_runner PUBLIC cambench_policies cambench_scenarios PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
 add_library(cambench_cli STATIC
   cli/cli_common.cpp
@@ -58,8 +58,14 @@ if(CAMBENCH_BUILD_BENCHMARKS)
                  micro/environment_bench.cpp micro/policy_bench.cpp micro/drqn_bench.cpp)
   target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing cambench_scenarios cambench_policies benchmark::benchmark
                         SUNDIALS::cvode)
-  # The DRQN's network internals (policies/drqn/*.h) are private to the policies library.
-  target_include_directories(cambench_micro_bench PRIVATE ${PROJECT_SOURCE_DIR}/policies)
+  if(CAMBENCH_BUILD_TESTS)
+    # Every micro-benchmark once (about 10 s): one that reports an error (SkipWithError) fails it.
+    add_test(NAME micro_bench_smoke COMMAND cambench_micro_bench --benchmark_min_time=0.000001)
+    set_tests_properties(micro_bench_smoke PROPERTIES TIMEOUT 300)
+    # ... and that failure is seen: a benchmark made to fail makes the run exit 1.
+    add_test(NAME micro_bench_errors_fail COMMAND cambench_micro_bench --benchmark_filter=BM_SelfCheckError)
+    set_tests_properties(micro_bench_errors_fail PROPERTIES WILL_FAIL TRUE ENVIRONMENT CAMBENCH_BENCH_SELF_CHECK=1)
+  endif()
 endif()
 
 if(CAMBENCH_BUILD_TESTS)

@@ -32,11 +32,12 @@ if(CAMBENCH_NATIVE)
   target_compile_options(cambench_core INTERFACE -march=native)
 endif()
 
-# Test and benchmark helpers (random orbits, independent reference solutions, planted conjunctions).
+# Test and benchmark helpers (random orbits, independent reference solutions, planted conjunctions),
+# with headers of their own.
 if(CAMBENCH_BUILD_TESTS OR CAMBENCH_BUILD_BENCHMARKS)
-  add_library(cambench_core_testing STATIC test_support.cpp)
+  add_library(cambench_core_testing STATIC testing/test_support.cpp)
   target_link_libraries(cambench_core_testing PUBLIC cambench_core)
-  target_include_directories(cambench_core_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(cambench_core_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing/include)
 endif()
 
 if(CAMBENCH_BUILD_TESTS)
@@ -57,4 +58,6 @@ if(CAMBENCH_BUILD_TESTS)
       spec_string_test.cpp
       time_test.cpp
     LIBS cambench_core_testing SUNDIALS::cvode SUNDIALS::nvecserial)
+  # core's own tests also check its private pieces (kernels, quadrature).
+  target_include_directories(cambench_core_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "test_support.h"
+#include "cambench/testing/test_support.h"
 
 namespace cambench {
 namespace {

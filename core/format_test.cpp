@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "test_support.h"
+#include "cambench/testing/test_support.h"
 
 namespace cambench {
 namespace {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cambench/core/kepler.h"
-#include "test_support.h"
+#include "cambench/testing/test_support.h"
 
 namespace cambench {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "test_support.h"
+#include "cambench/testing/test_support.h"
 
 namespace cambench {
 namespace {

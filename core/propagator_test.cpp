@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "cambench/core/kepler.h"
-#include "test_support.h"
+#include "cambench/testing/test_support.h"
 
 namespace cambench {
 namespace {

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "test_support.h"
+#include "cambench/testing/test_support.h"
 
 namespace cambench {
 namespace {

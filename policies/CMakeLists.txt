@@ -1,14 +1,31 @@
+# The DRQN's network and learning machinery (LSTM Q-network with its own backpropagation, TD loss,
+# episodic replay): a library of its own, used by the drqn policy and trainer, their tests and the
+# micro-benchmarks.
+add_library(cambench_drqn
+  drqn/episode_replay.cpp
+  drqn/lstm_q_network.cpp
+  drqn/td_learning.cpp
+)
+add_library(cambench::drqn ALIAS cambench_drqn)
+target_include_directories(cambench_drqn PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/drqn/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(cambench_drqn PUBLIC cambench_core)
+set_target_properties(cambench_drqn PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME drqn)
+
 add_library(cambench_policies
   builtin.cpp
   burn_evaluator.cpp
+  episode.cpp
   planning.cpp
   plugin.cpp
   registry.cpp
   cem/cem_planner.cpp
-  drqn/drqn.cpp
-  drqn/episode_replay.cpp
-  drqn/lstm_q_network.cpp
-  drqn/td_learning.cpp
+  drqn/actions.cpp
+  drqn/drqn_options.cpp
+  drqn/drqn_policy.cpp
+  drqn/drqn_model_file.cpp
+  drqn/drqn_trainer.cpp
   nlopt/nlopt_planner.cpp
   noop/noop.cpp
   threshold/threshold.cpp
@@ -17,7 +34,7 @@ add_library(cambench::policies ALIAS cambench_policies)
 target_include_directories(cambench_policies
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cambench_policies PUBLIC cambench_core cambench_scenarios ${CMAKE_DL_LIBS}
+target_link_libraries(cambench_policies PUBLIC cambench_core cambench_drqn ${CMAKE_DL_LIBS}
                       PRIVATE NLopt::nlopt_cxx nlohmann_json::nlohmann_json)
 set_target_properties(cambench_policies PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME policies)
 
@@ -27,22 +44,19 @@ add_subdirectory(examples/radial_kick)
 
 if(CAMBENCH_BUILD_TESTS)
   cambench_add_test(cambench_policies_test
-    SOURCES registry_test.cpp conformance_test.cpp burn_evaluator_test.cpp
-    LIBS cambench_policies cambench_core_testing)
+    SOURCES registry_test.cpp conformance_test.cpp burn_evaluator_test.cpp episode_test.cpp
+    LIBS cambench_policies cambench_scenarios cambench_core_testing)
   target_compile_definitions(cambench_policies_test PRIVATE
     CAMBENCH_EXAMPLE_PLUGIN="$<TARGET_FILE:radial_kick>")
-  target_include_directories(cambench_policies_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(cambench_policies_test radial_kick)
   cambench_add_test(cambench_drqn_test
     SOURCES drqn/lstm_q_network_test.cpp drqn/memory_task_test.cpp drqn/model_file_test.cpp
     LIBS cambench_policies cambench_core_testing)
-  target_include_directories(cambench_drqn_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
   # The network against PyTorch (python3-torch; skips without it): Q-values through `cambench
   # q-values`, one learning step's gradients through this helper.
   add_executable(cambench_drqn_torch_check drqn/torch_check_main.cpp)
   target_link_libraries(cambench_drqn_torch_check PRIVATE cambench_policies nlohmann_json::nlohmann_json)
-  target_include_directories(cambench_drqn_torch_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME drqn_torch_cross_check
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/drqn/torch_cross_check.py
                    $<TARGET_FILE:cambench> $<TARGET_FILE:cambench_drqn_torch_check>)

@@ -14,7 +14,7 @@
 
 #include "cambench/core/constants.h"
 #include "cambench/core/kepler.h"
-#include "test_support.h"
+#include "cambench/testing/test_support.h"
 
 namespace {
 

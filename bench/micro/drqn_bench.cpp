@@ -14,9 +14,9 @@
 #include "cambench/core/environment.h"
 #include "cambench/core/random.h"
 #include "cambench/policies/drqn.h"
-#include "drqn/lstm_q_network.h"
-#include "drqn/model_file.h"
-#include "drqn/td_learning.h"
+#include "cambench/drqn/lstm_q_network.h"
+#include "cambench/policies/drqn_model_file.h"
+#include "cambench/drqn/td_learning.h"
 
 namespace cambench {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "cambench/core/kepler.h"
 #include "cambench/core/propagator.h"
-#include "test_support.h"
+#include "cambench/testing/test_support.h"
 
 namespace cambench {
 namespace {

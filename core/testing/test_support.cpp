@@ -1,4 +1,4 @@
-#include "test_support.h"
+#include "cambench/testing/test_support.h"
 
 #include <Eigen/Geometry>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "drqn/episode_replay.h"
+#include "cambench/drqn/episode_replay.h"
 
 #include <algorithm>
 

@@ -4,7 +4,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
-#include "drqn/lstm_q_network.h"
+#include "cambench/drqn/lstm_q_network.h"
 
 #include <cmath>
 

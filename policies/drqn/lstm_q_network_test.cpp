@@ -6,14 +6,14 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
-#include "drqn/lstm_q_network.h"
+#include "cambench/drqn/lstm_q_network.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "cambench/core/random.h"
-#include "drqn/td_learning.h"
+#include "cambench/drqn/td_learning.h"
 
 namespace cambench::drqn {
 namespace {

@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "cambench/core/random.h"
-#include "drqn/episode_replay.h"
-#include "drqn/lstm_q_network.h"
-#include "drqn/td_learning.h"
+#include "cambench/drqn/episode_replay.h"
+#include "cambench/drqn/lstm_q_network.h"
+#include "cambench/drqn/td_learning.h"
 
 namespace cambench::drqn {
 namespace {

@@ -4,7 +4,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // Eigen's AVX-512 code, see lstm_q_network.cpp
 #endif
 
-#include "drqn/model_file.h"
+#include "cambench/policies/drqn_model_file.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
-#include "drqn/td_learning.h"
+#include "cambench/drqn/td_learning.h"
 
 #include <algorithm>
 #include <cmath>

@@ -77,8 +77,9 @@ class DrqnTrainer {
   // definition (every environment key) and `provenance` (a JSON object text) under "training".
   std::string model_json(std::string_view provenance_json) const;
 
+  struct Impl;  // the networks, optimiser and replay (drqn_trainer.cpp)
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -7,7 +7,7 @@
 
 #include "cambench/core/environment.h"
 #include "cambench/policies/drqn.h"
-#include "drqn/lstm_q_network.h"
+#include "cambench/drqn/lstm_q_network.h"
 
 namespace cambench::drqn {
 

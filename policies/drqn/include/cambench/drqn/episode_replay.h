@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "cambench/core/random.h"
-#include "drqn/td_learning.h"
+#include "cambench/drqn/td_learning.h"
 
 namespace cambench::drqn {
 

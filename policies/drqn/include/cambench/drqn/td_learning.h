@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "drqn/lstm_q_network.h"
+#include "cambench/drqn/lstm_q_network.h"
 
 namespace cambench::drqn {
 

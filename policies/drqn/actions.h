@@ -1,0 +1,17 @@
+// Choosing among the 625 discrete actions (design §9): greedily or at random, only among the burns that
+// fit in the fuel left, so that the environment never refuses one (action 0, no burn, always fits).
+#pragma once
+
+#include "cambench/core/environment.h"
+#include "cambench/core/random.h"
+
+namespace cambench::drqn {
+
+// First index of the largest value: ties (an untrained network's) resolve the same everywhere.
+int argmax(const float* q, int n);
+// The best of the kDiscreteActionCount values `q` whose burn fits in `fuel_left_mps`.
+int feasible_argmax(const float* q, double fuel_left_mps);
+// A uniformly random action whose burn fits.
+int feasible_random(Random& random, double fuel_left_mps);
+
+}  // namespace cambench::drqn

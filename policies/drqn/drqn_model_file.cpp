@@ -1,0 +1,315 @@
+// GCC 12 warns "may be used uninitialized" inside Eigen's AVX-512 packet code (Eigen/src/Core/arch/
+// AVX512/PacketMath.h) instantiated by these float products; the code is Eigen's, not ours.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+// Model files (design §11): writing them in PyTorch's state_dict layout, and DrqnModel, a file loaded
+// with its checks, acting on feature vectors.
+#include "cambench/policies/drqn_model_file.h"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "cambench/core/files.h"
+#include "cambench/core/random.h"
+#include "drqn/actions.h"
+#include "drqn/hyperparameters.h"
+
+namespace cambench {
+
+namespace {
+
+using Json = nlohmann::json;
+using drqn::LstmQParameters;
+using drqn::LstmState;
+using drqn::MatrixX;
+
+constexpr const char* kModelSchema = "cambench.drqn/1";
+// The environment keys that decide what the features are; the others (noise, presets) may differ
+// between training and evaluation.
+constexpr std::array<const char*, 2> kFeatureKeys{"obs", "feature_slots"};
+
+std::string float_text(float v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", static_cast<double>(v));  // 9 digits round-trip a float
+  return buffer;
+}
+
+// PyTorch layout: a 2-D array as a list of rows, a 1-D one as a flat list.
+std::string state_dict_text(LstmQParameters<float> p) {  // by value: views() needs a mutable one
+  std::string out = "{";
+  bool first_array = true;
+  for (const auto& v : p.views()) {
+    out += first_array ? "\n    \"" : ",\n    \"";
+    first_array = false;
+    out += v.name;
+    out += "\": ";
+    Eigen::Map<const MatrixX<float>> m(v.data, v.rows, v.cols);
+    const bool matrix = v.matrix;
+    out += "[";
+    for (Eigen::Index r = 0; r < v.rows; ++r) {
+      if (r > 0) out += matrix ? ",\n      " : ",";
+      if (matrix) {
+        out += "[";
+        for (Eigen::Index c = 0; c < v.cols; ++c) {
+          if (c > 0) out += ",";
+          out += float_text(m(r, c));
+        }
+        out += "]";
+      } else {
+        out += float_text(m(r, 0));
+      }
+    }
+    out += "]";
+  }
+  out += "\n  }";
+  return out;
+}
+
+// "[rows x cols]" or "[rows]" (appended piecewise: GCC 12 warns falsely on "[" + std::string).
+std::string shape_text(Eigen::Index rows, Eigen::Index cols, bool matrix) {
+  std::string s(1, '[');
+  s += std::to_string(rows);
+  if (matrix) {
+    s += " x ";
+    s += std::to_string(cols);
+  }
+  s += ']';
+  return s;
+}
+
+}  // namespace
+
+std::string drqn::model_file_text(const LstmQParameters<float>& p, const EnvironmentOptions& environment,
+                                  const DrqnOptions& options, std::string_view training_json) {
+  Json j;
+  j["schema"] = kModelSchema;
+  j["state_dict"] = "@STATE_DICT@";
+  j["architecture"] = {{"input_size", p.input_size()},
+                       {"hidden_size", p.hidden_size()},
+                       {"action_count", p.action_count()},
+                       {"layers",
+                        "torch.nn.LSTM(input_size, hidden_size) + torch.nn.Linear(hidden_size, "
+                        "action_count) on the LSTM's output; gate order i, f, g, o"}};
+  j["actions"] = {
+      {"values", kDiscreteActionValues},
+      {"index", "((iR * 5 + iT) * 5 + iN) * 5 + iWait"},
+      {"units", "dv m/s in the environment's dv frame; wait days (0: one base step, < 0: coast)"}};
+  Json env = Json::object();
+  for (const auto& [key, value] : environment.key_values()) env[key] = value;
+  j["features"] = {{"count", p.input_size()}, {"environment", std::move(env)}};
+  j["hyperparameters"] = drqn::hyperparameters_json(options);
+  j["training"] = training_json.empty() ? Json::object() : Json::parse(training_json);
+  j["evaluation"] = "greedy: epsilon 0, the first best action among ties";
+  std::string text = j.dump(2);
+  const std::string placeholder = "\"@STATE_DICT@\"";
+  text.replace(text.find(placeholder), placeholder.size(), state_dict_text(p));
+  return text + "\n";
+}
+
+namespace {
+
+// A model file's contents, shared by every DrqnModel loaded from it (a benchmark builds one policy per
+// episode).
+struct LoadedModel {
+  LstmQParameters<float> parameters;
+  std::vector<std::pair<std::string, std::string>> environment;
+  std::string hash;
+};
+
+}  // namespace
+
+// A model's weights (shared) and its own recurrent state and buffers.
+struct DrqnModel::Impl {
+  explicit Impl(std::shared_ptr<const LoadedModel> m)
+      : loaded(std::move(m)),
+        state(LstmState<float>::zeros(loaded->parameters.hidden_size(), 1)),
+        input(MatrixX<float>::Zero(loaded->parameters.input_size(), 1)),
+        q(static_cast<std::size_t>(loaded->parameters.action_count()), 0.0F) {}
+  std::shared_ptr<const LoadedModel> loaded;
+  LstmState<float> state;
+  MatrixX<float> input;
+  std::vector<float> q;
+};
+
+DrqnModel::DrqnModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+DrqnModel::~DrqnModel() = default;
+DrqnModel::DrqnModel(DrqnModel&&) noexcept = default;
+DrqnModel& DrqnModel::operator=(DrqnModel&&) noexcept = default;
+
+namespace {
+
+// "FILE: field 'WHERE' WHAT", the loader's one error form.
+[[noreturn]] void field_error(const std::string& path, std::string_view where, std::string_view what) {
+  std::string m = path;
+  m += ": field '";
+  m += where;
+  m += "' ";
+  m += what;
+  throw std::runtime_error(m);
+}
+
+std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::string& path) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw std::runtime_error(path + ": not JSON (" + e.what() + ")");
+  }
+  const auto field = [&](const Json& parent, const char* name, const std::string& where) -> const Json& {
+    if (!parent.is_object() || !parent.contains(name))
+      throw std::runtime_error(path + ": field '" + where + name + "' is missing");
+    return parent.at(name);
+  };
+  const auto integer = [&](const Json& parent, const char* name, const std::string& where) {
+    const Json& v = field(parent, name, where);
+    if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 1000000)
+      throw std::runtime_error(path + ": field '" + where + name + "' must be a positive integer");
+    return v.get<int>();
+  };
+  const Json& schema = field(j, "schema", "");
+  if (!schema.is_string() || schema.get<std::string>() != kModelSchema)
+    throw std::runtime_error(path + ": field 'schema' must be \"" + kModelSchema + "\"");
+  const Json& arch = field(j, "architecture", "");
+  const int inputs = integer(arch, "input_size", "architecture.");
+  const int hidden = integer(arch, "hidden_size", "architecture.");
+  const int actions = integer(arch, "action_count", "architecture.");
+  if (actions != kDiscreteActionCount)
+    throw std::runtime_error(path + ": field 'architecture.action_count' must be " +
+                             std::to_string(kDiscreteActionCount));
+  auto loaded = std::make_shared<LoadedModel>();
+  loaded->parameters = LstmQParameters<float>::zeros(inputs, hidden, actions);
+  const Json& dict = field(j, "state_dict", "");
+  for (const auto& v : loaded->parameters.views()) {
+    const std::string where = std::string("state_dict.") + v.name;
+    const Json& a = field(dict, v.name, "state_dict.");
+    Eigen::Map<MatrixX<float>> out(v.data, v.rows, v.cols);
+    const bool matrix = v.matrix;
+    const std::string shape = shape_text(v.rows, v.cols, matrix);
+    if (!a.is_array() || static_cast<Eigen::Index>(a.size()) != v.rows)
+      field_error(path, where, "must have shape " + shape);
+    for (Eigen::Index r = 0; r < v.rows; ++r) {
+      const Json& row = a[static_cast<std::size_t>(r)];
+      const bool row_ok = !matrix || (row.is_array() && static_cast<Eigen::Index>(row.size()) == v.cols);
+      for (Eigen::Index c = 0; c < v.cols; ++c) {
+        const Json* x = !row_ok ? nullptr : matrix ? &row[static_cast<std::size_t>(c)] : &row;
+        if (!x || !x->is_number() || !std::isfinite(x->get<double>())) {
+          std::string what = "row ";
+          what += std::to_string(r);
+          what += matrix ? ": expected " + std::to_string(v.cols) + " finite numbers"
+                         : std::string(": expected a finite number");
+          what += " (shape ";
+          what += shape;
+          what += ')';
+          field_error(path, where, what);
+        }
+        out(r, c) = static_cast<float>(x->get<double>());
+      }
+    }
+  }
+  const Json& features = field(j, "features", "");
+  if (integer(features, "count", "features.") != inputs)
+    throw std::runtime_error(path + ": field 'features.count' differs from architecture.input_size");
+  const Json& env = field(features, "environment", "features.");
+  if (!env.is_object()) throw std::runtime_error(path + ": field 'features.environment' must be an object");
+  for (const auto& [key, value] : env.items()) {
+    if (!value.is_string()) field_error(path, "features.environment." + key, "must be a string");
+    loaded->environment.emplace_back(key, value.get<std::string>());
+  }
+  loaded->hash = hex64(fnv1a64(text));
+  return loaded;
+}
+
+}  // namespace
+
+LstmQParameters<float> drqn::read_model_parameters(const std::string& path) {
+  return parse_model_file(read_file(path), path)->parameters;
+}
+
+DrqnModel DrqnModel::load(const std::string& path) {
+  // Cached by path, size and modification time: parsing a model takes milliseconds.
+  namespace fs = std::filesystem;
+  static std::mutex mutex;
+  static std::map<std::string, std::pair<std::string, std::shared_ptr<const LoadedModel>>> cache;
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  const auto mtime = fs::last_write_time(path, ec);
+  const std::string key =
+      ec ? std::string() : std::to_string(size) + "@" + std::to_string(mtime.time_since_epoch().count());
+  if (!key.empty()) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(path);
+    if (it != cache.end() && it->second.first == key)
+      return DrqnModel(std::make_unique<Impl>(it->second.second));
+  }
+  std::shared_ptr<const LoadedModel> loaded = parse_model_file(read_file(path), path);
+  if (!key.empty()) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    cache.insert_or_assign(path, std::make_pair(key, loaded));
+  }
+  return DrqnModel(std::make_unique<Impl>(std::move(loaded)));
+}
+
+DrqnModel DrqnModel::parse(std::string_view text, const std::string& path) {
+  return DrqnModel(std::make_unique<Impl>(parse_model_file(text, path)));
+}
+
+int DrqnModel::input_size() const { return impl_->loaded->parameters.input_size(); }
+int DrqnModel::hidden_size() const { return impl_->loaded->parameters.hidden_size(); }
+int DrqnModel::action_count() const { return impl_->loaded->parameters.action_count(); }
+const std::vector<std::pair<std::string, std::string>>& DrqnModel::environment() const {
+  return impl_->loaded->environment;
+}
+const std::string& DrqnModel::file_hash() const { return impl_->loaded->hash; }
+
+std::string DrqnModel::feature_mismatch(const EnvironmentOptions& options) const {
+  std::string out;
+  const auto now = options.key_values();
+  for (const char* key : kFeatureKeys) {
+    std::string trained = "(absent)";
+    for (const auto& [k, v] : environment()) {
+      if (k == key) trained = v;
+    }
+    for (const auto& [k, v] : now) {
+      if (k == key && v != trained) {
+        if (!out.empty()) out += ", ";
+        out += key;
+        out += '=';
+        out += v;
+        out += " (trained with ";
+        out += trained;
+        out += ')';
+      }
+    }
+  }
+  return out;
+}
+
+void DrqnModel::reset_state() { impl_->state = LstmState<float>::zeros(hidden_size(), 1); }
+
+const std::vector<float>& DrqnModel::step(const std::vector<double>& features) {
+  Impl& m = *impl_;
+  if (static_cast<int>(features.size()) != input_size()) {
+    throw std::invalid_argument("drqn model: " + std::to_string(features.size()) +
+                                " features given, the model takes " + std::to_string(input_size()));
+  }
+  for (int k = 0; k < input_size(); ++k)
+    m.input(k, 0) = static_cast<float>(features[static_cast<std::size_t>(k)]);
+  const LstmQParameters<float>& p = m.loaded->parameters;
+  drqn::lstm_step(p, m.input, &m.state);
+  Eigen::Map<drqn::VectorX<float>> q(m.q.data(), action_count());
+  q.noalias() = p.head_weight * m.state.h.col(0);
+  q += p.head_bias;
+  return m.q;
+}
+
+int DrqnModel::greedy_action() const { return drqn::argmax(impl_->q.data(), action_count()); }
+
+}  // namespace cambench

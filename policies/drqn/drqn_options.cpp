@@ -1,0 +1,114 @@
+// DrqnOptions: the drqn policy's parameters, their checks and their record in model files.
+#include <cmath>
+#include <stdexcept>
+
+#include "cambench/policies/drqn.h"
+#include "drqn/hyperparameters.h"
+
+namespace cambench {
+
+std::vector<PolicyParameter> DrqnOptions::parameters() {
+  using T = PolicyParameter::Type;
+  return {
+      {"hidden", T::kInteger, "128", "LSTM hidden size"},
+      {"lr", T::kNumber, "1e-4", "Adam learning rate"},
+      {"batch", T::kInteger, "0", "sequences per learning step (0: 50 on one scenario, 100 on several)"},
+      {"replay", T::kInteger, "1000", "replay capacity in episodes"},
+      {"tau", T::kNumber, "0.1", "soft target update rate"},
+      {"gamma", T::kNumber, "0.99", "discount factor"},
+      {"unroll", T::kInteger, "32", "transitions per replayed sequence"},
+      {"burn_in", T::kInteger, "0", "steps replayed before a sequence without a loss"},
+      {"initial_state", T::kString, "zero", "a sequence's initial recurrent state: zero|stored"},
+      {"double_dqn", T::kInteger, "0", "1: double DQN targets"},
+      {"huber", T::kNumber, "1", "Huber loss delta (on scaled rewards)"},
+      {"max_grad_norm", T::kNumber, "10", "gradient norm clip (0: none)"},
+      {"reward_scale", T::kNumber, "0.01", "the network learns reward x scale"},
+      {"eps_start", T::kNumber, "1", "epsilon at the first episode"},
+      {"eps_end", T::kNumber, "0.05", "epsilon after the decay"},
+      {"eps_decay", T::kNumber, "0.5", "fraction of the episodes over which epsilon falls linearly"},
+      {"train_every", T::kInteger, "4", "environment steps per learning step"},
+      {"learning_starts", T::kInteger, "2", "episodes in the replay before learning"},
+  };
+}
+
+nlohmann::json drqn::hyperparameters_json(const DrqnOptions& o) {
+  return {{"hidden", o.hidden},
+          {"lr", o.learning_rate},
+          {"batch", o.batch},
+          {"replay", o.replay_episodes},
+          {"tau", o.tau},
+          {"gamma", o.gamma},
+          {"unroll", o.unroll},
+          {"burn_in", o.burn_in},
+          {"initial_state", o.stored_state ? "stored" : "zero"},
+          {"double_dqn", o.double_dqn ? 1 : 0},
+          {"huber", o.huber_delta},
+          {"max_grad_norm", o.max_grad_norm},
+          {"reward_scale", o.reward_scale},
+          {"eps_start", o.epsilon_start},
+          {"eps_end", o.epsilon_end},
+          {"eps_decay", o.epsilon_decay},
+          {"train_every", o.train_every},
+          {"learning_starts", o.learning_starts},
+          {"optimizer", "adam(beta1=0.9,beta2=0.999,eps=1e-8)"},
+          {"loss", "huber"}};
+}
+
+DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
+  DrqnOptions o;
+  o.hidden = static_cast<int>(c.integer("hidden"));
+  o.learning_rate = c.number("lr");
+  o.batch = static_cast<int>(c.integer("batch"));
+  o.replay_episodes = static_cast<int>(c.integer("replay"));
+  o.tau = c.number("tau");
+  o.gamma = c.number("gamma");
+  o.unroll = static_cast<int>(c.integer("unroll"));
+  o.burn_in = static_cast<int>(c.integer("burn_in"));
+  const std::string& initial = c.string("initial_state");
+  if (initial != "zero" && initial != "stored")
+    throw std::invalid_argument("drqn: parameter 'initial_state' must be zero or stored, got '" + initial +
+                                "'");
+  o.stored_state = initial == "stored";
+  const long long double_dqn = c.integer("double_dqn");
+  if (double_dqn != 0 && double_dqn != 1)
+    throw std::invalid_argument("drqn: parameter 'double_dqn' must be 0 or 1");
+  o.double_dqn = double_dqn == 1;
+  o.huber_delta = c.number("huber");
+  o.max_grad_norm = c.number("max_grad_norm");
+  o.reward_scale = c.number("reward_scale");
+  o.epsilon_start = c.number("eps_start");
+  o.epsilon_end = c.number("eps_end");
+  o.epsilon_decay = c.number("eps_decay");
+  o.train_every = static_cast<int>(c.integer("train_every"));
+  o.learning_starts = static_cast<int>(c.integer("learning_starts"));
+  std::string error;
+  if (!o.IsValid(&error)) throw std::invalid_argument("drqn: " + error);
+  return o;
+}
+
+bool DrqnOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (hidden < 1 || hidden > 4096) return fail("hidden must be in 1..4096");
+  if (!(learning_rate > 0.0) || !std::isfinite(learning_rate)) return fail("lr must be positive");
+  if (batch < 0 || batch > 100000) return fail("batch must be in 0..100000 (0: the paper's choice)");
+  if (replay_episodes < 1) return fail("replay must be at least 1");
+  if (!(tau > 0.0 && tau <= 1.0)) return fail("tau must be in (0, 1]");
+  if (!(gamma >= 0.0 && gamma <= 1.0)) return fail("gamma must be in [0, 1]");
+  if (unroll < 1 || unroll > 100000) return fail("unroll must be in 1..100000");
+  if (burn_in < 0 || burn_in > 100000) return fail("burn_in must be in 0..100000");
+  if (!(huber_delta > 0.0) || !std::isfinite(huber_delta)) return fail("huber must be positive");
+  if (!(max_grad_norm >= 0.0) || !std::isfinite(max_grad_norm)) return fail("max_grad_norm must be >= 0");
+  if (!(reward_scale > 0.0) || !std::isfinite(reward_scale)) return fail("reward_scale must be positive");
+  for (double e : {epsilon_start, epsilon_end}) {
+    if (!(e >= 0.0 && e <= 1.0)) return fail("eps_start and eps_end must be in [0, 1]");
+  }
+  if (!(epsilon_decay > 0.0 && epsilon_decay <= 1.0)) return fail("eps_decay must be in (0, 1]");
+  if (train_every < 1) return fail("train_every must be at least 1");
+  if (learning_starts < 1) return fail("learning_starts must be at least 1");
+  return true;
+}
+
+}  // namespace cambench

@@ -1,0 +1,71 @@
+// The policy drqn(model=FILE) (design §15): a trained model acting greedily on the learning features.
+#include <stdexcept>
+
+#include "cambench/policies/drqn.h"
+#include "drqn/actions.h"
+
+namespace cambench {
+
+namespace {
+
+class DrqnPolicy final : public Policy {
+ public:
+  DrqnPolicy(DrqnModel model, std::string path) : model_(std::move(model)), path_(std::move(path)) {}
+  ObservationNeeds needs() const override {
+    ObservationNeeds n;
+    n.features = true;
+    return n;
+  }
+  void reset(const EpisodeInfo& info) override {
+    if (info.environment) {
+      const std::string mismatch = model_.feature_mismatch(*info.environment);
+      if (!mismatch.empty())
+        throw std::invalid_argument("drqn: model " + path_ + " was trained on other features: " + mismatch);
+    }
+    if (info.feature_count != model_.input_size()) {
+      throw std::invalid_argument("drqn: model " + path_ + " takes " + std::to_string(model_.input_size()) +
+                                  " features, this environment gives " + std::to_string(info.feature_count));
+    }
+    model_.reset_state();
+  }
+  Action act(const Observation& observation) override {
+    const std::vector<float>& q = model_.step(observation.features);
+    return discrete_action(drqn::feasible_argmax(q.data(), observation.fuel_left_mps));
+  }
+
+ private:
+  DrqnModel model_;
+  std::string path_;
+};
+
+}  // namespace
+
+PolicyInfo drqn_policy_info() {
+  std::vector<PolicyParameter> parameters{{"model", PolicyParameter::Type::kString, "",
+                                           "trained model file (cambench train); evaluation is greedy"}};
+  for (PolicyParameter& p : DrqnOptions::parameters()) parameters.push_back(std::move(p));
+  PolicyInfo info{
+      "drqn", "LSTM Q-network over the 625 discrete actions (the paper's DRQN); greedy with a trained model",
+      std::move(parameters), [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
+        const std::string& path = c.string("model");
+        if (path.empty()) {
+          throw std::invalid_argument(
+              "drqn: parameter 'model' is needed to run (a file written by cambench train)");
+        }
+        for (const auto& [key, value] : c.spec().params) {
+          if (key != "model") {
+            throw std::invalid_argument("drqn: parameter '" + key +
+                                        "' is for training; a model's own are in its file");
+          }
+        }
+        return std::make_unique<DrqnPolicy>(DrqnModel::load(path), path);
+      }};
+  info.describe = [](const PolicyConfig& c) -> std::string {
+    const std::string& path = c.string("model");
+    if (path.empty()) return {};
+    return "model " + path + " (fnv1a64 " + DrqnModel::load(path).file_hash() + "), greedy: epsilon 0";
+  };
+  return info;
+}
+
+}  // namespace cambench

@@ -1,0 +1,259 @@
+// GCC 12 warns "may be used uninitialized" inside Eigen's AVX-512 packet code (Eigen/src/Core/arch/
+// AVX512/PacketMath.h) instantiated by these float products; the code is Eigen's, not ours.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+// DrqnTrainer (design §15): epsilon-greedy episodes through play_episode, episodic replay, TD
+// learning with a soft-updated target network; and the rows of training.csv.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "cambench/core/format.h"
+#include "cambench/core/random.h"
+#include "cambench/core/seed_purposes.h"
+#include "cambench/policies/drqn.h"
+#include "cambench/policies/episode.h"
+#include "drqn/actions.h"
+#include "cambench/drqn/episode_replay.h"
+#include "cambench/drqn/lstm_q_network.h"
+#include "cambench/policies/drqn_model_file.h"
+#include "cambench/drqn/td_learning.h"
+
+namespace cambench {
+
+namespace {
+
+using Json = nlohmann::json;
+using drqn::LstmQParameters;
+using drqn::LstmState;
+using drqn::MatrixX;
+
+}  // namespace
+
+std::string drqn_training_header() {
+  return "episode,scenario_id,return,mean_loss,epsilon,steps,learning_steps,wall_s";
+}
+
+std::string drqn_training_line(const DrqnEpisodeRecord& r, bool timings) {
+  std::string line =
+      std::to_string(r.episode) + "," + csv_field(r.scenario_id) + "," + format_double(r.episode_return) +
+      "," + (std::isnan(r.mean_loss) ? std::string() : format_double(r.mean_loss)) + "," +
+      format_double(r.epsilon) + "," + std::to_string(r.steps) + "," + std::to_string(r.learning_steps) + ",";
+  if (timings) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.3f", r.wall_s);
+    line += buffer;
+  }
+  return line;
+}
+
+struct DrqnTrainer::Impl {
+  std::vector<Scenario> bank;
+  Environment environment;
+  DrqnOptions options;
+  std::uint64_t seed;
+  int episodes;
+  int input_size = 0;
+  LstmQParameters<float> online;
+  LstmQParameters<float> target;
+  LstmQParameters<float> grads;
+  drqn::Adam<float> adam;
+  drqn::TdWorkspace<float> workspace;
+  drqn::EpisodeReplay replay;
+  Random replay_random;
+  std::vector<std::size_t> order;
+  int done = 0;
+  long long total_steps = 0;
+  long long learning_steps = 0;
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+
+  Impl(std::vector<Scenario> b, EnvironmentOptions env, DrqnOptions o, std::uint64_t s, int n, int inputs)
+      : bank(std::move(b)),
+        environment(std::move(env)),
+        options(o),
+        seed(s),
+        episodes(n),
+        input_size(inputs),
+        online(LstmQParameters<float>::initial(inputs, o.hidden, kDiscreteActionCount,
+                                               derive_seed(s, 0, seed_purpose::kDrqnInit))),
+        target(online),
+        grads(LstmQParameters<float>::zeros(inputs, o.hidden, kDiscreteActionCount)),
+        adam(online, {o.learning_rate, 0.9, 0.999, 1e-8}),
+        replay(o.replay_episodes),
+        replay_random(derive_seed(s, 0, seed_purpose::kDrqnReplay)) {}
+
+  double epsilon(int episode) const {
+    const double span = std::max(1.0, options.epsilon_decay * episodes);
+    const double x = std::min(1.0, episode / span);
+    return options.epsilon_start * (1.0 - x) + options.epsilon_end * x;  // exactly eps_end after the decay
+  }
+
+  const Scenario& scenario_of(int episode) {
+    const std::size_t n = bank.size();
+    const auto pass = static_cast<std::size_t>(episode) / n;
+    if (static_cast<std::size_t>(episode) % n == 0) {
+      // A seeded Fisher-Yates shuffle at the start of every pass through the bank.
+      order.resize(n);
+      for (std::size_t k = 0; k < n; ++k) order[k] = k;
+      Random r(derive_seed(seed, pass, seed_purpose::kDrqnOrder));
+      for (std::size_t k = n; k > 1; --k) std::swap(order[k - 1], order[r.next_u64() % k]);
+    }
+    return bank[order[static_cast<std::size_t>(episode) % n]];
+  }
+
+  double learn() {
+    const drqn::SequenceBatch<float> b = replay.sample(options.batch, options.unroll, options.burn_in,
+                                                       options.stored_state, options.hidden, replay_random);
+    grads.set_zero();
+    drqn::TdOptions td;
+    td.gamma = options.gamma;
+    td.huber_delta = options.huber_delta;
+    td.double_dqn = options.double_dqn;
+    const drqn::TdResult r = drqn::td_loss_and_gradient(online, target, b, td, &grads, &workspace);
+    drqn::clip_gradient_norm(options.max_grad_norm, &grads);
+    adam.step(grads, &online);
+    drqn::soft_update(online, options.tau, &target);
+    ++learning_steps;
+    return r.loss;
+  }
+};
+
+DrqnTrainer::DrqnTrainer(std::vector<Scenario> bank, EnvironmentOptions environment, DrqnOptions options,
+                         std::uint64_t seed, int episodes) {
+  if (bank.empty()) throw std::invalid_argument("drqn training: the bank has no scenarios");
+  if (episodes < 1) throw std::invalid_argument("drqn training: episodes must be at least 1");
+  if (options.batch == 0) options.batch = bank.size() == 1 ? 50 : 100;
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("drqn: " + error);
+  Environment probe(environment);
+  probe.reset(bank.front(), 0);
+  const int inputs = probe.feature_count();
+  impl_ = std::make_unique<Impl>(std::move(bank), std::move(environment), options, seed, episodes, inputs);
+}
+
+DrqnTrainer::~DrqnTrainer() = default;
+
+int DrqnTrainer::episodes_done() const { return impl_->done; }
+const DrqnOptions& DrqnTrainer::options() const { return impl_->options; }
+
+namespace {
+
+// The trainer's behaviour policy: epsilon-greedy on the online network (only burns that fit in the
+// fuel left), recording what it saw and did for the replay and learning after every step.
+class Learner final : public Policy {
+ public:
+  Learner(DrqnTrainer::Impl& trainer, double epsilon, DrqnEpisodeRecord* record)
+      : m_(trainer), epsilon_(epsilon), record_(record) {}
+
+  ObservationNeeds needs() const override {
+    ObservationNeeds n;
+    n.features = true;
+    return n;
+  }
+
+  void reset(const EpisodeInfo& info) override {
+    if (info.feature_count != m_.input_size) {
+      throw std::invalid_argument("drqn training: scenario '" + info.scenario_id + "' gives " +
+                                  std::to_string(info.feature_count) + " features, the first gave " +
+                                  std::to_string(m_.input_size));
+    }
+    explore_ = Random(info.seed);
+    state_ = LstmState<float>::zeros(m_.options.hidden, 1);
+    x_.resize(m_.input_size, 1);
+  }
+
+  Action act(const Observation& observation) override {
+    for (int k = 0; k < m_.input_size; ++k)
+      x_(k, 0) = static_cast<float>(observation.features[static_cast<std::size_t>(k)]);
+    observations_.insert(observations_.end(), x_.data(), x_.data() + m_.input_size);
+    if (m_.options.stored_state) {
+      h_before_.insert(h_before_.end(), state_.h.data(), state_.h.data() + m_.options.hidden);
+      c_before_.insert(c_before_.end(), state_.c.data(), state_.c.data() + m_.options.hidden);
+    }
+    drqn::lstm_step(m_.online, x_, &state_);
+    const MatrixX<float> q = drqn::head_forward<float>(m_.online, state_.h);
+    int action = drqn::feasible_argmax(q.data(), observation.fuel_left_mps);
+    if (explore_.uniform() < epsilon_) action = drqn::feasible_random(explore_, observation.fuel_left_mps);
+    stored_.actions.push_back(action);
+    return discrete_action(action);
+  }
+
+  // After each step: its reward, and a learning step every train_every environment steps.
+  void learn_from(const StepResult& result) {
+    stored_.rewards.push_back(static_cast<float>(result.reward * m_.options.reward_scale));
+    record_->episode_return += result.reward;
+    ++record_->steps;
+    ++m_.total_steps;
+    if (m_.total_steps % m_.options.train_every == 0 && m_.replay.episodes() >= m_.options.learning_starts) {
+      loss_sum_ += m_.learn();
+      ++losses_;
+    }
+  }
+
+  // The episode for the replay: each decision's observation and a zero one after the end.
+  drqn::StoredEpisode finish() {
+    const int steps = record_->steps;
+    observations_.insert(observations_.end(), static_cast<std::size_t>(m_.input_size), 0.0F);
+    stored_.observations = Eigen::Map<MatrixX<float>>(observations_.data(), m_.input_size, steps + 1);
+    if (m_.options.stored_state) {
+      stored_.h_before = Eigen::Map<MatrixX<float>>(h_before_.data(), m_.options.hidden, steps);
+      stored_.c_before = Eigen::Map<MatrixX<float>>(c_before_.data(), m_.options.hidden, steps);
+    }
+    record_->mean_loss = losses_ > 0 ? loss_sum_ / losses_ : std::numeric_limits<double>::quiet_NaN();
+    return std::move(stored_);
+  }
+
+ private:
+  DrqnTrainer::Impl& m_;
+  double epsilon_;
+  DrqnEpisodeRecord* record_;
+  Random explore_{0};
+  LstmState<float> state_;
+  MatrixX<float> x_;
+  std::vector<float> observations_, h_before_, c_before_;
+  drqn::StoredEpisode stored_;
+  double loss_sum_ = 0.0;
+  int losses_ = 0;
+};
+
+}  // namespace
+
+DrqnEpisodeRecord DrqnTrainer::run_episode() {
+  Impl& m = *impl_;
+  const int e = m.done;
+  const Scenario& scenario = m.scenario_of(e);
+  DrqnEpisodeRecord record;
+  record.episode = e;
+  record.scenario_id = scenario.id;
+  record.epsilon = m.epsilon(e);
+  Learner learner(m, record.epsilon, &record);
+  const auto index = static_cast<std::uint64_t>(e);
+  const EpisodeSeeds seeds{derive_seed(m.seed, index, seed_purpose::kDrqnNoise),
+                           derive_seed(m.seed, index, seed_purpose::kDrqnExplore)};
+  EpisodeHooks hooks;
+  hooks.on_step = [&learner](const StepResult& result) { learner.learn_from(result); };
+  play_episode(m.environment, learner, scenario, seeds, hooks);
+  m.replay.add(learner.finish());
+  ++m.done;
+  record.learning_steps = m.learning_steps;
+  record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - m.start).count();
+  return record;
+}
+
+std::string DrqnTrainer::model_json(std::string_view provenance_json) const {
+  const Impl& m = *impl_;
+  Json training = provenance_json.empty() ? Json::object() : Json::parse(provenance_json);
+  training["seed"] = m.seed;
+  training["episodes"] = m.done;
+  training["environment_steps"] = m.total_steps;
+  training["learning_steps"] = m.learning_steps;
+  return drqn::model_file_text(m.online, m.environment.options(), m.options, training.dump());
+}
+
+}  // namespace cambench
