@@ -4,6 +4,10 @@ add_library(cambench_core
   conjunction_prediction.cpp
   constants.cpp
   environment.cpp
+  environment_features.cpp
+  environment_options.cpp
+  environment_scoring.cpp
+  observation_model.cpp
   files.cpp
   force_model.cpp
   format.cpp

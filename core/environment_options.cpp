@@ -1,0 +1,193 @@
+// EnvironmentOptions: the presets, every `--env` key with its parser and printer, and the checks.
+#include <functional>
+#include <stdexcept>
+
+#include "cambench/core/environment.h"
+#include "cambench/core/format.h"
+#include "cambench/core/spec_string.h"
+
+namespace cambench {
+
+namespace {
+
+bool parse_bool(std::string_view text, std::string_view key) {
+  if (text == "1" || text == "true" || text == "on") return true;
+  if (text == "0" || text == "false" || text == "off") return false;
+  throw std::invalid_argument(std::string(key) + ": expected on/off, true/false or 1/0, got '" +
+                              std::string(text) + "'");
+}
+
+// One number for all three axes or three comma-separated numbers.
+Vec3 parse_vec3(std::string_view text, std::string_view key) {
+  const auto parts = split(text, ',');
+  if (parts.size() == 1) {
+    const double v = parse_finite_double(parts[0], key);
+    return Vec3(v, v, v);
+  }
+  if (parts.size() != 3)
+    throw std::invalid_argument(std::string(key) + ": expected one number or three (R,T,N), got '" +
+                                std::string(text) + "'");
+  return Vec3(parse_finite_double(parts[0], key), parse_finite_double(parts[1], key),
+              parse_finite_double(parts[2], key));
+}
+
+std::string vec3_text(const Vec3& v) {
+  return format_double(v.x()) + "," + format_double(v.y()) + "," + format_double(v.z());
+}
+
+struct OptionKey {
+  const char* name;
+  std::function<void(EnvironmentOptions&, std::string_view)> set;
+  std::function<std::string(const EnvironmentOptions&)> get;
+};
+
+OptionKey number_key(const char* name, double EnvironmentOptions::*field) {
+  return {name, [=](EnvironmentOptions& o, std::string_view v) { o.*field = parse_finite_double(v, name); },
+          [=](const EnvironmentOptions& o) { return format_double(o.*field); }};
+}
+
+OptionKey vec3_key(const char* name, Vec3 EnvironmentOptions::*field) {
+  return {name, [=](EnvironmentOptions& o, std::string_view v) { o.*field = parse_vec3(v, name); },
+          [=](const EnvironmentOptions& o) { return vec3_text(o.*field); }};
+}
+
+OptionKey threshold_key(const char* name, RewardComponent c) {
+  const auto i = static_cast<std::size_t>(c);
+  return {name,
+          [=](EnvironmentOptions& o, std::string_view v) {
+            o.thresholds.values[i] = parse_finite_double(v, name);
+          },
+          [=](const EnvironmentOptions& o) { return format_double(o.thresholds.values[i]); }};
+}
+
+const std::vector<OptionKey>& option_keys() {
+  using O = EnvironmentOptions;
+  static const std::vector<OptionKey> keys = {
+      {"dv_frame",
+       [](O& o, std::string_view v) {
+         if (v == "rtn")
+           o.dv_frame = O::DvFrame::kRtn;
+         else if (v == "inertial")
+           o.dv_frame = O::DvFrame::kInertial;
+         else
+           throw std::invalid_argument("dv_frame: expected rtn or inertial, got '" + std::string(v) + "'");
+       },
+       [](const O& o) { return std::string(o.dv_frame == O::DvFrame::kRtn ? "rtn" : "inertial"); }},
+      {"pc_method", [](O& o, std::string_view v) { o.pc.method = std::string(v); },
+       [](const O& o) { return o.pc.method; }},
+      {"sigma_protected_m",
+       [](O& o, std::string_view v) { o.pc.sigma_protected_ntw_m = parse_vec3(v, "sigma_protected_m"); },
+       [](const O& o) { return vec3_text(o.pc.sigma_protected_ntw_m); }},
+      {"sigma_debris_m",
+       [](O& o, std::string_view v) { o.pc.sigma_debris_ntw_m = parse_vec3(v, "sigma_debris_m"); },
+       [](const O& o) { return vec3_text(o.pc.sigma_debris_ntw_m); }},
+      {"noise", [](O& o, std::string_view v) { o.noise = parse_bool(v, "noise"); },
+       [](const O& o) { return std::string(o.noise ? "on" : "off"); }},
+      vec3_key("bias_position_sigma_m", &O::bias_position_sigma_m),
+      vec3_key("bias_velocity_sigma_mps", &O::bias_velocity_sigma_mps),
+      vec3_key("noise_position_sigma_m", &O::noise_position_sigma_m),
+      vec3_key("noise_velocity_sigma_mps", &O::noise_velocity_sigma_mps),
+      number_key("f_min", &O::f_min),
+      number_key("own_position_sigma_m", &O::own_position_sigma_m),
+      number_key("own_velocity_sigma_mps", &O::own_velocity_sigma_mps),
+      number_key("base_step_s", &O::base_step_s),
+      number_key("screening_distance_m", &O::screening_distance_m),
+      number_key("end_margin_s", &O::end_margin_s),
+      {"obs",
+       [](O& o, std::string_view v) {
+         if (v == "relative")
+           o.features = O::FeatureSet::kRelative;
+         else if (v == "raw")
+           o.features = O::FeatureSet::kRaw;
+         else
+           throw std::invalid_argument("obs: expected relative or raw, got '" + std::string(v) + "'");
+       },
+       [](const O& o) { return std::string(o.features == O::FeatureSet::kRelative ? "relative" : "raw"); }},
+      {"feature_slots",
+       [](O& o, std::string_view v) {
+         o.feature_slots = static_cast<int>(parse_integer(v, "feature_slots"));
+       },
+       [](const O& o) { return std::to_string(o.feature_slots); }},
+      threshold_key("threshold_pc", RewardComponent::kPc),
+      threshold_key("threshold_dv_mps", RewardComponent::kFuel),
+      threshold_key("threshold_da_m", RewardComponent::kA),
+      threshold_key("threshold_de", RewardComponent::kE),
+      threshold_key("threshold_di_rad", RewardComponent::kI),
+      threshold_key("threshold_draan_rad", RewardComponent::kRaan),
+      threshold_key("threshold_dargp_rad", RewardComponent::kArgp),
+      number_key("rtol", &O::rtol),
+      number_key("prediction_rtol", &O::prediction_rtol),
+  };
+  return keys;
+}
+
+}  // namespace
+
+EnvironmentOptions EnvironmentOptions::preset_by_name(std::string_view name) {
+  EnvironmentOptions o;
+  o.preset = std::string(name);
+  if (name == "paper") return o;
+  if (name == "space-navigator") {
+    o.dv_frame = DvFrame::kInertial;
+    o.pc.method = "chen-bai";
+    o.noise = false;
+    return o;
+  }
+  throw std::invalid_argument("unknown preset '" + std::string(name) +
+                              "' (valid: " + join_names(preset_names()) + ")");
+}
+
+std::vector<std::string> EnvironmentOptions::preset_names() { return {"paper", "space-navigator"}; }
+
+std::vector<std::string> EnvironmentOptions::keys() {
+  std::vector<std::string> names;
+  for (const OptionKey& k : option_keys()) names.emplace_back(k.name);
+  return names;
+}
+
+void EnvironmentOptions::set(std::string_view key, std::string_view value) {
+  for (const OptionKey& k : option_keys()) {
+    if (key == k.name) {
+      k.set(*this, value);
+      return;
+    }
+  }
+  throw std::invalid_argument("unknown environment key '" + std::string(key) +
+                              "' (valid: " + join_names(keys()) + ")");
+}
+
+std::vector<std::pair<std::string, std::string>> EnvironmentOptions::key_values() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const OptionKey& k : option_keys()) out.emplace_back(k.name, k.get(*this));
+  return out;
+}
+
+bool EnvironmentOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!pc.IsValid(error)) return false;
+  const auto non_negative = [](const Vec3& v) { return v.allFinite() && v.minCoeff() >= 0.0; };
+  if (!non_negative(bias_position_sigma_m) || !non_negative(bias_velocity_sigma_mps) ||
+      !non_negative(noise_position_sigma_m) || !non_negative(noise_velocity_sigma_mps))
+    return fail("observation sigmas must not be negative");
+  if (!(f_min >= 0.0 && f_min <= 1.0)) return fail("f_min must be in [0, 1]");
+  if (!(own_position_sigma_m >= 0.0) || !(own_velocity_sigma_mps >= 0.0))
+    return fail("own_position_sigma_m and own_velocity_sigma_mps must not be negative");
+  if (!(base_step_s > 0.0)) return fail("base_step_s must be positive");
+  if (!(screening_distance_m > 0.0)) return fail("screening_distance_m must be positive");
+  if (!(end_margin_s >= 0.0)) return fail("end_margin_s must not be negative");
+  if (feature_slots < 1 || feature_slots > 64) return fail("feature_slots must be in [1, 64]");
+  for (std::size_t k = 0; k < thresholds.values.size(); ++k) {
+    if (!(thresholds.values[k] > 0.0))
+      return fail("threshold_" + std::string(component_name(static_cast<RewardComponent>(k))) +
+                  " must be positive");
+  }
+  std::string why;
+  if (!PropagatorOptions::for_rtol(rtol).IsValid(&why)) return fail("rtol: " + why);
+  if (!PropagatorOptions::for_rtol(prediction_rtol).IsValid(&why)) return fail("prediction_rtol: " + why);
+  return true;
+}
+
+}  // namespace cambench
