@@ -9,6 +9,7 @@
 
 #include "cambench/core/format.h"
 #include "cambench/core/random.h"
+#include "cambench/core/spec_string.h"
 #include "quadrature.h"
 
 namespace cambench {
@@ -359,6 +360,63 @@ double combine_probabilities(std::span<const double> probabilities) {
     log_miss += std::log1p(-p);
   }
   return 0.0 - std::expm1(log_miss);  // 0 - 0 is +0: no conjunction prints as 0, not -0
+}
+
+std::string_view to_string(PcMethod method) {
+  switch (method) {
+    case PcMethod::kCircle:
+      return "circle";
+    case PcMethod::kSquareEqualArea:
+      return "square-equal-area";
+    case PcMethod::kSquareCircumscribing:
+      return "square-circumscribing";
+    case PcMethod::kChan:
+      return "chan";
+    case PcMethod::kMonteCarlo:
+      return "monte-carlo";
+    case PcMethod::kChenBai:
+      return "chen-bai";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> pc_method_names(bool episodes_only) {
+  std::vector<std::string> names;
+  for (PcMethod m : kPcMethods) {
+    if (!episodes_only || usable_in_episodes(m)) names.emplace_back(to_string(m));
+  }
+  return names;
+}
+
+PcMethod pc_method_by_name(std::string_view name) {
+  for (PcMethod m : kPcMethods) {
+    if (to_string(m) == name) return m;
+  }
+  throw std::invalid_argument("unknown Pc method '" + std::string(name) + "' (valid: " +
+                              join_names(pc_method_names()) + ")");
+}
+
+bool usable_in_episodes(PcMethod method) { return method != PcMethod::kMonteCarlo; }
+
+PcResult evaluate_pc(PcMethod method, const EncounterPlane& plane, const ChenBaiInput* chen_bai,
+                     const MonteCarloOptions& monte_carlo) {
+  switch (method) {
+    case PcMethod::kCircle:
+      return pc_circle(plane);
+    case PcMethod::kSquareEqualArea:
+      return pc_square_equal_area(plane);
+    case PcMethod::kSquareCircumscribing:
+      return pc_square_circumscribing(plane);
+    case PcMethod::kChan:
+      return pc_chan(plane);
+    case PcMethod::kMonteCarlo:
+      return pc_monte_carlo(plane, monte_carlo);
+    case PcMethod::kChenBai:
+      if (!chen_bai) return invalid("chen-bai needs both objects' states, sigmas and radii");
+      return pc_chen_bai(chen_bai->primary, chen_bai->sigma_primary_ntw_m, chen_bai->radius_primary_m,
+                         chen_bai->secondary, chen_bai->sigma_secondary_ntw_m, chen_bai->radius_secondary_m);
+  }
+  return invalid("unknown Pc method");
 }
 
 }  // namespace cambench

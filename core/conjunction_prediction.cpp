@@ -10,14 +10,14 @@
 
 namespace cambench {
 
-std::vector<std::string> PcModel::method_names() {
-  return {"chen-bai", "circle", "chan", "square-equal-area", "square-circumscribing"};
-}
-
 bool PcModel::IsValid(std::string* error) const {
-  const auto names = method_names();
-  if (std::find(names.begin(), names.end(), method) == names.end()) {
-    if (error) *error = "unknown Pc method '" + method + "' (valid: " + join_names(names) + ")";
+  if (!usable_in_episodes(method)) {
+    if (error) {
+      *error = "Pc method " + std::string(to_string(method)) +
+               " is not for episodes: its sampled estimate costs 10^7 draws a conjunction and rounds small "
+               "Pc to 0 (valid there: " +
+               join_names(pc_method_names(true)) + ")";
+    }
     return false;
   }
   if (!(sigma_protected_ntw_m.minCoeff() > 0.0) || !(sigma_debris_ntw_m.minCoeff() > 0.0) ||
@@ -31,17 +31,13 @@ bool PcModel::IsValid(std::string* error) const {
 PcResult PcModel::evaluate(const CartesianState& primary, const Mat3& cov_primary_m2, double radius_primary_m,
                            const CartesianState& secondary, const Mat3& cov_secondary_m2,
                            double radius_secondary_m, double hbr_m) const {
-  if (method == "chen-bai") {
-    return pc_chen_bai(primary, sigma_protected_ntw_m, radius_primary_m, secondary, sigma_debris_ntw_m,
-                       radius_secondary_m);
+  // Chen-Bai uses its fixed sigmas and no plane (identical states, which have none, give P = 1).
+  if (method == PcMethod::kChenBai) {
+    const ChenBaiInput input{primary,   sigma_protected_ntw_m, radius_primary_m,
+                             secondary, sigma_debris_ntw_m,    radius_secondary_m};
+    return evaluate_pc(method, EncounterPlane{}, &input);
   }
-  const EncounterPlane plane =
-      encounter_from_states(primary, cov_primary_m2, secondary, cov_secondary_m2, hbr_m).plane;
-  if (method == "circle") return pc_circle(plane);
-  if (method == "chan") return pc_chan(plane);
-  if (method == "square-equal-area") return pc_square_equal_area(plane);
-  if (method == "square-circumscribing") return pc_square_circumscribing(plane);
-  throw std::invalid_argument("unknown Pc method '" + method + "'");
+  return evaluate_pc(method, encounter_from_states(primary, cov_primary_m2, secondary, cov_secondary_m2, hbr_m).plane);
 }
 
 ConjunctionPredictor::ConjunctionPredictor(ForceModel model, PropagatorOptions options, PcModel pc_model,
@@ -72,7 +68,7 @@ double ConjunctionPredictor::score(const CartesianState& primary, const Mat3& co
 }
 
 Mat3 ConjunctionPredictor::covariance_at(const ObservedObject& object, double dt_s) const {
-  if (pc_model_.method == "chen-bai") return object.covariance.topLeftCorner<3, 3>();  // fixed sigmas
+  if (pc_model_.method == PcMethod::kChenBai) return object.covariance.topLeftCorner<3, 3>();  // fixed sigmas
   try {
     const Mat6 phi = kepler_stm(object.state, model_.constants().mu_m3ps2, dt_s);
     return (phi.topRows<3>() * object.covariance * phi.topRows<3>().transpose());

@@ -73,8 +73,8 @@ const std::vector<OptionKey>& option_keys() {
            throw std::invalid_argument("dv_frame: expected rtn or inertial, got '" + std::string(v) + "'");
        },
        [](const O& o) { return std::string(o.dv_frame == O::DvFrame::kRtn ? "rtn" : "inertial"); }},
-      {"pc_method", [](O& o, std::string_view v) { o.pc.method = std::string(v); },
-       [](const O& o) { return o.pc.method; }},
+      {"pc_method", [](O& o, std::string_view v) { o.pc.method = pc_method_by_name(v); },
+       [](const O& o) { return std::string(to_string(o.pc.method)); }},
       {"sigma_protected_m",
        [](O& o, std::string_view v) { o.pc.sigma_protected_ntw_m = parse_vec3(v, "sigma_protected_m"); },
        [](const O& o) { return vec3_text(o.pc.sigma_protected_ntw_m); }},
@@ -129,7 +129,7 @@ EnvironmentOptions EnvironmentOptions::preset_by_name(std::string_view name) {
   if (name == "paper") return o;
   if (name == "space-navigator") {
     o.dv_frame = DvFrame::kInertial;
-    o.pc.method = "chen-bai";
+    o.pc.method = PcMethod::kChenBai;
     o.noise = false;
     return o;
   }

@@ -275,7 +275,16 @@ TEST(EnvironmentTest, OptionsAreValidatedByKey) {
   o.set("pc_method", "monte-carlo");
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("valid: chen-bai, circle"), std::string::npos);
+  EXPECT_NE(why.find("Pc method monte-carlo is not for episodes"), std::string::npos) << why;
+  EXPECT_NE(why.find("(valid there: circle, square-equal-area, square-circumscribing, chan, chen-bai)"),
+            std::string::npos)
+      << why;
+  try {
+    o.set("pc_method", "foster");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown Pc method 'foster' (valid: circle,"), std::string::npos);
+  }
   EXPECT_THROW((Environment(o)), std::invalid_argument);
   // Every key reads back what key_values() prints.
   EnvironmentOptions sn = EnvironmentOptions::preset_by_name("space-navigator");

@@ -30,7 +30,7 @@ double Environment::Impl::bias_scale(int debris, double t_s) const {
 // The debris covariance the observer reports (RTN diagonal), for bias scale f.
 Vec6 Environment::Impl::debris_variances_rtn(double f) const {
   Vec6 var;
-  if (options.pc.method == "chen-bai") {
+  if (options.pc.method == PcMethod::kChenBai) {
     var.head<3>() = options.pc.sigma_debris_ntw_m.cwiseAbs2();
   } else {
     var.head<3>() =
@@ -43,7 +43,7 @@ Vec6 Environment::Impl::debris_variances_rtn(double f) const {
 
 Mat6 Environment::Impl::protected_covariance() const {
   Vec6 var;
-  if (options.pc.method == "chen-bai") {
+  if (options.pc.method == PcMethod::kChenBai) {
     var.head<3>() = options.pc.sigma_protected_ntw_m.cwiseAbs2();
   } else {
     var.head<3>().setConstant(options.own_position_sigma_m * options.own_position_sigma_m);

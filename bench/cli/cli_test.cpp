@@ -252,7 +252,7 @@ TEST(CliTest, PcBadInputNamesTheProblem) {
       {"pc", 2, "give either --cdm FILE... or --encounter-plane"},
       {"pc --encounter-plane 0,10,25,50", 2, "--encounter-plane: expected 5 comma-separated numbers"},
       {"pc --encounter-plane 0,10,-25,50,5", 2, "sigmas must be positive"},
-      {"pc --encounter-plane 0,10,25,50,5 --method foster", 2, "unknown method 'foster' (valid: circle,"},
+      {"pc --encounter-plane 0,10,25,50,5 --method foster", 2, "--method: unknown Pc method 'foster' (valid: circle,"},
       {"pc --encounter-plane 0,10,25,50,5 --samples many", 2, "--samples: 'many' is not an integer"},
       {"pc --cdm CDMEXAMPLE --hbr 0", 2, "--hbr: must be positive"},
       {"pc --cdm CDMEXAMPLE", 2, "no hard-body radius"},

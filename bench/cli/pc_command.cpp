@@ -15,12 +15,6 @@
 namespace cambench::cli {
 namespace {
 
-const std::vector<std::string>& method_ids() {
-  static const std::vector<std::string> ids = {"circle", "square-equal-area", "square-circumscribing",
-                                               "chan",   "monte-carlo",       "chen-bai"};
-  return ids;
-}
-
 struct PcArgs {
   std::vector<std::string> cdm_files;
   std::string hbr;
@@ -37,25 +31,16 @@ struct Conjunction {
   std::optional<Cdm> cdm;
 };
 
-PcResult evaluate(const std::string& method, const Conjunction& c, const MonteCarloOptions& mc) {
-  if (method == "circle") return pc_circle(c.plane);
-  if (method == "square-equal-area") return pc_square_equal_area(c.plane);
-  if (method == "square-circumscribing") return pc_square_circumscribing(c.plane);
-  if (method == "chan") return pc_chan(c.plane);
-  if (method == "monte-carlo") return pc_monte_carlo(c.plane, mc);
-  // chen-bai: Space Navigator's sigmas (N, T, W) are the RTN diagonal's (R, T, N) square roots; the
-  // pair's hard-body radius is carried as the first object's.
-  if (!c.cdm) {
-    PcResult r;
-    r.message = "chen-bai needs both objects' states: give --cdm";
-    return r;
-  }
+// chen-bai takes the states of a CDM with Space Navigator's sigmas (N, T, W) as the square roots of
+// the RTN diagonal (R, T, N); the pair's hard-body radius is carried as the first object's.
+std::optional<ChenBaiInput> chen_bai_input(const Conjunction& c) {
+  if (!c.cdm) return std::nullopt;
   const CdmObject& a = c.cdm->objects[0];
   const CdmObject& b = c.cdm->objects[1];
   const auto sigmas = [](const CdmObject& o) {
     return Vec3(o.covariance_rtn.diagonal().head<3>().cwiseSqrt());
   };
-  return pc_chen_bai(a.state, sigmas(a), c.plane.hbr_m, b.state, sigmas(b), 0.0);
+  return ChenBaiInput{a.state, sigmas(a), c.plane.hbr_m, b.state, sigmas(b), 0.0};
 }
 
 int run_pc(const PcArgs& args) {
@@ -65,10 +50,12 @@ int run_pc(const PcArgs& args) {
   }
   if (!from_cdm && !args.hbr.empty())
     throw UsageError("--hbr goes with --cdm; the encounter plane carries R");
-  std::vector<std::string> methods = args.methods.empty() ? std::vector<std::string>{"circle"} : args.methods;
-  for (const std::string& m : methods) {
-    if (std::find(method_ids().begin(), method_ids().end(), m) == method_ids().end()) {
-      throw UsageError("--method: unknown method '" + m + "' (valid: " + join_names(method_ids()) + ")");
+  std::vector<PcMethod> methods;
+  for (const std::string& m : args.methods.empty() ? std::vector<std::string>{"circle"} : args.methods) {
+    try {
+      methods.push_back(pc_method_by_name(m));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--method: ") + e.what());
     }
   }
   MonteCarloOptions mc;
@@ -103,11 +90,16 @@ int run_pc(const PcArgs& args) {
   // Built in memory and written only when every conjunction could be evaluated.
   std::string csv = "source,method,hbr_m,miss_m,pc,status\n";
   for (const Conjunction& c : conjunctions) {
-    for (const std::string& method : methods) {
-      const PcResult r = evaluate(method, c, mc);
-      if (!r.message.empty())
-        std::cerr << "cambench pc: " << c.source << ": " << method << ": " << r.message << "\n";
-      csv += csv_field(c.source) + "," + method + "," + format_double(c.plane.hbr_m) + "," +
+    const std::optional<ChenBaiInput> chen_bai = chen_bai_input(c);
+    for (const PcMethod method : methods) {
+      const PcResult r = evaluate_pc(method, c.plane, chen_bai ? &*chen_bai : nullptr, mc);
+      const std::string name(to_string(method));
+      if (!r.message.empty()) {
+        std::cerr << "cambench pc: " << c.source << ": " << name << ": " << r.message;
+        if (!chen_bai && method == PcMethod::kChenBai) std::cerr << ": give --cdm";
+        std::cerr << "\n";
+      }
+      csv += csv_field(c.source) + "," + name + "," + format_double(c.plane.hbr_m) + "," +
              format_double(c.plane.miss_m()) + "," + format_double(r.pc) + "," +
              std::string(to_string(r.status)) + "\n";
     }
@@ -127,9 +119,7 @@ std::function<int()> add_pc_command(CLI::App& app) {
   cmd->add_option("--hbr", args->hbr, "Hard-body radius in m (overrides the CDM's HBR)");
   cmd->add_option("--encounter-plane", args->encounter_plane,
                   "Miss xm,ym and sigmas sx,sy along the same axes, radius R (m)");
-  cmd->add_option("--method", args->methods,
-                  "circle (default), square-equal-area, square-circumscribing, chan, monte-carlo, chen-bai; "
-                  "repeatable");
+  cmd->add_option("--method", args->methods, join_names(pc_method_names()) + " (default circle); repeatable");
   cmd->add_option("--samples", args->samples, "monte-carlo samples")->capture_default_str();
   cmd->add_option("--seed", args->seed, "monte-carlo seed")->capture_default_str();
   return [args] { return run_pc(*args); };

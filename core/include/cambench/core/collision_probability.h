@@ -2,11 +2,13 @@
 // methods `circle`, `square-equal-area`, `square-circumscribing`, `chan`, `monte-carlo`, `chen-bai`.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "cambench/core/types.h"
 
@@ -83,6 +85,38 @@ PcResult pc_monte_carlo(const EncounterPlane& plane, const MonteCarloOptions& op
 PcResult pc_chen_bai(const CartesianState& primary, const Vec3& sigma_primary_ntw_m, double radius_primary_m,
                      const CartesianState& secondary, const Vec3& sigma_secondary_ntw_m,
                      double radius_secondary_m);
+
+// ---- One list of methods, one dispatch (the CLI's `pc --method` and the environment's `pc_method`).
+
+enum class PcMethod { kCircle, kSquareEqualArea, kSquareCircumscribing, kChan, kMonteCarlo, kChenBai };
+inline constexpr std::array<PcMethod, 6> kPcMethods{PcMethod::kCircle,       PcMethod::kSquareEqualArea,
+                                                   PcMethod::kSquareCircumscribing, PcMethod::kChan,
+                                                   PcMethod::kMonteCarlo,   PcMethod::kChenBai};
+// "circle", "square-equal-area", "square-circumscribing", "chan", "monte-carlo", "chen-bai".
+std::string_view to_string(PcMethod method);
+// Throws std::invalid_argument naming `name` and listing the valid names.
+PcMethod pc_method_by_name(std::string_view name);
+// Every method but monte-carlo: its estimate draws 10^7 samples, which would dominate an episode's
+// cost, and it rounds a Pc below 1e-7 to 0; an episode's Pc must be exact.
+bool usable_in_episodes(PcMethod method);
+// The names, in kPcMethods order, of all methods or of those usable in episodes.
+std::vector<std::string> pc_method_names(bool episodes_only = false);
+
+// What chen-bai takes instead of an encounter plane: both states at closest approach, per-object
+// position sigmas (N, T, W) and radii.
+struct ChenBaiInput {
+  CartesianState primary;
+  Vec3 sigma_primary_ntw_m = Vec3::Zero();
+  double radius_primary_m = 0.0;
+  CartesianState secondary;
+  Vec3 sigma_secondary_ntw_m = Vec3::Zero();
+  double radius_secondary_m = 0.0;
+};
+
+// One method on one conjunction: the encounter plane for every method but chen-bai, `chen_bai` for
+// that one (without it the result is invalid and says so).
+PcResult evaluate_pc(PcMethod method, const EncounterPlane& plane, const ChenBaiInput* chen_bai = nullptr,
+                     const MonteCarloOptions& monte_carlo = {});
 
 // 1 - prod(1 - p_i), summed in log space so that many small probabilities keep their precision.
 double combine_probabilities(std::span<const double> probabilities);

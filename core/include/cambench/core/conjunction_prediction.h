@@ -16,11 +16,10 @@ namespace cambench {
 // The Pc of one encounter from the two states at TCA. `chen-bai` uses fixed per-object sigmas (Space
 // Navigator's); the other methods use the position blocks of the covariances given (inertial).
 struct PcModel {
-  std::string method = "circle";  // chen-bai, circle, chan, square-equal-area, square-circumscribing
+  PcMethod method = PcMethod::kCircle;  // any but monte-carlo (usable_in_episodes)
   Vec3 sigma_protected_ntw_m{50.0, 50.0, 50.0};  // chen-bai only
   Vec3 sigma_debris_ntw_m{300.0, 300.0, 300.0};
 
-  static std::vector<std::string> method_names();
   bool IsValid(std::string* error) const;
 
   // hbr_m is the combined hard-body radius; chen-bai uses the radii (their sum is Space Navigator's R).
