@@ -17,6 +17,7 @@ add_library(cambench_core
   propagator.cpp
   random.cpp
   reward.cpp
+  scenario.cpp
   short_vector_kernels.cpp
   spec_string.cpp
   time.cpp
@@ -58,6 +59,7 @@ if(CAMBENCH_BUILD_TESTS)
       quadrature_test.cpp
       random_test.cpp
       reward_test.cpp
+      scenario_test.cpp
       environment_test.cpp
       spec_string_test.cpp
       time_test.cpp

@@ -56,9 +56,7 @@ Environment& Environment::operator=(Environment&&) noexcept = default;
 
 void Environment::reset(const Scenario& scenario, std::uint64_t episode_seed) {
   Impl& s = *impl_;
-  if (scenario.objects.empty()) throw std::invalid_argument("scenario '" + scenario.id + "' has no objects");
-  if (!(scenario.duration_s > 0.0))
-    throw std::invalid_argument("scenario '" + scenario.id + "' has no window");
+  validate(scenario);
   s.scenario = scenario;
   s.seed = episode_seed;
   s.end_s = scenario.duration_s;

@@ -42,6 +42,7 @@ Scenario scenario_from_space_navigator(const SpaceNavigatorFile& f) {
   }
   s.source.kind = "space-navigator";
   s.source.file = f.source;
+  if (const auto p = scenario_problem(s)) throw SpaceNavigatorError(f.source + ": " + p->field + ": " + p->what);
   return s;
 }
 
@@ -79,6 +80,7 @@ Scenario scenario_from_cdm(const Cdm& cdm, const CdmImportOptions& options) {
   s.source.kind = "cdm";
   s.source.file = cdm.source;
   s.source.message_id = cdm.message_id;
+  if (const auto p = scenario_problem(s)) throw CdmError(cdm.source + ": " + p->field + ": " + p->what);
   return s;
 }
 

@@ -4,9 +4,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "cambench/core/constants.h"
 #include "cambench/core/files.h"
-#include "cambench/core/force_model.h"
 #include "cambench/core/kepler.h"
 #include "cambench/core/spec_string.h"
 #include "text_file.h"
@@ -128,6 +126,108 @@ std::string scenario_to_json_line(const Scenario& s) {
   return j.dump();
 }
 
+namespace {
+
+void decode_dynamics(const Json& j, const Reader& r, Scenario* s) {
+  s->epoch_mjd2000 = r.number(j, "", "epoch_mjd2000");
+  const Json& window = r.member(j, "", "window");
+  if (r.number(window, "window", "start_s") != 0.0)
+    r.fail("window.start_s", "the window starts at the epoch: expected 0");
+  s->duration_s = r.number(window, "window", "end_s");
+  s->force_model = r.text(j, "", "force_model");
+  s->constants = r.text(j, "", "constants");
+  s->mu_m3ps2 = r.number(j, "", "mu_m3ps2");
+  const Json& impacts = r.member(j, "", "surface_impacts");
+  if (!impacts.is_boolean()) r.fail("surface_impacts", "expected true or false");
+  s->surface_impacts = impacts.get<bool>();
+  if (!r.member(j, "", "hbr_m").is_null()) s->hbr_m = r.number(j, "", "hbr_m");
+}
+
+std::optional<Mat6> decode_covariance(const Json& o, const Reader& r, const std::string& path) {
+  const Json& cov = r.member(o, path, "covariance_rtn");
+  if (cov.is_null()) return std::nullopt;
+  if (!cov.is_array() || cov.size() != 21) r.fail(path + ".covariance_rtn", "expected 21 numbers (lower triangle)");
+  Mat6 m;
+  std::size_t n = 0;
+  for (int i = 0; i < 6; ++i) {
+    for (int jj = 0; jj <= i; ++jj, ++n) {
+      if (!cov[n].is_number()) r.fail(path + ".covariance_rtn[" + std::to_string(n) + "]", "expected a number");
+      m(i, jj) = m(jj, i) = cov[n].get<double>();
+    }
+  }
+  return m;
+}
+
+// One object; `written` gets the elements the line gives beside the state, checked once the state is.
+ScenarioObject decode_object(const Json& o, const Reader& r, std::size_t k, KeplerianElements* written) {
+  const std::string path = "objects[" + std::to_string(k) + "]";
+  ScenarioObject obj;
+  obj.name = r.text(o, path, "name");
+  const std::string role = r.text(o, path, "role");
+  if (role != (k == 0 ? "protected" : "debris"))
+    r.fail(path + ".role", k == 0 ? "the first object must be 'protected'" : "expected 'debris'");
+  const Json& state = r.member(o, path, "state");
+  obj.state = {r.vector3(state, path + ".state", "r_m"), r.vector3(state, path + ".state", "v_mps")};
+  obj.radius_m = r.number(o, path, "radius_m");
+  obj.fuel_mps = r.number(o, path, "fuel_mps");
+  const Json& el = r.member(o, path, "elements");
+  const std::string ep = path + ".elements";
+  *written = {r.number(el, ep, "a_m"),      r.number(el, ep, "e"),        r.number(el, ep, "i_rad"),
+              r.number(el, ep, "raan_rad"), r.number(el, ep, "argp_rad"), r.number(el, ep, "mean_anomaly_rad")};
+  obj.covariance_rtn = decode_covariance(o, r, path);
+  obj.covariance_epoch_s = r.number(o, path, "covariance_epoch_s");
+  // Optional (banks written before it existed lack it).
+  if (o.contains("nominal_tca_s") && !o["nominal_tca_s"].is_null())
+    obj.nominal_tca_s = r.number(o, path, "nominal_tca_s");
+  return obj;
+}
+
+// The elements are written for people reading the bank; the state is what counts, and they must agree.
+void check_written_elements(const Scenario& s, const std::vector<KeplerianElements>& written, const Reader& r) {
+  for (std::size_t k = 0; k < written.size(); ++k) {
+    const std::string ep = "objects[" + std::to_string(k) + "].elements";
+    CartesianState from_elements;
+    try {
+      from_elements = elements_to_state(written[k], s.mu_m3ps2);
+    } catch (const std::invalid_argument& e) {
+      r.fail(ep, e.what());
+    }
+    const double dr = (from_elements.position_m - s.objects[k].state.position_m).norm();
+    if (!(dr < 1e-3)) {
+      char buffer[96];
+      std::snprintf(buffer, sizeof(buffer), "disagree with the state (%.6g m apart)", dr);
+      r.fail(ep, buffer);
+    }
+  }
+}
+
+ScenarioSource decode_source(const Json& j, const Reader& r) {
+  const Json& source = r.member(j, "", "source");
+  ScenarioSource out;
+  out.kind = r.text(source, "source", "kind");
+  if (out.kind == "generated") {
+    out.generator = r.text(source, "source", "generator");
+    const Json& seed = r.member(source, "source", "seed");
+    const Json& index = r.member(source, "source", "index");
+    if (!seed.is_number_unsigned()) r.fail("source.seed", "expected an unsigned integer");
+    if (!index.is_number_integer()) r.fail("source.index", "expected an integer");
+    out.seed = seed.get<std::uint64_t>();
+    out.index = index.get<std::int64_t>();
+    const Json& params = r.member(source, "source", "parameters");
+    if (!params.is_object()) r.fail("source.parameters", "expected an object");
+    for (auto it = params.begin(); it != params.end(); ++it)
+      out.parameters.emplace_back(it.key(), r.number(params, "source.parameters", it.key().c_str()));
+  } else if (out.kind == "cdm" || out.kind == "space-navigator") {
+    out.file = r.text(source, "source", "file");
+    if (out.kind == "cdm") out.message_id = r.text(source, "source", "message_id");
+  } else {
+    r.fail("source.kind", "'" + out.kind + "' is not generated, cdm or space-navigator");
+  }
+  return out;
+}
+
+}  // namespace
+
 Scenario scenario_from_json_line(std::string_view line, const std::string& file, int line_number) {
   const Reader r(file, line_number);
   Json j;
@@ -137,131 +237,18 @@ Scenario scenario_from_json_line(std::string_view line, const std::string& file,
     r.fail("line", std::string("not valid JSON (") + e.what() + ")");
   }
   if (!j.is_object()) r.fail("line", "expected a JSON object");
-  Scenario s;
   const std::string schema = r.text(j, "", "schema");
-  if (schema != kScenarioSchema) {
-    r.fail("schema", "'" + schema + "' is not " + std::string(kScenarioSchema));
-  }
+  if (schema != kScenarioSchema) r.fail("schema", "'" + schema + "' is not " + std::string(kScenarioSchema));
+  Scenario s;
   s.id = r.text(j, "", "id");
-  if (s.id.empty()) r.fail("id", "empty");
-  s.epoch_mjd2000 = r.number(j, "", "epoch_mjd2000");
-  const Json& window = r.member(j, "", "window");
-  const double start = r.number(window, "window", "start_s");
-  if (start != 0.0) r.fail("window.start_s", "the window starts at the epoch: expected 0");
-  s.duration_s = r.number(window, "window", "end_s");
-  if (!(s.duration_s > 0.0)) r.fail("window.end_s", "must be after window.start_s");
-  s.force_model = r.text(j, "", "force_model");
-  s.constants = r.text(j, "", "constants");
-  Constants constants;
-  try {
-    constants = constants_by_name(s.constants);
-  } catch (const std::invalid_argument& e) {
-    r.fail("constants", e.what());
-  }
-  s.mu_m3ps2 = r.number(j, "", "mu_m3ps2");
-  if (!(s.mu_m3ps2 > 0.0)) r.fail("mu_m3ps2", "must be positive");
-  constants.mu_m3ps2 = s.mu_m3ps2;
-  const Json& impacts = r.member(j, "", "surface_impacts");
-  if (!impacts.is_boolean()) r.fail("surface_impacts", "expected true or false");
-  s.surface_impacts = impacts.get<bool>();
-  try {
-    (void)ForceModel::parse(s.force_model, constants);
-  } catch (const std::invalid_argument& e) {
-    r.fail("force_model", e.what());
-  }
-  const Json& hbr = r.member(j, "", "hbr_m");
-  if (!hbr.is_null()) {
-    s.hbr_m = r.number(j, "", "hbr_m");
-    if (!(*s.hbr_m > 0.0)) r.fail("hbr_m", "must be positive");
-  }
+  decode_dynamics(j, r, &s);
   const Json& objects = r.member(j, "", "objects");
   if (!objects.is_array() || objects.empty()) r.fail("objects", "expected a non-empty array");
-  for (std::size_t k = 0; k < objects.size(); ++k) {
-    const std::string path = "objects[" + std::to_string(k) + "]";
-    const Json& o = objects[k];
-    ScenarioObject obj;
-    obj.name = r.text(o, path, "name");
-    const std::string role = r.text(o, path, "role");
-    if (role != (k == 0 ? "protected" : "debris")) {
-      r.fail(path + ".role", k == 0 ? "the first object must be 'protected'" : "expected 'debris'");
-    }
-    const Json& state = r.member(o, path, "state");
-    obj.state = {r.vector3(state, path + ".state", "r_m"), r.vector3(state, path + ".state", "v_mps")};
-    obj.radius_m = r.number(o, path, "radius_m");
-    if (!(obj.radius_m > 0.0)) r.fail(path + ".radius_m", "must be positive");
-    obj.fuel_mps = r.number(o, path, "fuel_mps");
-    if (obj.fuel_mps < 0.0) r.fail(path + ".fuel_mps", "must not be negative");
-    KeplerianElements el;
-    try {
-      el = state_to_elements(obj.state, s.mu_m3ps2);
-    } catch (const std::invalid_argument& e) {
-      r.fail(path + ".state", e.what());
-    }
-    // With no surface, only a closed orbit is required (a radius of 0 makes the perigee check moot).
-    if (const auto problem = orbit_problem(el, s.surface_impacts ? constants.radius_m : 0.0)) {
-      r.fail(path + ".state", *problem);
-    }
-    const Json& written = r.member(o, path, "elements");
-    const std::string ep = path + ".elements";
-    const KeplerianElements given{
-        r.number(written, ep, "a_m"),      r.number(written, ep, "e"),
-        r.number(written, ep, "i_rad"),    r.number(written, ep, "raan_rad"),
-        r.number(written, ep, "argp_rad"), r.number(written, ep, "mean_anomaly_rad")};
-    CartesianState from_elements;
-    try {
-      from_elements = elements_to_state(given, s.mu_m3ps2);
-    } catch (const std::invalid_argument& e) {
-      r.fail(ep, e.what());
-    }
-    const double dr = (from_elements.position_m - obj.state.position_m).norm();
-    if (!(dr < 1e-3)) {
-      char buffer[96];
-      std::snprintf(buffer, sizeof(buffer), "disagree with the state (%.6g m apart)", dr);
-      r.fail(ep, buffer);
-    }
-    const Json& cov = r.member(o, path, "covariance_rtn");
-    if (!cov.is_null()) {
-      if (!cov.is_array() || cov.size() != 21)
-        r.fail(path + ".covariance_rtn", "expected 21 numbers (lower triangle)");
-      Mat6 m;
-      std::size_t n = 0;
-      for (int i = 0; i < 6; ++i) {
-        for (int jj = 0; jj <= i; ++jj, ++n) {
-          if (!cov[n].is_number())
-            r.fail(path + ".covariance_rtn[" + std::to_string(n) + "]", "expected a number");
-          m(i, jj) = m(jj, i) = cov[n].get<double>();
-        }
-      }
-      obj.covariance_rtn = m;
-    }
-    obj.covariance_epoch_s = r.number(o, path, "covariance_epoch_s");
-    // Optional (banks written before it existed lack it).
-    if (o.contains("nominal_tca_s") && !o["nominal_tca_s"].is_null()) {
-      obj.nominal_tca_s = r.number(o, path, "nominal_tca_s");
-    }
-    s.objects.push_back(std::move(obj));
-  }
-  const Json& source = r.member(j, "", "source");
-  s.source.kind = r.text(source, "source", "kind");
-  if (s.source.kind == "generated") {
-    s.source.generator = r.text(source, "source", "generator");
-    const Json& seed = r.member(source, "source", "seed");
-    const Json& index = r.member(source, "source", "index");
-    if (!seed.is_number_unsigned()) r.fail("source.seed", "expected an unsigned integer");
-    if (!index.is_number_integer()) r.fail("source.index", "expected an integer");
-    s.source.seed = seed.get<std::uint64_t>();
-    s.source.index = index.get<std::int64_t>();
-    const Json& params = r.member(source, "source", "parameters");
-    if (!params.is_object()) r.fail("source.parameters", "expected an object");
-    for (auto it = params.begin(); it != params.end(); ++it) {
-      s.source.parameters.emplace_back(it.key(), r.number(params, "source.parameters", it.key().c_str()));
-    }
-  } else if (s.source.kind == "cdm" || s.source.kind == "space-navigator") {
-    s.source.file = r.text(source, "source", "file");
-    if (s.source.kind == "cdm") s.source.message_id = r.text(source, "source", "message_id");
-  } else {
-    r.fail("source.kind", "'" + s.source.kind + "' is not generated, cdm or space-navigator");
-  }
+  std::vector<KeplerianElements> written(objects.size());
+  for (std::size_t k = 0; k < objects.size(); ++k) s.objects.push_back(decode_object(objects[k], r, k, &written[k]));
+  s.source = decode_source(j, r);
+  if (const auto problem = scenario_problem(s)) r.fail(problem->field, problem->what);
+  check_written_elements(s, written, r);
   return s;
 }
 

@@ -1,10 +1,11 @@
 // A scenario: the objects of one conjunction episode at its epoch, the window, the dynamics and where
-// it came from. The plain type lives in core because the environment runs one; reading and writing
-// banks is the scenarios library's (cambench/scenarios/scenario.h).
+// it came from. The plain type and its one check (validate) live in core because the environment runs
+// scenarios; reading and writing banks is the scenarios library's (cambench/scenarios/scenario.h).
 #pragma once
 
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,5 +52,25 @@ struct Scenario {
   std::vector<ScenarioObject> objects;  // objects[0] is the protected object
   ScenarioSource source;
 };
+
+// What is wrong with a scenario: the field, named as in a bank line (`objects[2].radius_m`), and why.
+struct ScenarioProblem {
+  std::string field;
+  std::string what;
+};
+
+// The one check of a scenario, shared by the bank reader, the importers and Environment::reset: an id,
+// a positive window, known constants, a positive mu, a force model that parses, a positive
+// hard-body radius if any, a protected object first, and for every object a finite state on a closed
+// orbit (with its perigee above the surface when surface_impacts), a positive radius, fuel >= 0, a
+// finite covariance and nominal TCA. The first problem found, or none.
+std::optional<ScenarioProblem> scenario_problem(const Scenario& scenario);
+
+// Thrown by validate: "scenario 'ID': FIELD: what".
+class InvalidScenario : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+void validate(const Scenario& scenario);
 
 }  // namespace cambench

@@ -1,0 +1,91 @@
+// validate(Scenario): the one check shared by the bank reader, the importers and Environment::reset.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "cambench/core/environment.h"
+#include "cambench/core/kepler.h"
+#include "cambench/core/scenario.h"
+
+namespace cambench {
+namespace {
+
+constexpr double kMu = 3.986004418e14;
+
+Scenario valid_scenario() {
+  Scenario s;
+  s.id = std::string("v");  // (GCC 12 warns falsely, -Wrestrict, on assigning a literal here)
+  s.duration_s = 3000.0;
+  s.force_model = std::string("two-body");
+  s.mu_m3ps2 = kMu;
+  for (double a : {7.0e6, 7.1e6}) {
+    ScenarioObject o;
+    o.name = s.objects.empty() ? "PROTECTED" : "DEBRIS";
+    o.state = elements_to_state({a, 0.001, 0.9, 0.2, 0.3, 0.4}, kMu);
+    o.radius_m = 1.0;
+    o.fuel_mps = s.objects.empty() ? 10.0 : 0.0;
+    s.objects.push_back(o);
+  }
+  return s;
+}
+
+std::string problem_of(const Scenario& s) {
+  const auto p = scenario_problem(s);
+  return p ? p->field + ": " + p->what : "";
+}
+
+TEST(ScenarioValidationTest, AValidScenarioPasses) {
+  EXPECT_EQ(problem_of(valid_scenario()), "");
+  EXPECT_NO_THROW(validate(valid_scenario()));
+}
+
+TEST(ScenarioValidationTest, EachProblemIsNamedByItsField) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto with = [](auto change) {
+    Scenario s = valid_scenario();
+    change(s);
+    return problem_of(s);
+  };
+  EXPECT_EQ(with([](Scenario& s) { s.id.clear(); }), "id: empty");
+  EXPECT_EQ(with([](Scenario& s) { s.duration_s = 0.0; }), "window.end_s: must be after window.start_s");
+  EXPECT_EQ(with([&](Scenario& s) { s.duration_s = nan; }), "window.end_s: must be after window.start_s");
+  EXPECT_NE(with([](Scenario& s) { s.constants = "egm2008"; }).find("constants: unknown"), std::string::npos);
+  EXPECT_EQ(with([](Scenario& s) { s.mu_m3ps2 = -1.0; }), "mu_m3ps2: must be positive");
+  EXPECT_NE(with([](Scenario& s) { s.force_model = "j7"; }).find("force_model: "), std::string::npos);
+  EXPECT_EQ(with([](Scenario& s) { s.hbr_m = 0.0; }), "hbr_m: must be positive");
+  EXPECT_EQ(with([](Scenario& s) { s.objects.clear(); }), "objects: none (the first is the protected object)");
+  EXPECT_EQ(with([&](Scenario& s) { s.objects[1].state.position_m.x() = nan; }), "objects[1].state: not finite");
+  EXPECT_EQ(with([](Scenario& s) { s.objects[1].radius_m = 0.0; }), "objects[1].radius_m: must be positive");
+  EXPECT_EQ(with([](Scenario& s) { s.objects[0].fuel_mps = -1.0; }), "objects[0].fuel_mps: must not be negative");
+  EXPECT_EQ(with([&](Scenario& s) { s.objects[1].covariance_rtn = Mat6::Constant(nan); }),
+            "objects[1].covariance_rtn: not finite");
+  EXPECT_EQ(with([&](Scenario& s) { s.objects[1].nominal_tca_s = nan; }), "objects[1].nominal_tca_s: not finite");
+  // An open orbit is refused; a perigee inside the Earth only where the surface counts.
+  EXPECT_NE(with([](Scenario& s) { s.objects[1].state.velocity_mps *= 2.0; }).find("objects[1].state: "),
+            std::string::npos);
+  const auto low_perigee = [](Scenario& s) {
+    s.objects[1].state = elements_to_state({7.0e6, 0.2, 0.9, 0.2, 0.3, 0.4}, kMu);
+  };
+  EXPECT_NE(with(low_perigee).find("objects[1].state: "), std::string::npos);
+  EXPECT_EQ(with([&](Scenario& s) {
+              low_perigee(s);
+              s.surface_impacts = false;
+            }),
+            "");
+}
+
+TEST(ScenarioValidationTest, TheEnvironmentRefusesAnInvalidScenarioNamingIt) {
+  Scenario s = valid_scenario();
+  s.objects[1].radius_m = -2.0;
+  Environment env(EnvironmentOptions::preset_by_name("space-navigator"));
+  try {
+    env.reset(s, 1);
+    FAIL();
+  } catch (const InvalidScenario& e) {
+    EXPECT_STREQ(e.what(), "scenario 'v': objects[1].radius_m: must be positive");
+  }
+}
+
+}  // namespace
+}  // namespace cambench
