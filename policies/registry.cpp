@@ -1,6 +1,7 @@
 #include "cambench/policies/registry.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <mutex>
 #include <stdexcept>
 
@@ -18,6 +19,7 @@ void check_value(const std::string& policy, const PolicyParameter& p, const std:
       (void)parse_integer(text, what);
       break;
     case PolicyParameter::Type::kString:
+    case PolicyParameter::Type::kFile:
       break;
   }
 }
@@ -39,11 +41,14 @@ std::string_view to_string(PolicyParameter::Type type) {
       return "integer";
     case PolicyParameter::Type::kString:
       return "string";
+    case PolicyParameter::Type::kFile:
+      return "file";
   }
   return "?";
 }
 
-PolicyConfig::PolicyConfig(const Spec& spec, const std::vector<PolicyParameter>& parameters) : spec_(spec) {
+PolicyConfig::PolicyConfig(const Spec& spec, const std::vector<PolicyParameter>& parameters, std::string base_dir)
+    : spec_(spec), base_dir_(std::move(base_dir)) {
   for (const PolicyParameter& p : parameters) values_.emplace_back(p.name, p.default_value);
   for (const auto& given : spec.params) {
     const std::string& key = given.first;
@@ -77,6 +82,12 @@ long long PolicyConfig::integer(std::string_view name) const {
 }
 
 const std::string& PolicyConfig::string(std::string_view name) const { return value(name); }
+
+std::string PolicyConfig::file(std::string_view name) const {
+  const std::filesystem::path path(value(name));
+  if (path.empty() || path.is_absolute() || base_dir_.empty()) return path.string();
+  return (std::filesystem::path(base_dir_) / path).string();
+}
 
 PolicyRegistry& PolicyRegistry::global() {
   static PolicyRegistry* registry = [] {
@@ -117,13 +128,13 @@ std::vector<const PolicyInfo*> PolicyRegistry::policies() const {
   return out;
 }
 
-PolicyConfig PolicyRegistry::configure(std::string_view text) const {
+PolicyConfig PolicyRegistry::configure(std::string_view text, const std::string& base_dir) const {
   const Spec spec = parse_spec(text);
   const PolicyInfo* info = find(spec.name);
   if (!info) {
     throw std::invalid_argument("unknown policy '" + spec.name + "' (valid: " + join_names(names()) + ")");
   }
-  return PolicyConfig(spec, info->parameters);
+  return PolicyConfig(spec, info->parameters, base_dir);
 }
 
 std::unique_ptr<Policy> PolicyRegistry::make(const PolicyConfig& config) const {

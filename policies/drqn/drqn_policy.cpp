@@ -41,13 +41,13 @@ class DrqnPolicy final : public Policy {
 }  // namespace
 
 PolicyInfo drqn_policy_info() {
-  std::vector<PolicyParameter> parameters{{"model", PolicyParameter::Type::kString, "",
+  std::vector<PolicyParameter> parameters{{"model", PolicyParameter::Type::kFile, "",
                                            "trained model file (cambench train); evaluation is greedy"}};
   for (PolicyParameter& p : DrqnOptions::parameters()) parameters.push_back(std::move(p));
   PolicyInfo info{
       "drqn", "LSTM Q-network over the 625 discrete actions (the paper's DRQN); greedy with a trained model",
       std::move(parameters), [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
-        const std::string& path = c.string("model");
+        const std::string path = c.file("model");
         if (path.empty()) {
           throw std::invalid_argument(
               "drqn: parameter 'model' is needed to run (a file written by cambench train)");
@@ -61,9 +61,10 @@ PolicyInfo drqn_policy_info() {
         return std::make_unique<DrqnPolicy>(DrqnModel::load(path), path);
       }};
   info.describe = [](const PolicyConfig& c) -> std::string {
-    const std::string& path = c.string("model");
-    if (path.empty()) return {};
-    return "model " + path + " (fnv1a64 " + DrqnModel::load(path).file_hash() + "), greedy: epsilon 0";
+    // The model as the spec names it (the same text wherever the run's folder is), with its contents' hash.
+    const std::string& named = c.string("model");
+    if (named.empty()) return {};
+    return "model " + named + " (fnv1a64 " + DrqnModel::load(c.file("model")).file_hash() + "), greedy: epsilon 0";
   };
   return info;
 }

@@ -17,7 +17,7 @@
 namespace cambench {
 
 // Raised when the interface between host and plug-ins changes incompatibly.
-inline constexpr std::uint32_t kPluginAbiVersion = 2;  // 2: PolicyInfo::describe
+inline constexpr std::uint32_t kPluginAbiVersion = 3;  // 2: PolicyInfo::describe; 3: file parameters
 
 struct PluginEntry {
   std::uint32_t abi_version;

@@ -14,28 +14,34 @@
 namespace cambench {
 
 struct PolicyParameter {
-  enum class Type { kNumber, kInteger, kString };
+  // kFile: a file's path, written in specs as given; a relative one is read relative to the folder the
+  // spec was configured for (PolicyConfig::file), so that a spec means the same file wherever the
+  // process runs.
+  enum class Type { kNumber, kInteger, kString, kFile };
   std::string name;
   Type type = Type::kNumber;
   std::string default_value;  // as it would be written in a spec
   std::string doc;
 };
-std::string_view to_string(PolicyParameter::Type type);  // "number", "integer", "string"
+std::string_view to_string(PolicyParameter::Type type);  // "number", "integer", "string", "file"
 
 // A spec's parameters, checked against the policy's specification (names known, values of the right
-// type), with the defaults filled in.
+// type), with the defaults filled in. `base_dir` is the folder relative file parameters are in (empty:
+// the working directory).
 class PolicyConfig {
  public:
-  PolicyConfig(const Spec& spec, const std::vector<PolicyParameter>& parameters);
+  PolicyConfig(const Spec& spec, const std::vector<PolicyParameter>& parameters, std::string base_dir = {});
   double number(std::string_view name) const;
   long long integer(std::string_view name) const;
-  const std::string& string(std::string_view name) const;
-  const Spec& spec() const { return spec_; }  // as written (canonical form), for outputs
+  const std::string& string(std::string_view name) const;  // as written
+  std::string file(std::string_view name) const;            // the path to open: base_dir / value if relative
+  const Spec& spec() const { return spec_; }                // as written (canonical form), for outputs
 
  private:
   const std::string& value(std::string_view name) const;
   Spec spec_;
   std::vector<std::pair<std::string, std::string>> values_;  // every parameter, default or given
+  std::string base_dir_;
 };
 
 struct PolicyInfo {
@@ -60,7 +66,8 @@ class PolicyRegistry {
   std::vector<const PolicyInfo*> policies() const;  // sorted by name
 
   // Parses and checks a spec; throws std::invalid_argument listing the valid names or parameters.
-  PolicyConfig configure(std::string_view spec) const;
+  // Relative file parameters are read from `base_dir` (empty: the working directory).
+  PolicyConfig configure(std::string_view spec, const std::string& base_dir = {}) const;
   std::unique_ptr<Policy> make(const PolicyConfig& config) const;
   std::unique_ptr<Policy> make(std::string_view spec) const { return make(configure(spec)); }
   std::string describe(const PolicyConfig& config) const;  // PolicyInfo::describe, or empty
