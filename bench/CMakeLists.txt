@@ -11,17 +11,21 @@ configure_file(cli/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cambench_v
 # The runner and reporter: episodes, statistics, CSV tables, provenance.
 add_library(cambench_runner STATIC
   runner/episode_table.cpp
-  runner/files.cpp
   runner/progress.cpp
+  runner/provenance.cpp
   runner/reports.cpp
-  runner/runner.cpp
   runner/reproduce.cpp
+  runner/resumable_table.cpp
+  runner/runner.cpp
   runner/statistics.cpp
   runner/training.cpp)
-target_include_directories(cambench_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner)
+target_include_directories(cambench_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner/include
+                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/runner)
 target_link_libraries(cambench_runner PUBLIC cambench_policies cambench_scenarios PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
-add_library(cambench_cli STATIC
+# The command line: one subcommand a file (cli/), each built on the libraries' public headers.
+add_executable(cambench
+  cli/main.cpp
   cli/cli_common.cpp
   cli/generate_command.cpp
   cli/import_command.cpp
@@ -30,13 +34,10 @@ add_library(cambench_cli STATIC
   cli/run_command.cpp
   cli/reproduce_command.cpp
   cli/train_command.cpp)
-target_include_directories(cambench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(cambench_cli PUBLIC cambench_core cambench_scenarios cambench_runner CLI11::CLI11)
+target_include_directories(cambench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(cambench PRIVATE cambench_core cambench_scenarios cambench_runner CLI11::CLI11)
 # reproduce runs the analysis scripts of this source tree unless told another folder.
-target_compile_definitions(cambench_cli PRIVATE CAMBENCH_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis")
-
-add_executable(cambench cli/main.cpp)
-target_link_libraries(cambench PRIVATE cambench_cli)
+target_compile_definitions(cambench PRIVATE CAMBENCH_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis")
 
 if(CAMBENCH_BUILD_TESTS)
   cambench_add_test(cambench_cli_test
@@ -94,4 +95,6 @@ if(CAMBENCH_BUILD_TESTS)
   cambench_add_test(cambench_runner_test
     SOURCES runner/statistics_test.cpp runner/reports_test.cpp runner/runner_test.cpp
     LIBS cambench_runner cambench_core_testing)
+  # The runner's own tests also check its private pieces (the reports).
+  target_include_directories(cambench_runner_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/runner)
 endif()

@@ -57,6 +57,7 @@ if(CAMBENCH_BUILD_TESTS)
       closest_approach_test.cpp
       collision_probability_test.cpp
       quadrature_test.cpp
+      parallel_test.cpp
       random_test.cpp
       reward_test.cpp
       scenario_test.cpp

@@ -1,6 +1,7 @@
 #include "cli_common.h"
 
 #include "cambench/core/spec_string.h"
+#include "cambench_version.h"
 
 namespace cambench::cli {
 
@@ -56,6 +57,29 @@ std::vector<double> parse_number_list(std::string_view text, std::string_view op
         fields[k], std::string(option) + " field " + std::to_string(k + 1) + " (" + names[k] + ")"));
   }
   return values;
+}
+
+std::vector<std::pair<std::string, std::string>> key_values(const std::vector<std::string>& texts,
+                                                            std::string_view option) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& text : texts) out.push_back(split_key_value(text, option));
+  return out;
+}
+
+BuildInfo this_build() {
+  return {CAMBENCH_VERSION, CAMBENCH_GIT_COMMIT, CAMBENCH_COMPILER, CAMBENCH_BUILD_TYPE, CAMBENCH_FLAGS};
+}
+
+void add_episode_options(CLI::App* cmd, EpisodeArgs* args, const std::string& threads_doc,
+                         const std::string& timings_doc) {
+  cmd->add_option(
+      "--preset", args->preset,
+      "Environment preset: " + join_names(EnvironmentOptions::preset_names()) + " (default paper)");
+  cmd->add_option("--env", args->env,
+                  "Environment override key=value (repeatable): " + join_names(EnvironmentOptions::keys()));
+  cmd->add_option("--threads", args->threads, threads_doc);
+  cmd->add_flag("--no-timings", args->no_timings, timings_doc);
+  cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
 }
 
 }  // namespace cambench::cli

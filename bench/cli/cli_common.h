@@ -1,12 +1,15 @@
-// What every subcommand shares: exit codes, the usage-error type and strict parsing of CLI values.
+// What every subcommand shares: exit codes, strict parsing of CLI values, this build's record, and the
+// options that run, train and reproduce have in common. Bad input is a cambench::UsageError (exit 2).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "cambench/runner/common.h"
 
 namespace cambench::cli {
 
@@ -14,12 +17,6 @@ namespace cambench::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
-
-// Bad input from the user (exit 2); other exceptions are failures (exit 1).
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // A finite number, or a UsageError naming the option.
 double parse_number(std::string_view text, std::string_view option);
@@ -33,5 +30,25 @@ std::pair<std::string, std::string> split_key_value(std::string_view text, std::
 // Exactly `names.size()` comma-separated finite numbers; errors name the option and the field.
 std::vector<double> parse_number_list(std::string_view text, std::string_view option,
                                       const std::vector<std::string>& names);
+// Each text split by split_key_value.
+std::vector<std::pair<std::string, std::string>> key_values(const std::vector<std::string>& texts,
+                                                            std::string_view option);
+
+// This binary: version, commit, compiler, build type and flags.
+BuildInfo this_build();
+
+// The options of the commands that run episodes (run, train): --preset, --env, --threads, --no-timings,
+// --quiet, and the environment they give.
+struct EpisodeArgs {
+  std::string preset = "paper";
+  std::vector<std::string> env;
+  std::string threads = "1";
+  bool no_timings = false;
+  bool quiet = false;
+};
+// `threads_doc` says what the threads share out (episodes, sweep points); `timings_doc` what is left
+// empty without timings.
+void add_episode_options(CLI::App* command, EpisodeArgs* args, const std::string& threads_doc,
+                         const std::string& timings_doc);
 
 }  // namespace cambench::cli

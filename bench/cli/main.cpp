@@ -54,7 +54,7 @@ int run(int argc, char** argv) {
   for (CLI::App* sub : app.get_subcommands()) {
     try {
       return commands.at(sub->get_name())();
-    } catch (const UsageError& e) {
+    } catch (const cambench::UsageError& e) {
       std::cerr << "cambench " << sub->get_name() << ": " << e.what() << "\n";
       return kExitUsage;
     } catch (const std::exception& e) {

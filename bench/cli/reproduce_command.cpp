@@ -4,9 +4,8 @@
 #include <memory>
 #include <thread>
 
-#include "cambench_version.h"
 #include "cli_common.h"
-#include "reproduce.h"
+#include "cambench/runner/reproduce.h"
 
 namespace cambench::cli {
 namespace {
@@ -34,12 +33,8 @@ int run_reproduce(const ReproduceArgs& args, const std::string& command_line) {
   o.python = args.python;
   o.analysis_dir = args.analysis_dir;
   o.command_line = command_line;
-  o.build = {CAMBENCH_VERSION, CAMBENCH_GIT_COMMIT, CAMBENCH_COMPILER, CAMBENCH_BUILD_TYPE, CAMBENCH_FLAGS};
-  try {
-    run_reproduction(o);
-  } catch (const RunUsageError& e) {
-    throw UsageError(e.what());
-  }
+  o.build = this_build();
+  run_reproduction(o);
   std::cerr << "cambench reproduce: done; " << args.out << "/tables/summary.md, " << args.out
             << "/figures/\n";
   return kExitOk;

@@ -9,9 +9,8 @@
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/policies/registry.h"
-#include "cambench_version.h"
 #include "cli_common.h"
-#include "runner.h"
+#include "cambench/runner/runner.h"
 
 namespace cambench::cli {
 namespace {
@@ -20,13 +19,9 @@ struct RunArgs {
   std::string bank;
   std::vector<std::string> policies;
   std::string seeds = "0:0";
-  std::string threads = "1";
-  std::string preset = "paper";
-  std::vector<std::string> env;
   std::vector<std::string> plugins;
   std::string out;
-  bool no_timings = false;
-  bool quiet = false;
+  EpisodeArgs episode;
 };
 
 int run_run(const RunArgs& args, const std::string& command_line) {
@@ -42,20 +37,15 @@ int run_run(const RunArgs& args, const std::string& command_line) {
   if (a < 0 || b < a) throw UsageError("--seeds: expected A:B with 0 <= A <= B, got '" + args.seeds + "'");
   o.first_seed = static_cast<std::uint64_t>(a);
   o.last_seed = static_cast<std::uint64_t>(b);
-  o.threads = parse_thread_count(args.threads);
-  o.preset = args.preset;
-  for (const std::string& kv : args.env) o.environment.push_back(split_key_value(kv, "--env"));
+  o.threads = parse_thread_count(args.episode.threads);
+  o.preset = args.episode.preset;
+  o.environment = key_values(args.episode.env, "--env");
   o.out_dir = args.out;
-  o.timings = !args.no_timings;
-  o.progress = !args.quiet;
+  o.timings = !args.episode.no_timings;
+  o.progress = !args.episode.quiet;
   o.command_line = command_line;
-  o.build = {CAMBENCH_VERSION, CAMBENCH_GIT_COMMIT, CAMBENCH_COMPILER, CAMBENCH_BUILD_TYPE, CAMBENCH_FLAGS};
-  RunReport report;
-  try {
-    report = run_benchmark(o);
-  } catch (const RunUsageError& e) {
-    throw UsageError(e.what());
-  }
+  o.build = this_build();
+  const RunReport report = run_benchmark(o);
   std::cerr << "cambench run: " << report.episodes << " episode(s) in " << args.out << "/episodes.csv";
   if (report.resumed > 0) std::cerr << " (" << report.resumed << " found finished)";
   if (report.errors > 0) std::cerr << ", " << report.errors << " failed (status=error)";
@@ -92,18 +82,11 @@ std::function<int()> add_run_command(CLI::App& app, const std::string& command_l
   cmd->add_option("--policy", args->policies, "Policy spec, e.g. noop or noop(wait_days=0.05) (repeatable)")
       ->required();
   cmd->add_option("--seeds", args->seeds, "Seeds A:B, both included (default 0:0)");
-  cmd->add_option("--threads", args->threads, "Worker threads (the files are the same for any count)");
-  cmd->add_option(
-      "--preset", args->preset,
-      "Environment preset: " + join_names(EnvironmentOptions::preset_names()) + " (default paper)");
-  cmd->add_option("--env", args->env,
-                  "Environment override key=value (repeatable): " + join_names(EnvironmentOptions::keys()));
+  add_episode_options(cmd, &args->episode, "Worker threads (the files are the same for any count)",
+                      "Leave the decision-latency columns empty, so that the files are byte-reproducible");
   cmd->add_option("--out", args->out, "Results folder (an interrupted run resumes with the same command)")
       ->required();
   cmd->add_option("--plugin", args->plugins, "Shared library registering more policies (repeatable)");
-  cmd->add_flag("--no-timings", args->no_timings,
-                "Leave the decision-latency columns empty, so that the files are byte-reproducible");
-  cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
   return [args, command_line] { return run_run(*args, command_line); };
 }
 

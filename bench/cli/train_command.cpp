@@ -11,9 +11,8 @@
 #include "cambench/core/format.h"
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/drqn.h"
-#include "cambench_version.h"
 #include "cli_common.h"
-#include "training.h"
+#include "cambench/runner/training.h"
 
 namespace cambench::cli {
 namespace {
@@ -24,13 +23,9 @@ struct TrainArgs {
   std::string episodes = "200";
   std::string seed = "0";
   std::string out;
-  std::string preset = "paper";
-  std::vector<std::string> env;
   std::string checkpoint_every = "50";
   std::string sweep;
-  std::string threads = "1";
-  bool no_timings = false;
-  bool quiet = false;
+  EpisodeArgs episode;
 };
 
 int run_train(const TrainArgs& args, const std::string& command_line) {
@@ -42,23 +37,18 @@ int run_train(const TrainArgs& args, const std::string& command_line) {
   o.episodes = static_cast<int>(episodes);
   o.seed = parse_seed(args.seed);
   o.model_path = args.out;
-  o.preset = args.preset;
-  for (const std::string& kv : args.env) o.environment.push_back(split_key_value(kv, "--env"));
+  o.preset = args.episode.preset;
+  o.environment = key_values(args.episode.env, "--env");
   const long long every = parse_whole_number(args.checkpoint_every, "--checkpoint-every");
   if (every < 0) throw UsageError("--checkpoint-every: must be >= 0");
   o.checkpoint_every = static_cast<int>(every);
   o.sweep = args.sweep;
-  o.threads = parse_thread_count(args.threads);
-  o.timings = !args.no_timings;
-  o.progress = !args.quiet;
+  o.threads = parse_thread_count(args.episode.threads);
+  o.timings = !args.episode.no_timings;
+  o.progress = !args.episode.quiet;
   o.command_line = command_line;
-  o.build = {CAMBENCH_VERSION, CAMBENCH_GIT_COMMIT, CAMBENCH_COMPILER, CAMBENCH_BUILD_TYPE, CAMBENCH_FLAGS};
-  TrainReport report;
-  try {
-    report = run_training(o);
-  } catch (const RunUsageError& e) {
-    throw UsageError(e.what());
-  }
+  o.build = this_build();
+  const TrainReport report = run_training(o);
   std::cerr << "cambench train: " << report.episodes << " episode(s), mean return of the last fifth "
             << format_double(report.final_return) << "; model " << args.out;
   if (report.best >= 0) {
@@ -134,20 +124,13 @@ std::function<int()> add_train_command(CLI::App& app, const std::string& command
   cmd->add_option("--seed", args->seed,
                   "Master seed: initial weights, noise, exploration, replay (default 0)");
   cmd->add_option("--out", args->out, "Model file to write (JSON, PyTorch state_dict layout)")->required();
-  cmd->add_option(
-      "--preset", args->preset,
-      "Environment preset: " + join_names(EnvironmentOptions::preset_names()) + " (default paper)");
-  cmd->add_option("--env", args->env,
-                  "Environment override key=value (repeatable): " + join_names(EnvironmentOptions::keys()));
   cmd->add_option("--checkpoint-every", args->checkpoint_every,
                   "Write checkpoints/episode-N.json every N episodes (default 50; 0: none)");
   cmd->add_option("--sweep", args->sweep,
                   "Grid search, e.g. \"lr=1e-4,1e-3;batch=50,100\": one training per point under sweep/, "
                   "sweep.csv, and the best point's model as --out");
-  cmd->add_option("--threads", args->threads, "Sweep points trained at once (default 1)");
-  cmd->add_flag("--no-timings", args->no_timings,
-                "Leave wall_s empty, so that the CSVs are byte-reproducible");
-  cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
+  add_episode_options(cmd, &args->episode, "Sweep points trained at once (default 1)",
+                      "Leave wall_s empty, so that the CSVs are byte-reproducible");
   return [args, command_line] { return run_train(*args, command_line); };
 }
 

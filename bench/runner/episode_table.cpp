@@ -1,4 +1,4 @@
-#include "episode_table.h"
+#include "cambench/runner/episode_table.h"
 
 #include <stdexcept>
 

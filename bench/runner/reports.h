@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "episode_table.h"
-#include "statistics.h"
+#include "cambench/runner/episode_table.h"
+#include "cambench/runner/statistics.h"
 
 namespace cambench {
 

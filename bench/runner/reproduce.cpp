@@ -1,6 +1,7 @@
-#include "reproduce.h"
+#include "cambench/runner/reproduce.h"
 
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,8 +16,8 @@
 #include "cambench/core/files.h"
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
-#include "files.h"
-#include "training.h"
+#include "provenance.h"
+#include "cambench/runner/training.h"
 
 namespace cambench {
 
@@ -71,7 +72,8 @@ void run_script(const ReproduceOptions& o, const fs::path& analysis_dir, const s
 }  // namespace
 
 std::string encounter_geometry_json(const Scenario& scenario, const std::string& policy_spec,
-                                    std::uint64_t seed, const EnvironmentOptions& environment, bool* burned) {
+                                    std::uint64_t seed, const EnvironmentOptions& environment, bool* burned,
+                                    const std::string& base_dir) {
   const PolicyRegistry& registry = PolicyRegistry::global();
   Environment env(environment);
   *burned = false;
@@ -87,7 +89,7 @@ std::string encounter_geometry_json(const Scenario& scenario, const std::string&
     if (!before || c.pc > before->pc || (c.pc == before->pc && c.miss_m < before->miss_m)) before = c;
   }
   // After: the policy's episode, its first burn, and the same debris' closest approach nearest in time.
-  const PolicyConfig config = registry.configure(policy_spec);
+  const PolicyConfig config = registry.configure(policy_spec, base_dir);
   j["policy"] = config.spec().to_string();
   Json burn;
   const DecisionObserver observer = [&](const Observation& obs, const Action& action, const Environment&) {
@@ -127,50 +129,43 @@ std::string encounter_geometry_json(const Scenario& scenario, const std::string&
   return j.dump(2) + "\n";
 }
 
-void run_reproduction(const ReproduceOptions& o) {
-  if (o.out_dir.empty()) throw RunUsageError("--out: a folder is needed");
-  if (o.threads < 1) throw RunUsageError("--threads: must be at least 1");
-  const ReproducePlan plan = o.quick ? ReproducePlan::quick() : ReproducePlan::full();
-  const fs::path root = fs::absolute(o.out_dir);
-  // Before the working directory changes; empty (none given) stays empty.
-  const fs::path analysis_dir = o.analysis_dir.empty() ? fs::path() : fs::absolute(o.analysis_dir);
-  fs::create_directories(root);
-  // Everything inside is named relative to the folder (policy specs name their model files), so
-  // that two reproductions in different folders write the same CSVs.
-  const fs::path previous_cwd = fs::current_path();
-  fs::current_path(root);
-  struct RestoreCwd {
-    fs::path path;
-    ~RestoreCwd() {
-      std::error_code ec;
-      fs::current_path(path, ec);
-    }
-  } restore{previous_cwd};
+namespace {
 
-  const auto started = std::chrono::steady_clock::now();
-  Json steps = Json::array();
-  const auto done = [&](const std::string& what, std::chrono::steady_clock::time_point since) {
-    steps.push_back(
-        {{"step", what},
-         {"wall_s",
-          std::round(10.0 * std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count()) /
-              10.0}});
-  };
-  const int n_steps = o.analysis ? 7 : 6;
-  const std::string many = "drqn-" + std::to_string(plan.training_scenarios) + "env";
+// A reproduction's folder, its plan, and the record of its steps (reproduce.json).
+struct Reproduction {
+  const ReproduceOptions& o;
+  ReproducePlan plan;
+  fs::path root;          // everything is written under it; the specs and tables name paths relative to it
+  fs::path analysis_dir;  // the analysis scripts
+  int steps = 0;
+  Json record_steps = Json::array();
+  std::string many;  // the many-environment DRQN's folder
 
-  // 1. Banks: the randomised generator (threats and harmless passes, SPEC §14) for training and
-  // evaluation, and one planted-hit scenario for the single-environment training.
-  auto t = std::chrono::steady_clock::now();
-  step_line(o.progress, 1, n_steps, "banks");
-  fs::create_directories("banks");
-  // A folder that holds other banks (a reproduction by another version or plan) holds trainings and
-  // a run made on them: resuming there would mix the two, so it is refused.
-  const auto write_new_bank = [&](const std::string& path, const std::vector<Scenario>& bank) {
+  // Runs step `what` (numbered, timed, recorded).
+  void step(const std::string& what, const std::function<void()>& run) {
+    const auto start = std::chrono::steady_clock::now();
+    step_line(o.progress, static_cast<int>(record_steps.size()) + 1, steps, what);
+    run();
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    record_steps.push_back({{"step", what}, {"wall_s", std::round(10.0 * wall_s) / 10.0}});
+  }
+  std::vector<std::string> policies() const {
+    return {"noop", "threshold", "nlopt", "cem", "drqn(model=drqn-1env/model.json)", "drqn(model=" + many + "/model.json)"};
+  }
+};
+
+// 1. Banks: the randomised generator (threats and harmless passes, design §14) for training and
+// evaluation, and one planted-hit scenario for the single-environment training. A folder that holds
+// other banks (a reproduction by another version or plan) holds trainings and a run made on them:
+// resuming there would mix the two, so it is refused.
+void write_banks(const Reproduction& r) {
+  fs::create_directories(r.root / "banks");
+  const auto write_new_bank = [&](const std::string& name, const std::vector<Scenario>& bank) {
+    const fs::path path = r.root / "banks" / name;
     const std::string text = bank_text(bank);
     const std::optional<std::string> before = read_text_file(path);
     if (before && *before != text) {
-      throw std::runtime_error((root / path).string() +
+      throw std::runtime_error(path.string() +
                                " is not the bank this reproduction generates (made by another version of "
                                "cambench, or with other options?): reproduce into a new --out folder");
     }
@@ -178,135 +173,138 @@ void run_reproduction(const ReproduceOptions& o) {
   };
   GeneratorOptions mixed;
   mixed.randomised = 1;
-  write_new_bank("banks/train.jsonl", generate_bank(mixed, o.seed + 1, plan.training_scenarios, o.threads));
-  write_new_bank("banks/heldout.jsonl", generate_bank(mixed, o.seed + 2, plan.heldout_scenarios, o.threads));
-  write_new_bank("banks/one.jsonl", generate_bank(GeneratorOptions{}, o.seed + 3, 1, 1));
-  done("banks", t);
+  write_new_bank("train.jsonl", generate_bank(mixed, r.o.seed + 1, r.plan.training_scenarios, r.o.threads));
+  write_new_bank("heldout.jsonl", generate_bank(mixed, r.o.seed + 2, r.plan.heldout_scenarios, r.o.threads));
+  write_new_bank("one.jsonl", generate_bank(GeneratorOptions{}, r.o.seed + 3, 1, 1));
+}
 
-  // 2-4. Trainings, kept when a previous (interrupted) reproduction finished them: the model file is
-  // written last, after training.csv.
-  const auto train = [&](int step, const std::string& what, const std::string& bank, const std::string& model,
-                         int episodes, const std::string& sweep) {
-    t = std::chrono::steady_clock::now();
-    step_line(o.progress, step, n_steps, what);
-    const fs::path dir = fs::path(model).parent_path();
-    if (fs::exists(model) && fs::exists(dir / "training.csv") &&
-        (sweep.empty() || fs::exists(dir / "sweep.csv"))) {
-      step_line(o.progress, step, n_steps, what + ": finished before, kept");
-    } else {
-      TrainOptions to;
-      to.policy = "drqn";
-      to.bank_path = bank;
-      to.episodes = episodes;
-      to.seed = o.seed;
-      to.model_path = model;
-      to.checkpoint_every = sweep.empty() ? std::max(1, episodes / 4) : 0;
-      to.sweep = sweep;
-      to.threads = o.threads;
-      to.timings = false;
-      to.progress = o.progress;
-      to.command_line = o.command_line;
-      to.build = o.build;
-      run_training(to);
-    }
-    done(what, t);
-  };
-  train(2, "drqn on 1 environment", "banks/one.jsonl", "drqn-1env/model.json", plan.episodes, "");
-  train(3, "drqn on " + std::to_string(plan.training_scenarios) + " environments", "banks/train.jsonl",
-        many + "/model.json", plan.episodes, "");
-  train(4, "hyperparameter grid " + plan.sweep, "banks/train.jsonl", "sweep/model.json", plan.sweep_episodes,
-        plan.sweep);
+// 2-4. A training, kept when a previous (interrupted) reproduction finished it: the model file is
+// written last, after training.csv.
+void train(const Reproduction& r, const std::string& bank, const std::string& model, int episodes,
+           const std::string& sweep) {
+  const fs::path dir = (r.root / model).parent_path();
+  if (fs::exists(r.root / model) && fs::exists(dir / "training.csv") && (sweep.empty() || fs::exists(dir / "sweep.csv"))) {
+    step_line(r.o.progress, static_cast<int>(r.record_steps.size()) + 1, r.steps, "finished before, kept");
+    return;
+  }
+  TrainOptions to;
+  to.policy = "drqn";
+  to.bank_path = bank;
+  to.episodes = episodes;
+  to.seed = r.o.seed;
+  to.model_path = model;
+  to.base_dir = r.root.string();
+  to.checkpoint_every = sweep.empty() ? std::max(1, episodes / 4) : 0;
+  to.sweep = sweep;
+  to.threads = r.o.threads;
+  to.timings = false;
+  to.progress = r.o.progress;
+  to.command_line = r.o.command_line;
+  to.build = r.o.build;
+  run_training(to);
+}
 
-  // 5. Every policy on the held-out bank.
-  t = std::chrono::steady_clock::now();
-  step_line(o.progress, 5, n_steps, "benchmark on the held-out bank");
+// 5. Every policy on the held-out bank.
+void benchmark(const Reproduction& r) {
   RunOptions run;
   run.bank_path = "banks/heldout.jsonl";
-  run.policies = {"noop",
-                  "threshold",
-                  "nlopt",
-                  "cem",
-                  "drqn(model=drqn-1env/model.json)",
-                  "drqn(model=" + many + "/model.json)"};
+  run.policies = r.policies();
   run.first_seed = 0;
-  run.last_seed = static_cast<std::uint64_t>(plan.seeds - 1);
-  run.threads = o.threads;
+  run.last_seed = static_cast<std::uint64_t>(r.plan.seeds - 1);
+  run.threads = r.o.threads;
   run.preset = "paper";
   run.out_dir = "run";
+  run.base_dir = r.root.string();
   run.timings = false;
-  run.progress = o.progress;
-  run.command_line = o.command_line;
-  run.build = o.build;
+  run.progress = r.o.progress;
+  run.command_line = r.o.command_line;
+  run.build = r.o.build;
   run_benchmark(run);
-  done("benchmark", t);
+}
 
-  // 6. The encounter of the first held-out scenario where the many-environment DRQN burned against a
-  // real threat (noop above the Pc threshold), seed 0.
-  t = std::chrono::steady_clock::now();
-  step_line(o.progress, 6, n_steps, "encounter geometry");
-  const std::vector<Scenario> heldout = read_bank("banks/heldout.jsonl");
+// 6. The encounter of the first held-out scenario where the many-environment DRQN burned against a
+// real threat (noop above the Pc threshold), seed 0.
+void write_geometry(const Reproduction& r) {
+  const std::string drqn = r.policies().back();
   std::map<std::string, EpisodeRow> noop_rows;
   std::map<std::string, EpisodeRow> drqn_rows;
-  {
-    std::istringstream table(read_file("run/episodes.csv"));
-    std::string line;
-    std::getline(table, line);
-    while (std::getline(table, line)) {
-      EpisodeRow row = parse_episode_line(line);
-      if (row.seed != 0) continue;
-      if (row.policy == "noop") noop_rows[row.scenario_id] = row;
-      if (row.policy == run.policies.back()) drqn_rows[row.scenario_id] = row;
-    }
+  std::istringstream table(read_file(r.root / "run" / "episodes.csv"));
+  std::string line;
+  std::getline(table, line);
+  while (std::getline(table, line)) {
+    EpisodeRow row = parse_episode_line(line);
+    if (row.seed != 0) continue;
+    if (row.policy == "noop") noop_rows[row.scenario_id] = row;
+    if (row.policy == drqn) drqn_rows[row.scenario_id] = row;
   }
-  const EnvironmentOptions paper = EnvironmentOptions::preset_by_name("paper");
+  const EnvironmentOptions paper = environment_options("paper", {});
   const double pc_threshold = paper.thresholds[RewardComponent::kPc];
   std::string geometry = "{\"schema\": \"cambench.encounter/1\", \"burned\": false}\n";
-  for (const Scenario& s : heldout) {
+  for (const Scenario& s : read_bank((r.root / "banks" / "heldout.jsonl").string())) {
     const auto a = noop_rows.find(s.id);
     const auto b = drqn_rows.find(s.id);
     if (a == noop_rows.end() || b == drqn_rows.end() || !(a->second.pc_total > pc_threshold) ||
         b->second.n_burns == 0)
       continue;
     bool burned = false;
-    const std::string text =
-        encounter_geometry_json(s, run.policies.back(), 0, paper, &burned);  // noop, then drqn
+    const std::string text = encounter_geometry_json(s, drqn, 0, paper, &burned, r.root.string());
     if (burned) {
       geometry = text;
       break;
     }
   }
-  write_file_atomically("geometry.json", geometry);
-  done("geometry", t);
+  write_file_atomically(r.root / "geometry.json", geometry);
+}
 
+void write_record(const Reproduction& r, double wall_s) {
+  Json record = provenance_record("cambench.reproduce/1", r.o.build, r.o.command_line);
+  record["quick"] = r.o.quick;
+  record["seed"] = r.o.seed;
+  record["plan"] = {{"training_scenarios", r.plan.training_scenarios},
+                    {"heldout_scenarios", r.plan.heldout_scenarios},
+                    {"seeds", r.plan.seeds},
+                    {"episodes", r.plan.episodes},
+                    {"sweep_episodes", r.plan.sweep_episodes},
+                    {"sweep", r.plan.sweep},
+                    {"policies", r.policies()}};
+  record["threads"] = r.o.threads;
+  record["steps"] = r.record_steps;
+  record["wall_s"] = std::round(10.0 * wall_s) / 10.0;
+  stamp_provenance(&record);
+  write_file_atomically(r.root / "reproduce.json", record.dump(2) + "\n");
+}
+
+}  // namespace
+
+void run_reproduction(const ReproduceOptions& o) {
+  if (o.out_dir.empty()) throw UsageError("--out: a folder is needed");
+  if (o.threads < 1) throw UsageError("--threads: must be at least 1");
+  const ReproducePlan plan = o.quick ? ReproducePlan::quick() : ReproducePlan::full();
+  Reproduction r{o,
+                 plan,
+                 fs::absolute(o.out_dir),
+                 o.analysis_dir.empty() ? fs::path() : fs::absolute(o.analysis_dir),
+                 o.analysis ? 7 : 6,
+                 Json::array(),
+                 "drqn-" + std::to_string(plan.training_scenarios) + "env"};
+  fs::create_directories(r.root);
+  const auto started = std::chrono::steady_clock::now();
+  r.step("banks", [&] { write_banks(r); });
+  r.step("drqn on 1 environment",
+         [&] { train(r, "banks/one.jsonl", "drqn-1env/model.json", plan.episodes, ""); });
+  r.step("drqn on " + std::to_string(plan.training_scenarios) + " environments",
+         [&] { train(r, "banks/train.jsonl", r.many + "/model.json", plan.episodes, ""); });
+  r.step("hyperparameter grid " + plan.sweep,
+         [&] { train(r, "banks/train.jsonl", "sweep/model.json", plan.sweep_episodes, plan.sweep); });
+  r.step("benchmark on the held-out bank", [&] { benchmark(r); });
+  r.step("encounter geometry", [&] { write_geometry(r); });
   if (o.analysis) {
-    t = std::chrono::steady_clock::now();
-    step_line(o.progress, 7, n_steps, "figures and tables (analysis/)");
-    run_script(o, analysis_dir, "reproduce_figures.py", root);
-    run_script(o, analysis_dir, "reproduce_tables.py", root);
-    done("analysis", t);
+    r.step("figures and tables (analysis/)", [&] {
+      run_script(o, r.analysis_dir, "reproduce_figures.py", r.root);
+      run_script(o, r.analysis_dir, "reproduce_tables.py", r.root);
+    });
   }
-
-  Json record;
-  record["schema"] = "cambench.reproduce/1";
-  record["quick"] = o.quick;
-  record["seed"] = o.seed;
-  record["plan"] = {{"training_scenarios", plan.training_scenarios},
-                    {"heldout_scenarios", plan.heldout_scenarios},
-                    {"seeds", plan.seeds},
-                    {"episodes", plan.episodes},
-                    {"sweep_episodes", plan.sweep_episodes},
-                    {"sweep", plan.sweep},
-                    {"policies", run.policies}};
-  record["cambench"] = {{"version", o.build.version}, {"git_commit", o.build.commit}};
-  record["command_line"] = o.command_line;
-  record["threads"] = o.threads;
-  record["steps"] = steps;
-  record["wall_s"] =
-      std::round(10.0 * std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()) /
-      10.0;
-  record["host"] = host_name();
-  record["date_utc"] = utc_now();
-  write_file_atomically("reproduce.json", record.dump(2) + "\n");
+  write_record(r, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
 }
 
 }  // namespace cambench

@@ -1,6 +1,6 @@
 // The runner in process: identical files for any thread count, resumption from a cut table, failing
 // episodes as rows, and inputs that are refused before anything is written.
-#include "runner.h"
+#include "cambench/runner/runner.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
-#include "reproduce.h"
+#include "cambench/runner/reproduce.h"
 #include "cambench/testing/test_support.h"
 
 namespace cambench {
@@ -135,7 +135,7 @@ TEST(RunnerTest, AnotherConfigurationInTheSameFolderIsRefused) {
   try {
     run_benchmark(o);
     FAIL();
-  } catch (const RunUsageError& e) {
+  } catch (const UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("(seeds differ)"), std::string::npos) << e.what();
   }
   EXPECT_EQ(slurp(dir / "episodes.csv"), before);
@@ -170,17 +170,17 @@ TEST(RunnerTest, BadInputWritesNothing) {
   const fs::path dir = fresh_dir("bad");
   RunOptions o = options(dir, 1);
   o.environment = {{"nosie", "off"}};
-  EXPECT_THROW(run_benchmark(o), RunUsageError);
+  EXPECT_THROW(run_benchmark(o), UsageError);
   o.environment = {{"f_min", "2"}};
-  EXPECT_THROW(run_benchmark(o), RunUsageError);
+  EXPECT_THROW(run_benchmark(o), UsageError);
   o.environment = {};
   o.policies = {"noop", "nope"};
-  EXPECT_THROW(run_benchmark(o), RunUsageError);
+  EXPECT_THROW(run_benchmark(o), UsageError);
   o.policies = {"noop", " noop "};
-  EXPECT_THROW(run_benchmark(o), RunUsageError);  // the same policy twice
+  EXPECT_THROW(run_benchmark(o), UsageError);  // the same policy twice
   o.policies = {"noop"};
   o.preset = "gym";
-  EXPECT_THROW(run_benchmark(o), RunUsageError);
+  EXPECT_THROW(run_benchmark(o), UsageError);
   o.preset = "paper";
   const fs::path bank =
       fs::path(::testing::TempDir()) / ("cambench_runner_test_bad_" + std::to_string(getpid()) + ".jsonl");

@@ -1,4 +1,4 @@
-#include "statistics.h"
+#include "cambench/runner/statistics.h"
 
 #include <gtest/gtest.h>
 

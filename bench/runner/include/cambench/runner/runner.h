@@ -1,12 +1,10 @@
-// The benchmark runner (`cambench run`, SPEC §12): bank x policies x seeds on N worker threads, rows
+// The benchmark runner (`cambench run`, design §12): bank x policies x seeds on N worker threads, rows
 // appended to episodes.csv in a fixed order as they finish, so that the files are the same for any
 // thread count and an interrupted run resumes where its file ends.
 #pragma once
 
 #include <cstdint>
 #include <functional>
-#include <iosfwd>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,15 +12,11 @@
 #include "cambench/core/environment.h"
 #include "cambench/core/scenario.h"
 #include "cambench/policies/registry.h"
-#include "episode_table.h"
-#include "statistics.h"
+#include "cambench/runner/common.h"
+#include "cambench/runner/episode_table.h"
+#include "cambench/runner/statistics.h"
 
 namespace cambench {
-
-// How this binary was built, for provenance.json.
-struct BuildInfo {
-  std::string version, commit, compiler, build_type, flags;
-};
 
 struct RunOptions {
   std::string bank_path;
@@ -34,18 +28,14 @@ struct RunOptions {
   std::string preset = "paper";
   std::vector<std::pair<std::string, std::string>> environment;  // --env key=value, in order
   std::string out_dir;
+  // Relative paths (the bank, the output folder, plug-ins, policies' files) are in this folder; empty:
+  // the working directory. They are recorded as written.
+  std::string base_dir;
   bool timings = true;   // decision latencies in the CSVs (the only columns that differ between runs)
   bool progress = true;  // on stderr
   std::string command_line;
   BuildInfo build;
   BootstrapOptions bootstrap;
-};
-
-// Input that cannot run (unknown policy or key, bad seeds, an output folder of another run): the CLI
-// exits 2. Other failures (unreadable bank, I/O) are std::runtime_error.
-class RunUsageError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
 };
 
 struct RunReport {
@@ -54,17 +44,16 @@ struct RunReport {
   long errors = 0;    // rows with status=error
 };
 
+// Throws UsageError for input that cannot run (exit 2), other exceptions for failures; nothing is
+// written before every check has passed.
 RunReport run_benchmark(const RunOptions& options);
-
-// A preset with `--env` overrides applied, checked; throws RunUsageError naming --preset or --env.
-EnvironmentOptions environment_options(const std::string& preset,
-                                       const std::vector<std::pair<std::string, std::string>>& overrides);
 
 // Called at each decision with what the policy saw and what it answered, before the step.
 using DecisionObserver = std::function<void(const Observation&, const Action&, const Environment&)>;
 
-// One episode: the policy driven through the environment from reset to the end. Failures of the
-// episode (propagation, the policy throwing) become an error row; the message says what happened.
+// One episode: the policy played through the environment by play_episode with the runner's seeds for
+// (scenario, seed). Failures of the episode (propagation, the policy throwing) become an error row;
+// the message says what happened.
 EpisodeRow run_episode(Environment& environment, const PolicyRegistry& registry, const PolicyConfig& policy,
                        const Scenario& scenario, std::uint64_t seed, bool timings,
                        const DecisionObserver& observer = nullptr);

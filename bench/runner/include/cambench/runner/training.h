@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "runner.h"
+#include "cambench/runner/common.h"
 
 namespace cambench {
 
@@ -18,6 +18,7 @@ struct TrainOptions {
   int episodes = 200;
   std::uint64_t seed = 0;
   std::string model_path;  // MODEL.json; training.csv, checkpoints/ and sweep/ go beside it
+  std::string base_dir;    // relative bank and model paths are in this folder (empty: the working one)
   std::string preset = "paper";
   std::vector<std::pair<std::string, std::string>> environment;
   int checkpoint_every = 50;  // episodes; 0: none
@@ -45,11 +46,12 @@ struct TrainReport {
   int best = -1;                  // index into sweep
 };
 
-// Throws RunUsageError for bad options (exit 2), std::runtime_error for failures.
+// Throws UsageError for bad options (exit 2), std::runtime_error for failures.
 TrainReport run_training(const TrainOptions& options);
 
-// The grid of a --sweep text, in row-major order (the last key varies fastest); throws RunUsageError
+// The grid of a --sweep text, in row-major order (the last key varies fastest); throws UsageError
 // naming the malformed part.
-std::vector<std::vector<std::pair<std::string, std::string>>> parse_sweep(const std::string& text);
+using Grid = std::vector<std::vector<std::pair<std::string, std::string>>>;  // points of key=value pairs
+Grid parse_sweep(const std::string& text);
 
 }  // namespace cambench

@@ -1,12 +1,14 @@
-// `cambench reproduce` (SPEC §14): the paper's experiments end to end in one folder — banks, the
+// `cambench reproduce` (design §14): the paper's experiments end to end in one folder — banks, the
 // DRQN trained on 1 and on many environments, a hyperparameter grid, every policy on a held-out
-// bank, the encounter geometry of one maneuver, then the analysis scripts' figures and tables.
+// bank, the encounter geometry of one maneuver, then the analysis scripts' figures and tables. Inside
+// the folder every path (banks, models in the policy specs, the run) is relative to it, so that two
+// reproductions in different folders write the same CSVs; the working directory is left alone.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
-#include "runner.h"
+#include "cambench/runner/runner.h"
 
 namespace cambench {
 
@@ -38,11 +40,12 @@ struct ReproducePlan {
 // One scenario's most dangerous true encounter under noop ("before") and the same debris' closest
 // approach in the policy's episode ("after"), with the policy's first burn: JSON with both encounter
 // planes (miss and the combined covariance the reward's Pc uses) in the "before" plane's axes.
-// `burned`: the policy burned and the encounter exists.
+// `burned`: the policy burned and the encounter exists. Relative files in the spec are in `base_dir`.
 std::string encounter_geometry_json(const Scenario& scenario, const std::string& policy_spec,
-                                    std::uint64_t seed, const EnvironmentOptions& environment, bool* burned);
+                                    std::uint64_t seed, const EnvironmentOptions& environment, bool* burned,
+                                    const std::string& base_dir = {});
 
-// Throws RunUsageError for bad options, std::runtime_error for failures (a step's output names it).
+// Throws UsageError for bad options, std::runtime_error for failures (a step's output names it).
 void run_reproduction(const ReproduceOptions& options);
 
 }  // namespace cambench

@@ -1,0 +1,46 @@
+// What `run`, `train` and `reproduce` share: the error for input that cannot run, the record of how
+// this binary was built, and the environment a preset with `--env` overrides gives.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cambench/core/environment.h"
+
+namespace cambench {
+
+// Input that cannot run (an unknown policy or key, bad seeds, an output folder of another run): the
+// command line exits 2 with the message. Other failures (unreadable files, I/O) are other exceptions.
+class UsageError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// How this binary was built, for provenance records.
+struct BuildInfo {
+  std::string version, commit, compiler, build_type, flags;
+};
+
+// Sets each key=value on `options` (Options::set, which throws std::invalid_argument naming the key),
+// then checks them (Options::IsValid); what is wrong is a UsageError naming `option` (--env, --param).
+template <class Options>
+void apply_overrides(const std::vector<std::pair<std::string, std::string>>& overrides, const std::string& option,
+                     Options* options) {
+  for (const auto& [key, value] : overrides) {
+    try {
+      options->set(key, value);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(option + ": " + e.what());
+    }
+  }
+  std::string why;
+  if (!options->IsValid(&why)) throw UsageError(option + ": " + why);
+}
+
+// A preset with `--env` overrides applied, checked; throws UsageError naming --preset or --env.
+EnvironmentOptions environment_options(const std::string& preset,
+                                       const std::vector<std::pair<std::string, std::string>>& overrides);
+
+}  // namespace cambench
