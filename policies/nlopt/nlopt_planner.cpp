@@ -76,67 +76,11 @@ class NloptPlanner final : public RecedingHorizonPlanner {
     const int per_epoch = std::max(8, budget_ / e.burn_time_count());
     for (int k = 0; k < e.burn_time_count(); ++k) {
       const double fuel = obs.fuel_left_mps;
-      // The search objective (minimised). min-fuel: |dv|^2 plus a steep penalty on each violated
-      // constraint (log10 Pc over its target, deviations over their thresholds, fuel), so that every
-      // NLopt algorithm, constrained or not, can take it.
-      const auto objective = [&, k](const Vec3& dv) {
-        const RewardValues v = e.predict(k, dv);
-        if (!min_fuel_) {
-          // The predicted reward, with plans that meet every (margin-tightened) threshold ranked first:
-          // past a threshold the reward's own slope (9 per threshold) is raised a hundredfold, so a
-          // plan trades a threshold away only when none can keep them all.
-          double excess = 0.0;
-          for (int c = 0; c < kRewardComponentCount; ++c) {
-            excess += std::max(
-                0.0,
-                v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
-          }
-          return -evaluate_reward(v, e.thresholds()).total + 900.0 * excess +
-                 1e3 * std::pow(std::max(0.0, dv.norm() - fuel), 2);
-        }
-        double violation = std::max(0.0, std::log10(std::max(v[0], 1e-300)) - std::log10(pc_));
-        for (int c = static_cast<int>(RewardComponent::kA); limit_deviations_ && c < kRewardComponentCount;
-             ++c) {
-          violation += std::max(
-              0.0, v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
-        }
-        violation += std::max(0.0, dv.norm() - fuel);
-        return dv.squaredNorm() + 1e3 * violation * violation + 10.0 * violation;
-      };
-      // Multi-start: the best `starts` points of a coarse scan (+-R, +-T, +-N at 0.1, 0.5, 2, 5 m/s,
-      // within the bounds) seed the algorithm, so that a local method is not held by the side of the
-      // encounter it happened to start on.
-      std::vector<std::pair<double, Vec3>> scan;
-      for (double size : {0.1, 0.5, 2.0, 5.0}) {
-        for (int axis = 0; axis < 3; ++axis) {
-          for (double sign : {1.0, -1.0}) {
-            Vec3 dv = Vec3::Zero();
-            dv[axis] = sign * std::min(size, max_dv_);
-            scan.emplace_back(objective(dv), dv);
-          }
-        }
-      }
-      std::stable_sort(scan.begin(), scan.end(),
-                       [](const auto& a, const auto& b) { return a.first < b.first; });
-      const int n_starts = std::min<int>(starts_, static_cast<int>(scan.size()));
-      const int per_start = std::max(4, (per_epoch - static_cast<int>(scan.size())) / n_starts);
-      Vec3 x = scan.front().second;
-      double fx = scan.front().first;
-      for (int s = 0; s < n_starts; ++s) {
-        Vec3 y = search(objective, algorithm_, local_ ? per_start * 3 / 4 : per_start,
-                        scan[static_cast<std::size_t>(s)].second, k);
-        if (local_) y = search(objective, *local_, per_start - per_start * 3 / 4, y, k);
-        if (y.norm() > fuel) y *= fuel / y.norm();
-        const double fy = objective(y);
-        if (fy < fx) {
-          x = y;
-          fx = fy;
-        }
-      }
-      if (x.norm() > fuel) x *= fuel / x.norm();
+      const auto f = [&, k](const Vec3& dv) { return objective(e, k, fuel, dv); };
+      const Vec3 x = search_from_starts(f, k, per_epoch, fuel);
       const double reward = e.predicted_reward(k, x);
       if (min_fuel_) {
-        const bool feasible = objective(x) - x.squaredNorm() <= 1e-12;
+        const bool feasible = f(x) - x.squaredNorm() <= 1e-12;
         if (feasible && (!any_feasible || x.norm() < best.dv.norm())) {
           best = {k, x, reward};
           any_feasible = true;
@@ -144,7 +88,7 @@ class NloptPlanner final : public RecedingHorizonPlanner {
         }
         if (any_feasible) continue;
       }
-      const double score = -objective(x);
+      const double score = -f(x);
       if (score > best_score) {
         best = {k, x, reward};
         best_score = score;
@@ -154,6 +98,66 @@ class NloptPlanner final : public RecedingHorizonPlanner {
   }
 
  private:
+  // The search objective (minimised) of a burn dv at burn time k. min-fuel: |dv|^2 plus a steep
+  // penalty on each violated constraint (log10 Pc over its target, deviations over their thresholds,
+  // fuel), so that every NLopt algorithm, constrained or not, can take it.
+  double objective(const BurnEvaluator& e, int k, double fuel, const Vec3& dv) const {
+    const RewardValues v = e.predict(k, dv);
+    if (!min_fuel_) {
+      // The predicted reward, with plans that meet every (margin-tightened) threshold ranked first:
+      // past a threshold the reward's own slope (9 per threshold) is raised a hundredfold, so a plan
+      // trades a threshold away only when none can keep them all.
+      double excess = 0.0;
+      for (int c = 0; c < kRewardComponentCount; ++c) {
+        excess += std::max(
+            0.0, v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
+      }
+      return -evaluate_reward(v, e.thresholds()).total + 900.0 * excess +
+             1e3 * std::pow(std::max(0.0, dv.norm() - fuel), 2);
+    }
+    double violation = std::max(0.0, std::log10(std::max(v[0], 1e-300)) - std::log10(pc_));
+    for (int c = static_cast<int>(RewardComponent::kA); limit_deviations_ && c < kRewardComponentCount; ++c) {
+      violation += std::max(
+          0.0, v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
+    }
+    violation += std::max(0.0, dv.norm() - fuel);
+    return dv.squaredNorm() + 1e3 * violation * violation + 10.0 * violation;
+  }
+
+  // Multi-start: the best `starts` points of a coarse scan (+-R, +-T, +-N at 0.1, 0.5, 2, 5 m/s, within
+  // the bounds) seed the algorithm, so that a local method is not held by the side of the encounter it
+  // happened to start on. Returns the best point found, within the fuel left.
+  Vec3 search_from_starts(const std::function<double(const Vec3&)>& f, int k, int per_epoch, double fuel) {
+    std::vector<std::pair<double, Vec3>> scan;
+    for (double size : {0.1, 0.5, 2.0, 5.0}) {
+      for (int axis = 0; axis < 3; ++axis) {
+        for (double sign : {1.0, -1.0}) {
+          Vec3 dv = Vec3::Zero();
+          dv[axis] = sign * std::min(size, max_dv_);
+          scan.emplace_back(f(dv), dv);
+        }
+      }
+    }
+    std::stable_sort(scan.begin(), scan.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    const int n_starts = std::min<int>(starts_, static_cast<int>(scan.size()));
+    const int per_start = std::max(4, (per_epoch - static_cast<int>(scan.size())) / n_starts);
+    Vec3 x = scan.front().second;
+    double fx = scan.front().first;
+    for (int s = 0; s < n_starts; ++s) {
+      Vec3 y = search(f, algorithm_, local_ ? per_start * 3 / 4 : per_start, scan[static_cast<std::size_t>(s)].second,
+                      k);
+      if (local_) y = search(f, *local_, per_start - per_start * 3 / 4, y, k);
+      if (y.norm() > fuel) y *= fuel / y.norm();
+      const double fy = f(y);
+      if (fy < fx) {
+        x = y;
+        fx = fy;
+      }
+    }
+    if (x.norm() > fuel) x *= fuel / x.norm();
+    return x;
+  }
+
   Vec3 search(const std::function<double(const Vec3&)>& objective, nlopt::algorithm algorithm,
               int evaluations, const Vec3& start, int epoch) {
     nlopt::opt opt(algorithm, 3);
