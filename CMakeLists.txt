@@ -33,7 +33,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunnonlinsolfixedpoint sunnonlinsolnewton
              sunlinsoldense sunmatrixdense)
-# Two NLopt configs are installed; the C one lacks some algorithms (SPEC §3): pin the C++ one.
+# Two NLopt configs are installed; the C one lacks some algorithms (design §3): pin the C++ one.
 set(NLopt_DIR "/usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx" CACHE PATH "NLopt's C++ CMake config")
 find_package(NLopt REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
@@ -49,18 +49,16 @@ if(CAMBENCH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
-# Shared data (reference values, real CDMs, scenario files) lives beside the repository.
-set(CAMBENCH_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Path of the shared/ folder")
+# The published files the tests and examples read (CDMs, Space Navigator scenarios; data/README.md).
+set(CAMBENCH_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "The folder of the test data (data/)")
 
 # cambench_add_test(NAME SOURCES... LIBS...): one GoogleTest binary, each suite a ctest entry.
 function(cambench_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
-    CAMBENCH_SHARED_DIR="${CAMBENCH_SHARED_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-    PROPERTIES ENVIRONMENT "CAMBENCH_SHARED_DIR=${CAMBENCH_SHARED_DIR}")
+  target_compile_definitions(${name} PRIVATE CAMBENCH_DATA_DIR="${CAMBENCH_DATA_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
 add_subdirectory(core)

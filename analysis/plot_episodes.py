@@ -53,7 +53,7 @@ def main():
     args = parser.parse_args()
     policies = read_episodes(args.episodes)
     names = list(policies)
-    panels = [("return", "return (SPEC §8 reward)", "symlog"), ("pc_total", "total Pc", "log"),
+    panels = [("return", "return (design §8 reward)", "symlog"), ("pc_total", "total Pc", "log"),
               ("dv_mps", "delta-v used [m/s]", "linear")]
     fig, axes = plt.subplots(1, 3, figsize=(4 + 2.2 * len(names), 4.2))
     for ax, (column, label, scale) in zip(axes, panels):

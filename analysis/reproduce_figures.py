@@ -25,8 +25,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Circle, Ellipse  # noqa: E402
 from reproduce_tables import read_csv  # noqa: E402  (beside this script)
 
-PC_THRESHOLD = 1e-4   # SPEC §8
-FUEL_THRESHOLD = 10.0  # m/s, SPEC §8's fuel threshold
+PC_THRESHOLD = 1e-4   # design §8
+FUEL_THRESHOLD = 10.0  # m/s, design §8's fuel threshold
 PC_FLOOR = 1e-12      # Pc 0 drawn here on the log axis
 
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Tables of a `cambench reproduce` folder: DIR/tables/summary.md (Markdown) and summary.tex (LaTeX),
-one row per policy from DIR/run/summary.csv, plus the false alarms and missed threats of SPEC §14
+one row per policy from DIR/run/summary.csv, plus the false alarms and missed threats of design §14
 counted from DIR/run/episodes.csv against `noop` on the same scenario and seed:
 
 - false alarm: the policy burned although `noop` met every threshold (there was nothing to avoid);
@@ -12,7 +12,7 @@ import csv
 import os
 import sys
 
-PC_THRESHOLD = 1e-4  # SPEC §8's collision-probability threshold (the paper preset's)
+PC_THRESHOLD = 1e-4  # design §8's collision-probability threshold (the paper preset's)
 
 def fixed(value, digits):
     """value with `digits` decimals; a value that rounds to zero prints without a minus sign."""

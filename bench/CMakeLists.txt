@@ -80,7 +80,7 @@ if(CAMBENCH_BUILD_TESTS)
   # The user guide's examples, run as written.
   add_test(NAME docs_guide_examples
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/run_examples.py $<TARGET_FILE:cambench>
-                   ${CAMBENCH_SHARED_DIR} ${PROJECT_SOURCE_DIR}/docs/guide.md)
+                   ${CAMBENCH_DATA_DIR} ${PROJECT_SOURCE_DIR}/docs/guide.md)
   set_tests_properties(docs_guide_examples PROPERTIES TIMEOUT 1200 LABELS end-to-end)
   # The paper reproduction, quick, twice: identical outputs, valid figures, tables equal to the CSVs.
   add_test(NAME reproduce_quick

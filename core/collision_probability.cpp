@@ -140,7 +140,7 @@ Encounter encounter_from_states(const CartesianState& primary, const Mat3& cov_p
   Vec3 x = dr - dr.dot(z) * z;
   // CARA's convention (Pc2D): the states are taken to be at TCA, so the whole separation |dr| is the
   // miss, laid along x. Off TCA by dt it differs from the projected miss by a factor
-  // 1 / cos(angle(dr, plane)); the reference values of ../shared/reference are computed this way.
+  // 1 / cos(angle(dr, plane)); the reference values of docs/reference.md are computed this way.
   if (x.norm() == 0.0) {
     // Zero miss: any direction normal to z will do; take the one closest to the primary's radial.
     x = primary.position_m - primary.position_m.dot(z) * z;

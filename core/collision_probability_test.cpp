@@ -25,7 +25,7 @@ struct ChanCase {
   const char* name;
   double xm, ym, sx, sy, r, pc;
 };
-// ../shared/reference/README.md, "Encounter plane" (Orekit's tests, checked by 1-D integration).
+// docs/reference.md, "Encounter plane" (Orekit's tests, checked by 1-D integration).
 const ChanCase kChanCases[] = {
     {"Chan01", 0, 10, 25, 50, 5, 9.741512e-3},          {"Chan02", 10, 0, 25, 50, 5, 9.181059e-3},
     {"Chan03", 0, 10, 25, 75, 5, 6.571204e-3},          {"Chan04", 10, 0, 25, 75, 5, 6.124960e-3},
@@ -214,7 +214,7 @@ TEST(CollisionProbabilityTest, BadCovariancesAreRepairedOrRejected) {
   EXPECT_EQ(to_string(PcStatus::kCovarianceRepaired), "covariance-repaired");
 }
 
-// ../shared/reference/README.md: Chen-Bai, the ISS case.
+// docs/reference.md: Chen-Bai, the ISS case.
 TEST(CollisionProbabilityTest, ChenBaiIssCase) {
   const CartesianState p{Vec3(3126018.8, 5227146.1, -2891302.9), Vec3(-3298.0, 4758.7, 5054.3)};
   const CartesianState s{Vec3(3124368.5, 5226004.2, -2889944.6), Vec3(-7772.6, 1930.8, -2758.0)};

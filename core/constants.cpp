@@ -13,7 +13,7 @@ constexpr double kJ6 = 5.40681239e-7;
 
 const std::vector<Constants>& all_sets() {
   static const std::vector<Constants> sets = {
-      // SPEC §4 default.
+      // design §4 default.
       {"egm96", 3.986004418e14, 6378136.3, {0, 0, 1.0826267e-3, kJ3, kJ4, kJ5, kJ6}},
       {"wgs84", 3.986004418e14, 6378137.0, {0, 0, 1.08262998905e-3, kJ3, kJ4, kJ5, kJ6}},
       // SGP4's WGS72 constants (Vallado); SGP4 uses only J2..J4, so J5 and J6 are zero.

@@ -129,7 +129,7 @@ StepResult Environment::step(const Action& action) {
   } else {
     s.score(s.truth->propagate_to(s.end_s, Propagator::Landing::kExact));
     s.update_deviations(Propagator::Landing::kExact);
-    // Encounters just past the window's end still count (SPEC §5); the deviations are the window's.
+    // Encounters just past the window's end still count (design §5); the deviations are the window's.
     if (s.options.end_margin_s > 0.0)
       s.score(s.truth->propagate_to(s.end_s + s.options.end_margin_s, Propagator::Landing::kInterpolated));
     s.done = true;

@@ -80,7 +80,7 @@ TEST(EnvironmentTest, ConjunctionsCombine) {
   EXPECT_EQ(out.n_decisions, 15);  // 0, 600, ..., 8400
 }
 
-// A minimum just after the window's end counts (SPEC §5); one beyond the margin does not; a pass
+// A minimum just after the window's end counts (design §5); one beyond the margin does not; a pass
 // farther than the screening distance carries no Pc but sets the minimum miss.
 TEST(EnvironmentTest, EndMarginAndScreening) {
   Environment env(EnvironmentOptions::preset_by_name("space-navigator"));

@@ -13,7 +13,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kMuSpaceNavigator = 3.986008e14;
 
-// ../shared/reference/README.md, "Propagation and elements (Space Navigator tests)".
+// docs/reference.md, "Propagation and elements (Space Navigator tests)".
 TEST(KeplerTest, SpaceNavigatorElementsToState) {
   const KeplerianElements el{7.8e6, 0.001, kPi / 180.0, 0.0, 0.0, 0.0};
   const CartesianState s = elements_to_state(el, kMuSpaceNavigator);
@@ -147,7 +147,7 @@ TEST(KeplerTest, RandomStatesRoundTrip) {
     const Vec3 v(rng.uniform(-v_circ, v_circ), rng.uniform(-v_circ, v_circ), rng.uniform(-v_circ, v_circ));
     const CartesianState s{r, v};
     if (0.5 * v.squaredNorm() - mu / r.norm() >= 0.0 || r.cross(v).norm() < 1e3) continue;
-    // The elements' domain of SPEC §6 (as the element round trip above): e < 0.9. Above it the mean
+    // The elements' domain of design §6 (as the element round trip above): e < 0.9. Above it the mean
     // anomaly itself is ill-conditioned near perigee (dE/dM = 1 / (1 - e cos E)).
     if (state_to_elements(s, mu).e > 0.9) continue;
     const CartesianState again = elements_to_state(state_to_elements(s, mu), mu);

@@ -143,7 +143,7 @@ TEST(PropagatorTest, BurnMidArcMatchesAnalyticTwoBody) {
   EXPECT_LT((q.state(0).position_m - expected.position_m).norm(), 1.0);
 }
 
-// ../shared/reference/README.md: the Space Navigator burn of (1, 1, 1) m/s.
+// docs/reference.md: the Space Navigator burn of (1, 1, 1) m/s.
 TEST(PropagatorTest, SpaceNavigatorBurnVector) {
   const double mu_sn = 3.986008e14;
   Constants c = egm96();

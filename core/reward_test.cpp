@@ -7,7 +7,7 @@
 namespace cambench {
 namespace {
 
-// Check values of ../shared/reference/README.md (Space Navigator's reward).
+// Check values of docs/reference.md (Space Navigator's reward).
 TEST(RewardTest, SpaceNavigatorCheckValues) {
   EXPECT_NEAR(component_reward(0.01519, 1e-4), -1359.1, 1e-9);
   EXPECT_NEAR(component_reward(183.192, 100.0), -8.487, 5e-4);

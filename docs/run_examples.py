@@ -11,12 +11,13 @@ A block marked
     ```
 
 is run line by line: each `$ ` line is a bash command (in one scratch folder shared by the whole
-document, with `cambench` on PATH and `../shared` pointing at the project's shared data), which must
+document, with `cambench` on PATH and `data/` in it pointing at the repository's data/ folder, as
+from the repository's root), which must
 exit 0. The lines after a command are its expected output (stdout and stderr together): each must
 appear in the output, in order; `...` stands for any number of lines. A `<!-- run: exit N -->` block's
 commands must exit N instead.
 
-Usage: run_examples.py CAMBENCH SHARED_DIR DOC.md...
+Usage: run_examples.py CAMBENCH DATA_DIR DOC.md...
 """
 import os
 import re
@@ -46,12 +47,12 @@ def main():
     if len(sys.argv) < 4:
         print(__doc__)
         return 2
-    cambench, shared = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    cambench, data = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     failures = commands = 0
     with tempfile.TemporaryDirectory() as tmp:
         work = os.path.join(tmp, "work")
         os.makedirs(work)
-        os.symlink(shared, os.path.join(tmp, "shared"))
+        os.symlink(data, os.path.join(work, "data"))
         bindir = os.path.join(tmp, "bin")
         os.makedirs(bindir)
         os.symlink(cambench, os.path.join(bindir, "cambench"))

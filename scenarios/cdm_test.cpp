@@ -14,7 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path data_dir() { return fs::path(CAMBENCH_SHARED_DIR) / "data" / "cdm"; }
+fs::path data_dir() { return fs::path(CAMBENCH_DATA_DIR) / "cdm"; }
 
 const std::set<std::string> kMalformed = {
     "CDM-missing-TCA.txt", "CDM-wrong-key-word.txt", "CDM-missing-object2-state-vector.txt",
@@ -160,7 +160,7 @@ TEST(CdmTest, BadTextIsRejected) {
   EXPECT_THROW(parse_cdm(header + "this line has no equals sign\n", "t"), CdmError);
 }
 
-// ../shared/reference/README.md: CARA's 2-D Pc of three real conjunctions, end to end.
+// docs/reference.md: CARA's 2-D Pc of three real conjunctions, end to end.
 TEST(CdmTest, CaraConjunctionsEndToEnd) {
   const std::vector<std::pair<std::string, double>> cases = {
       {"000020580_conj_000022015_20210315_212955_20210313_065123.cdm", 6.1147913740654714e-4},

@@ -17,7 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path sn_dir() { return fs::path(CAMBENCH_SHARED_DIR) / "data" / "space-navigator"; }
+fs::path sn_dir() { return fs::path(CAMBENCH_DATA_DIR) / "space-navigator"; }
 
 std::vector<Scenario> space_navigator_bank() {
   std::vector<Scenario> bank;
@@ -204,7 +204,7 @@ TEST(ScenarioTest, SpaceNavigatorEarlyMinimumDoesNotStopThePropagation) {
 // A CARA conjunction as a scenario: carried forward again from the epoch, the two objects meet at the
 // TCA (one lead after the epoch) with the CDM's miss distance, and keep the CDM's covariances.
 TEST(ScenarioTest, CdmImportPutsTheConjunctionOneLeadAfterTheEpoch) {
-  const Cdm cdm = read_cdm_file((fs::path(CAMBENCH_SHARED_DIR) / "data" / "cdm" / "cara" /
+  const Cdm cdm = read_cdm_file((fs::path(CAMBENCH_DATA_DIR) / "cdm" / "cara" /
                                  "000020580_conj_000022015_20210315_212955_20210313_065123.cdm")
                                     .string());
   const Scenario s = scenario_from_cdm(cdm);
@@ -234,7 +234,7 @@ TEST(ScenarioTest, CdmImportPutsTheConjunctionOneLeadAfterTheEpoch) {
             scenario_to_json_line(s));
   // Without any HBR the import asks for one.
   const Cdm no_hbr = read_cdm_file(
-      (fs::path(CAMBENCH_SHARED_DIR) / "data" / "cdm" / "ccsds-examples" / "CDMExample1.txt").string());
+      (fs::path(CAMBENCH_DATA_DIR) / "cdm" / "ccsds-examples" / "CDMExample1.txt").string());
   EXPECT_THROW(scenario_from_cdm(no_hbr), CdmError);
   CdmImportOptions with_hbr;
   with_hbr.hbr_m = 5.0;

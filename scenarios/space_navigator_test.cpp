@@ -12,7 +12,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path data_dir() { return fs::path(CAMBENCH_SHARED_DIR) / "data" / "space-navigator"; }
+fs::path data_dir() { return fs::path(CAMBENCH_DATA_DIR) / "space-navigator"; }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

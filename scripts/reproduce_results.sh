@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates results/ from a full `cambench reproduce` (SPEC §14; about an hour on 2 cores): runs it
+# Regenerates results/ from a full `cambench reproduce` (design §14; about an hour on 2 cores): runs it
 # in out/reproduce (kept: an interrupted run resumes there) and copies its small outputs — the
 # summary, pairwise and training CSVs, the grid search, figures, tables, encounter geometry and
 # provenance — into results/, replacing what was there. results/ is never edited by hand.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs every Debian package cambench needs (SPEC §3). Idempotent: packages already present are not
+# Installs every Debian package cambench needs (design §3). Idempotent: packages already present are not
 # touched and `apt-get update` runs only when something is missing and the package lists are stale.
 set -euo pipefail
 

@@ -13,7 +13,7 @@
 
 namespace cambench::cli {
 
-// Exit codes of SPEC §12.
+// Exit codes of design §12.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;

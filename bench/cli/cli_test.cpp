@@ -155,8 +155,8 @@ TEST(CliTest, PcOfAnEncounterPlaneAndOfCdms) {
   EXPECT_EQ(circle.rfind("encounter-plane,circle,5,10,0.0097415", 0), 0u) << circle;  // Chan01: 9.741512e-3
   EXPECT_NE(square.find(",ok"), std::string::npos);
 
-  const std::string cara = std::string(CAMBENCH_SHARED_DIR) +
-                           "/data/cdm/cara/000025994_conj_000037558_20210324_151047_20210323_154356.cdm";
+  const std::string cara = std::string(CAMBENCH_DATA_DIR) +
+                           "/cdm/cara/000025994_conj_000037558_20210324_151047_20210323_154356.cdm";
   const Result cdm = run("pc --cdm " + cara);
   ASSERT_EQ(cdm.exit_code, 0) << cdm.err;
   EXPECT_NE(cdm.out.find(",circle,15,"), std::string::npos) << cdm.out;
@@ -195,7 +195,7 @@ TEST(CliTest, GenerateIsDeterministicAndChecksItsParameters) {
 }
 
 TEST(CliTest, ImportSpaceNavigatorFiles) {
-  const std::string dir = std::string(CAMBENCH_SHARED_DIR) + "/data/space-navigator/";
+  const std::string dir = std::string(CAMBENCH_DATA_DIR) + "/space-navigator/";
   const std::string out = ::testing::TempDir() + "cambench_import_test.jsonl";
   std::remove(out.c_str());
   const Result r =
@@ -225,7 +225,7 @@ TEST(CliTest, ImportSpaceNavigatorFiles) {
   EXPECT_NE(u.err.find("'tle' is not an import format (valid: cdm, space-navigator)"), std::string::npos)
       << u.err;
   // CDMs: a scenario per message; one without any HBR fails unless --hbr is given.
-  const std::string cdm_dir = std::string(CAMBENCH_SHARED_DIR) + "/data/cdm/";
+  const std::string cdm_dir = std::string(CAMBENCH_DATA_DIR) + "/cdm/";
   const std::string out3 = ::testing::TempDir() + "cambench_import_cdm.jsonl";
   const Result c =
       run("import --format cdm " + cdm_dir +
@@ -247,7 +247,7 @@ TEST(CliTest, ImportSpaceNavigatorFiles) {
 }
 
 TEST(CliTest, PcBadInputNamesTheProblem) {
-  const std::string examples = std::string(CAMBENCH_SHARED_DIR) + "/data/cdm/ccsds-examples/";
+  const std::string examples = std::string(CAMBENCH_DATA_DIR) + "/cdm/ccsds-examples/";
   const std::vector<BadInput> cases = {
       {"pc", 2, "give either --cdm FILE... or --encounter-plane"},
       {"pc --encounter-plane 0,10,25,50", 2, "--encounter-plane: expected 5 comma-separated numbers"},
@@ -304,12 +304,12 @@ std::string first_row_field(const std::string& csv, const std::string& column) {
   return "";
 }
 
-// SPEC §9 / reference README: preset space-navigator, noop on collision.env gives total Pc 0.14997
+// design §9 / reference README: preset space-navigator, noop on collision.env gives total Pc 0.14997
 // and total reward -13489.53.
 TEST(CliTest, RunNoopOnSpaceNavigatorsCollisionScenario) {
   const std::string bank = temp_path("collision") + ".jsonl", out = temp_path("collision_run");
-  ASSERT_EQ(run("import --format space-navigator " + std::string(CAMBENCH_SHARED_DIR) +
-                "/data/space-navigator/collision.env --out " + bank)
+  ASSERT_EQ(run("import --format space-navigator " + std::string(CAMBENCH_DATA_DIR) +
+                "/space-navigator/collision.env --out " + bank)
                 .exit_code,
             0);
   const Result r = run("run --bank " + bank + " --policy noop --preset space-navigator --quiet --out " + out);
@@ -325,7 +325,7 @@ TEST(CliTest, RunNoopOnSpaceNavigatorsCollisionScenario) {
 
 TEST(CliTest, RunRefusesBadInputAndWritesNothing) {
   const std::string out = temp_path("bad_run");
-  const std::string bank = std::string(CAMBENCH_SHARED_DIR) + "/data/space-navigator/collision.env";
+  const std::string bank = std::string(CAMBENCH_DATA_DIR) + "/space-navigator/collision.env";
   Result r = run("run --bank " + bank + " --policy noop --out " + out);
   EXPECT_EQ(r.exit_code, 1);  // not a bank: the reader names file, line and field
   EXPECT_NE(r.err.find("collision.env:1:"), std::string::npos) << r.err;

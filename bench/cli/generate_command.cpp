@@ -47,7 +47,7 @@ int run_generate(const GenerateArgs& args) {
 
 std::function<int()> add_generate_command(CLI::App& app) {
   auto args = std::make_shared<GenerateArgs>();
-  CLI::App* cmd = app.add_subcommand("generate", "Generate a seeded scenario bank (JSON Lines), SPEC §10");
+  CLI::App* cmd = app.add_subcommand("generate", "Generate a seeded scenario bank (JSON Lines), design §10");
   cmd->add_option("--count", args->count, "Number of scenarios")->required();
   cmd->add_option("--seed", args->seed, "Master seed")->required();
   cmd->add_option(

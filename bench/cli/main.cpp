@@ -1,4 +1,4 @@
-// cambench: the command-line entry point (SPEC §12). Exit 0 ok, 1 failure, 2 usage.
+// cambench: the command-line entry point (design §12). Exit 0 ok, 1 failure, 2 usage.
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <functional>

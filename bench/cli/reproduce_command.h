@@ -1,4 +1,4 @@
-// `cambench reproduce [--quick] --out DIR` (SPEC §14).
+// `cambench reproduce [--quick] --out DIR` (design §14).
 #pragma once
 
 #include <CLI/CLI.hpp>

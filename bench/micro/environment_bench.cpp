@@ -1,4 +1,4 @@
-// Episodes of the environment (SPEC §9). The target: a noop episode (1 day, 3 debris, J2,
+// Episodes of the environment (design §9). The target: a noop episode (1 day, 3 debris, J2,
 // noise on, 100 decisions) in <= 5 ms on one core. The baseline in the same run is the bare truth
 // propagation of the same scenarios (one propagate_to over the window, closest approaches watched),
 // so the ratio is the environment's own overhead.

@@ -1,4 +1,4 @@
-// summary.csv and pairwise.csv (SPEC §11) from the rows of episodes.csv.
+// summary.csv and pairwise.csv (design §11) from the rows of episodes.csv.
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-"""Loads a cambench DRQN model file into torch.nn.LSTM + torch.nn.Linear (SPEC §11)."""
+"""Loads a cambench DRQN model file into torch.nn.LSTM + torch.nn.Linear (design §11)."""
 import json
 
 import torch

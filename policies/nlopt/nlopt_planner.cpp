@@ -1,4 +1,4 @@
-// nlopt: the receding-horizon planner of SPEC §13. At each risky decision it chooses, for each
+// nlopt: the receding-horizon planner of design §13. At each risky decision it chooses, for each
 // candidate burn epoch, the delta-v that maximises the predicted reward (objective=reward) or that
 // needs the least fuel for a predicted Pc below `pc` within the deviation thresholds
 // (objective=min-fuel), with any NLopt algorithm; the prediction is linear in the burn through the

@@ -1,4 +1,4 @@
-// Collision probability (SPEC §7): the encounter plane from two states and covariances, and the Pc
+// Collision probability (design §7): the encounter plane from two states and covariances, and the Pc
 // methods `circle`, `square-equal-area`, `square-circumscribing`, `chan`, `monte-carlo`, `chen-bai`.
 #pragma once
 
@@ -81,7 +81,7 @@ struct MonteCarloOptions {
 PcResult pc_monte_carlo(const EncounterPlane& plane, const MonteCarloOptions& options = {});
 
 // Space Navigator's closed form (Chen & Bai) from the two states at closest approach, per-object
-// position sigmas (N, T, W) and radii (SPEC §7, including its 1e-6 guard on zero denominators).
+// position sigmas (N, T, W) and radii (design §7, including its 1e-6 guard on zero denominators).
 PcResult pc_chen_bai(const CartesianState& primary, const Vec3& sigma_primary_ntw_m, double radius_primary_m,
                      const CartesianState& secondary, const Vec3& sigma_secondary_ntw_m,
                      double radius_secondary_m);

@@ -1,4 +1,4 @@
-// How an episode scores an encounter (PcModel: a SPEC §7 method with its covariance convention) and
+// How an episode scores an encounter (PcModel: a design §7 method with its covariance convention) and
 // how a policy predicts the encounters ahead from what it observes (ConjunctionPredictor).
 #pragma once
 

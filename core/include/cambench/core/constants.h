@@ -1,4 +1,4 @@
-// Named sets of Earth constants (SPEC §4). The set's name goes into provenance, so a result can say
+// Named sets of Earth constants (design §4). The set's name goes into provenance, so a result can say
 // exactly which mu, radius and zonal coefficients produced it.
 #pragma once
 

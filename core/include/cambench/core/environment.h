@@ -1,6 +1,6 @@
-// The CAM episode as a POMDP (SPEC §9): truth propagation with the scenario's dynamics, closest
+// The CAM episode as a POMDP (design §9): truth propagation with the scenario's dynamics, closest
 // approaches scored as they pass, a noisy observation model, discrete or continuous actions and
-// Space Navigator's reward (SPEC §8) shaped per step.
+// Space Navigator's reward (design §8) shaped per step.
 #pragma once
 
 #include <array>
@@ -155,7 +155,7 @@ class Environment {
   // The closest approach ahead of each debris, predicted from the observation's states and
   // covariances by predictor().
   std::vector<PredictedConjunction> predict(const Observation& observation) const;
-  // The learning features of SPEC §9 for an observation of this episode (`obs=relative` or `raw`);
+  // The learning features of design §9 for an observation of this episode (`obs=relative` or `raw`);
   // uses observation.predictions when present.
   std::vector<double> features(const Observation& observation) const;
   int feature_count() const;

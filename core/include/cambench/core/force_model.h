@@ -1,4 +1,4 @@
-// Force models (SPEC §5), composable from a spec string: `two-body`, `j2`, `zonal` (J2..J6),
+// Force models (design §5), composable from a spec string: `two-body`, `j2`, `zonal` (J2..J6),
 // `zonal(degree=4)`, plus `drag` (piecewise exponential atmosphere) on top of any of them:
 // `j2+drag(cd=2.2,area_to_mass=0.01)`.
 #pragma once

@@ -1,4 +1,4 @@
-// Keplerian elements <-> Cartesian state, anomaly conversions and a robust Kepler solver (SPEC §6).
+// Keplerian elements <-> Cartesian state, anomaly conversions and a robust Kepler solver (design §6).
 #pragma once
 
 #include <optional>

@@ -1,4 +1,4 @@
-// Numerical propagation of N objects with SUNDIALS CVODE (Adams), SPEC §5.
+// Numerical propagation of N objects with SUNDIALS CVODE (Adams), design §5.
 //
 // All objects share one CVODE state vector (6 per object, plus 36 per object for the optional
 // state-transition matrix), so one integrator serves an episode and closest approaches between the
@@ -129,7 +129,7 @@ class Propagator {
 };
 
 // Closest approaches of `primary` with every other object over [t0, t_end_s + end_margin_s] with miss
-// distance below `screening_distance_m` (SPEC §5: a minimum just past the window's end is not lost).
+// distance below `screening_distance_m` (design §5: a minimum just past the window's end is not lost).
 struct ConjunctionScreening {
   double screening_distance_m = 2000.0;
   double end_margin_s = 600.0;

@@ -1,4 +1,4 @@
-// Space Navigator's reward (SPEC §8), used by the paper: seven non-negative components, each scored
+// Space Navigator's reward (design §8), used by the paper: seven non-negative components, each scored
 // against its threshold, summed into a total that is 0 at best.
 #pragma once
 

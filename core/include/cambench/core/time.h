@@ -1,4 +1,4 @@
-// Absolute epochs (SPEC §4): MJD2000 days (days since 2000-01-01T00:00:00 UTC, Space Navigator's and
+// Absolute epochs (design §4): MJD2000 days (days since 2000-01-01T00:00:00 UTC, Space Navigator's and
 // pykep's convention) and ISO-8601 UTC strings as CDMs write them. Days are 86,400 s (no leap seconds
 // inside a scenario).
 #pragma once

@@ -1,8 +1,8 @@
-// A fast prediction of what a burn does to the encounters ahead, for planners (SPEC §13): the
+// A fast prediction of what a burn does to the encounters ahead, for planners (design §13): the
 // protected object's observed state is propagated once with its state-transition matrix, so that a
 // candidate burn dv at time t_b moves the protected object at each later TCA by
 // Phi(tca, t_b) [0; dv] to first order, and the Pc of the moved encounter, the fuel and the element
-// change of the burn give the predicted reward (SPEC §8) in microseconds.
+// change of the burn give the predicted reward (design §8) in microseconds.
 #pragma once
 
 #include <span>

@@ -1,6 +1,6 @@
-// The DRQN of the reference paper (SPEC §15): an LSTM Q-network over the environment's learning
+// The DRQN of the reference paper (design §15): an LSTM Q-network over the environment's learning
 // features, trained by episodic replay, and its model files (PyTorch state_dict names and layout,
-// SPEC §11). The policy `drqn(model=FILE)` acts greedily with a trained model; `cambench train`
+// design §11). The policy `drqn(model=FILE)` acts greedily with a trained model; `cambench train`
 // drives DrqnTrainer.
 #pragma once
 
@@ -73,7 +73,7 @@ class DrqnTrainer {
   int episodes_done() const;
   const DrqnOptions& options() const;  // with batch resolved
 
-  // The model file (SPEC §11) of the online network now: weights, hyperparameters, the feature
+  // The model file (design §11) of the online network now: weights, hyperparameters, the feature
   // definition (every environment key) and `provenance` (a JSON object text) under "training".
   std::string model_json(std::string_view provenance_json) const;
 

@@ -1,4 +1,4 @@
-// The DRQN model file (SPEC §11) for a set of weights: what DrqnTrainer writes, and what tests and
+// The DRQN model file (design §11) for a set of weights: what DrqnTrainer writes, and what tests and
 // benchmarks write for weights of their own.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Policy plug-ins (SPEC §13): a shared library that registers policies through one `extern "C"`
+// Policy plug-ins (design §13): a shared library that registers policies through one `extern "C"`
 // entry, loaded with `cambench run --plugin PATH`. The entry carries an ABI version and the sizes of
 // the types a policy exchanges with the host, so that a plug-in built against other headers or other
 // compiler settings is refused with a clear message instead of misbehaving.

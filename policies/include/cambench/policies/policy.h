@@ -1,4 +1,4 @@
-// The policy interface (SPEC §13): what a policy is told at the start of an episode, what it sees at
+// The policy interface (design §13): what a policy is told at the start of an episode, what it sees at
 // each decision, and what it answers. A policy never sees the truth unless it asks for it (an
 // `info=truth` oracle, for calibration only).
 #pragma once
@@ -13,7 +13,7 @@ namespace cambench {
 // What the environment fills in beyond the plain observation, on request (each costs time).
 struct ObservationNeeds {
   bool predictions = false;  // Observation::predictions (a propagation of the observed states)
-  bool features = false;     // Observation::features (SPEC §9 `obs=relative|raw`; implies predictions)
+  bool features = false;     // Observation::features (design §9 `obs=relative|raw`; implies predictions)
   // An oracle (`info=truth`, for calibration only; labelled in every output): the observation's
   // states are the true ones, noise-free, and Observation::truth is filled.
   bool truth = false;

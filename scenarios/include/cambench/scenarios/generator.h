@@ -1,4 +1,4 @@
-// The paper's retrograde-reconstruction generator (SPEC §10): a protected object on a random LEO
+// The paper's retrograde-reconstruction generator (design §10): a protected object on a random LEO
 // orbit and debris planted on collision courses with it at random times in the window, then carried
 // back to the epoch with the scenario's force model.
 #pragma once
@@ -35,7 +35,7 @@ struct GeneratorOptions {
   double surface_impacts = 1;
   double perigee_floor_m = 6378136.3 + 100e3;
   // 1: n_debris, window_days, pos_sigma_m, vel_ratio_sigma, i_t_rad drawn per scenario from
-  // {1..5}, U(0.5, 2), U(0, 3000), U(0, 0.1), U(0.2, 0.8) (SPEC §14's mixed threats and non-threats).
+  // {1..5}, U(0.5, 2), U(0, 3000), U(0, 0.1), U(0.2, 0.8) (design §14's mixed threats and non-threats).
   double randomised = 0;
   std::string force_model = "j2";
 

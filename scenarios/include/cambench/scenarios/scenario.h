@@ -1,4 +1,4 @@
-// The bank: one scenario (cambench/core/scenario.h) per JSON line (SPEC §11, schema
+// The bank: one scenario (cambench/core/scenario.h) per JSON line (design §11, schema
 // cambench.scenario/1).
 #pragma once
 

@@ -1,4 +1,4 @@
-// Reader of Space Navigator's scenario files (`collision*.env`, format in ../shared/reference/README.md):
+// Reader of Space Navigator's scenario files (`collision*.env`, format in docs/reference.md):
 // the window in MJD2000 days, then per object its name, epoch, osculating elements, gravitational
 // parameters, radii and fuel. The first object is the protected one. Errors name file, line and field.
 #pragma once

@@ -1,4 +1,4 @@
-// episodes.csv (SPEC §11): one row per policy x scenario x seed, fixed columns, RFC 4180, written and
+// episodes.csv (design §11): one row per policy x scenario x seed, fixed columns, RFC 4180, written and
 // read back exactly (numbers in their shortest round-trip form).
 #pragma once
 
@@ -28,7 +28,7 @@ struct EpisodeRow {
   int n_decisions = 0;
   int infeasible_actions = 0;
   int n_conjunctions = 0;
-  RewardValues reward_components{};        // each component's reward, SPEC §8 order
+  RewardValues reward_components{};        // each component's reward, design §8 order
   std::optional<double> decision_us_mean;  // none when timings are off (byte-reproducible files)
   std::string message;                     // why an episode failed; one line
 };

@@ -1,4 +1,4 @@
-// Summary statistics of a benchmark run (SPEC §11): interquartile mean, Wilson intervals, probability
+// Summary statistics of a benchmark run (design §11): interquartile mean, Wilson intervals, probability
 // of improvement and seeded bootstrap confidence intervals over scenarios and seeds.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Episodic replay (SPEC §15): whole episodes are stored, fixed-length subsequences sampled from them.
+// Episodic replay (design §15): whole episodes are stored, fixed-length subsequences sampled from them.
 #pragma once
 
 #include <deque>

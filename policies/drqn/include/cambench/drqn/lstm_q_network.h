@@ -1,4 +1,4 @@
-// The DRQN's network (SPEC §15): one LSTM layer and a linear head to one Q-value per action, laid out
+// The DRQN's network (design §15): one LSTM layer and a linear head to one Q-value per action, laid out
 // as PyTorch's torch.nn.LSTM + torch.nn.Linear (gate order i, f, g, o) so that weights move between
 // the two unchanged. Forward and backpropagation through time are written out on Eigen for a batch
 // of sequences at once; float for training and acting, double for the gradient tests.
