@@ -59,7 +59,9 @@ TEST(ParallelTest, OrderedStopsWhenConsumeSaysSo) {
       });
   EXPECT_EQ(n, 4U);
   EXPECT_LT(started.load(), 12);  // the items running when it stopped, a few more at most
-  EXPECT_EQ(parallel_for_ordered(5, 5, 2, [](std::size_t) {}, [](std::size_t) { return true; }), 0U);
+  EXPECT_EQ(parallel_for_ordered(
+                5, 5, 2, [](std::size_t) {}, [](std::size_t) { return true; }),
+            0U);
 }
 
 TEST(ParallelTest, OrderedRethrowsAFailureOnceTheWorkersStopped) {

@@ -10,12 +10,13 @@ namespace cambench {
 
 namespace {
 
-std::optional<ScenarioProblem> object_problem(const ScenarioObject& o, const std::string& path, double mu_m3ps2,
-                                              double surface_radius_m) {
+std::optional<ScenarioProblem> object_problem(const ScenarioObject& o, const std::string& path,
+                                              double mu_m3ps2, double surface_radius_m) {
   const auto problem = [&](const char* field, std::string what) {
     return ScenarioProblem{path + "." + field, std::move(what)};
   };
-  if (!o.state.position_m.allFinite() || !o.state.velocity_mps.allFinite()) return problem("state", "not finite");
+  if (!o.state.position_m.allFinite() || !o.state.velocity_mps.allFinite())
+    return problem("state", "not finite");
   KeplerianElements elements;
   try {
     elements = state_to_elements(o.state, mu_m3ps2);
@@ -45,7 +46,8 @@ std::optional<ScenarioProblem> scenario_problem(const Scenario& s) {
   } catch (const std::invalid_argument& e) {
     return ScenarioProblem{"constants", e.what()};
   }
-  if (!(s.mu_m3ps2 > 0.0) || !std::isfinite(s.mu_m3ps2)) return ScenarioProblem{"mu_m3ps2", "must be positive"};
+  if (!(s.mu_m3ps2 > 0.0) || !std::isfinite(s.mu_m3ps2))
+    return ScenarioProblem{"mu_m3ps2", "must be positive"};
   constants.mu_m3ps2 = s.mu_m3ps2;
   try {
     (void)ForceModel::parse(s.force_model, constants);

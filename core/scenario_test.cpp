@@ -1,4 +1,6 @@
 // validate(Scenario): the one check shared by the bank reader, the importers and Environment::reset.
+#include "cambench/core/scenario.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 
 #include "cambench/core/environment.h"
 #include "cambench/core/kepler.h"
-#include "cambench/core/scenario.h"
 
 namespace cambench {
 namespace {
@@ -54,13 +55,17 @@ TEST(ScenarioValidationTest, EachProblemIsNamedByItsField) {
   EXPECT_EQ(with([](Scenario& s) { s.mu_m3ps2 = -1.0; }), "mu_m3ps2: must be positive");
   EXPECT_NE(with([](Scenario& s) { s.force_model = "j7"; }).find("force_model: "), std::string::npos);
   EXPECT_EQ(with([](Scenario& s) { s.hbr_m = 0.0; }), "hbr_m: must be positive");
-  EXPECT_EQ(with([](Scenario& s) { s.objects.clear(); }), "objects: none (the first is the protected object)");
-  EXPECT_EQ(with([&](Scenario& s) { s.objects[1].state.position_m.x() = nan; }), "objects[1].state: not finite");
+  EXPECT_EQ(with([](Scenario& s) { s.objects.clear(); }),
+            "objects: none (the first is the protected object)");
+  EXPECT_EQ(with([&](Scenario& s) { s.objects[1].state.position_m.x() = nan; }),
+            "objects[1].state: not finite");
   EXPECT_EQ(with([](Scenario& s) { s.objects[1].radius_m = 0.0; }), "objects[1].radius_m: must be positive");
-  EXPECT_EQ(with([](Scenario& s) { s.objects[0].fuel_mps = -1.0; }), "objects[0].fuel_mps: must not be negative");
+  EXPECT_EQ(with([](Scenario& s) { s.objects[0].fuel_mps = -1.0; }),
+            "objects[0].fuel_mps: must not be negative");
   EXPECT_EQ(with([&](Scenario& s) { s.objects[1].covariance_rtn = Mat6::Constant(nan); }),
             "objects[1].covariance_rtn: not finite");
-  EXPECT_EQ(with([&](Scenario& s) { s.objects[1].nominal_tca_s = nan; }), "objects[1].nominal_tca_s: not finite");
+  EXPECT_EQ(with([&](Scenario& s) { s.objects[1].nominal_tca_s = nan; }),
+            "objects[1].nominal_tca_s: not finite");
   // An open orbit is refused; a perigee inside the Earth only where the surface counts.
   EXPECT_NE(with([](Scenario& s) { s.objects[1].state.velocity_mps *= 2.0; }).find("objects[1].state: "),
             std::string::npos);

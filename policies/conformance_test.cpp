@@ -8,11 +8,11 @@
 #include <fstream>
 
 #include "cambench/core/environment.h"
+#include "cambench/policies/drqn_model_file.h"
 #include "cambench/policies/episode.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/policies/registry.h"
 #include "cambench/scenarios/generator.h"
-#include "cambench/policies/drqn_model_file.h"
 
 namespace cambench {
 namespace {
@@ -115,8 +115,8 @@ Trace drive(const std::string& spec, const Scenario& scenario, std::uint64_t see
     EXPECT_LE(a.dv_mps.norm(), obs.fuel_left_mps + 1e-12) << spec << ": asks for more fuel than is left";
     trace.actions.push_back(a);
   };
-  trace.outcome = *play_episode(env, *policy, scenario, EpisodeSeeds::for_scenario(scenario.id, seed), hooks)
-                       .outcome;
+  trace.outcome =
+      *play_episode(env, *policy, scenario, EpisodeSeeds::for_scenario(scenario.id, seed), hooks).outcome;
   return trace;
 }
 

@@ -9,7 +9,8 @@ namespace cambench {
 
 EpisodeSeeds EpisodeSeeds::for_scenario(const std::string& scenario_id, std::uint64_t seed) {
   const std::uint64_t id = fnv1a64(scenario_id);
-  return {derive_seed(seed, id, seed_purpose::kEpisodeNoise), derive_seed(seed, id, seed_purpose::kEpisodePolicy)};
+  return {derive_seed(seed, id, seed_purpose::kEpisodeNoise),
+          derive_seed(seed, id, seed_purpose::kEpisodePolicy)};
 }
 
 EpisodeInfo episode_info(const Environment& environment, std::uint64_t policy_seed) {
@@ -33,7 +34,8 @@ const Observation& observation_for(const ObservationNeeds& needs, const Environm
   if (needs.truth) {
     scratch->truth = environment.truth();
     scratch->protected_object.state = (*scratch->truth)[0];
-    for (std::size_t k = 0; k < scratch->debris.size(); ++k) scratch->debris[k].state = (*scratch->truth)[k + 1];
+    for (std::size_t k = 0; k < scratch->debris.size(); ++k)
+      scratch->debris[k].state = (*scratch->truth)[k + 1];
   }
   if (needs.predictions || needs.features) scratch->predictions = environment.predict(*scratch);
   if (needs.features) scratch->features = environment.features(*scratch);

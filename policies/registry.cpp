@@ -47,7 +47,8 @@ std::string_view to_string(PolicyParameter::Type type) {
   return "?";
 }
 
-PolicyConfig::PolicyConfig(const Spec& spec, const std::vector<PolicyParameter>& parameters, std::string base_dir)
+PolicyConfig::PolicyConfig(const Spec& spec, const std::vector<PolicyParameter>& parameters,
+                           std::string base_dir)
     : spec_(spec), base_dir_(std::move(base_dir)) {
   for (const PolicyParameter& p : parameters) values_.emplace_back(p.name, p.default_value);
   for (const auto& given : spec.params) {

@@ -136,7 +136,8 @@ Draft draft_scenario(const GeneratorOptions& base, std::uint64_t master_seed, st
   GeneratorOptions& o = d.options;
   o = base;
   if (o.randomised == 1.0) {
-    Random meta(derive_seed(master_seed, static_cast<std::uint64_t>(index), seed_purpose::kRandomisedParameters));
+    Random meta(
+        derive_seed(master_seed, static_cast<std::uint64_t>(index), seed_purpose::kRandomisedParameters));
     o.n_debris = 1.0 + std::floor(5.0 * meta.uniform());
     o.window_days = uniform(meta, 0.5, 2.0);
     o.pos_sigma_m = uniform(meta, 0.0, 3000.0);
@@ -159,8 +160,13 @@ Draft draft_scenario(const GeneratorOptions& base, std::uint64_t master_seed, st
   const KeplerianElements el{uniform(rng, o.a_min_m, o.a_max_m), uniform(rng, 0.0, o.e_max),
                              uniform(rng, 0.0, kTwoPi),          uniform(rng, 0.0, kTwoPi),
                              uniform(rng, 0.0, kTwoPi),          uniform(rng, 0.0, kTwoPi)};
-  ScenarioObject protected_object{
-      "PROTECTED", elements_to_state(el, mu), uniform(rng, o.radius_min_m, o.radius_max_m), o.fuel_mps, {}, 0.0, {}};
+  ScenarioObject protected_object{"PROTECTED",
+                                  elements_to_state(el, mu),
+                                  uniform(rng, o.radius_min_m, o.radius_max_m),
+                                  o.fuel_mps,
+                                  {},
+                                  0.0,
+                                  {}};
   s.objects.push_back(std::move(protected_object));
   // The debris' random numbers in index order, so that they do not depend on the propagation.
   const int n = static_cast<int>(o.n_debris);
@@ -193,8 +199,8 @@ CartesianState debris_at_collision(const Draft& d, std::uint64_t master_seed, in
   const Vec3 v = std::cos(p.theta_rad) * vp + vp.norm() * std::sin(p.theta_rad) * w;
   double ratio = p.speed_ratio;
   if (d.scenario.surface_impacts) {
-    Random redraw(
-        derive_seed(master_seed, static_cast<std::uint64_t>(d.index), seed_purpose::kDebrisBase + static_cast<std::uint64_t>(k)));
+    Random redraw(derive_seed(master_seed, static_cast<std::uint64_t>(d.index),
+                              seed_purpose::kDebrisBase + static_cast<std::uint64_t>(k)));
     const auto perigee_clear = [&](const Vec3& velocity) {
       try {
         const KeplerianElements e = state_to_elements({debris.position_m, velocity}, mu);

@@ -42,7 +42,8 @@ Scenario scenario_from_space_navigator(const SpaceNavigatorFile& f) {
   }
   s.source.kind = "space-navigator";
   s.source.file = f.source;
-  if (const auto p = scenario_problem(s)) throw SpaceNavigatorError(f.source + ": " + p->field + ": " + p->what);
+  if (const auto p = scenario_problem(s))
+    throw SpaceNavigatorError(f.source + ": " + p->field + ": " + p->what);
   return s;
 }
 

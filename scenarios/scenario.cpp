@@ -146,12 +146,14 @@ void decode_dynamics(const Json& j, const Reader& r, Scenario* s) {
 std::optional<Mat6> decode_covariance(const Json& o, const Reader& r, const std::string& path) {
   const Json& cov = r.member(o, path, "covariance_rtn");
   if (cov.is_null()) return std::nullopt;
-  if (!cov.is_array() || cov.size() != 21) r.fail(path + ".covariance_rtn", "expected 21 numbers (lower triangle)");
+  if (!cov.is_array() || cov.size() != 21)
+    r.fail(path + ".covariance_rtn", "expected 21 numbers (lower triangle)");
   Mat6 m;
   std::size_t n = 0;
   for (int i = 0; i < 6; ++i) {
     for (int jj = 0; jj <= i; ++jj, ++n) {
-      if (!cov[n].is_number()) r.fail(path + ".covariance_rtn[" + std::to_string(n) + "]", "expected a number");
+      if (!cov[n].is_number())
+        r.fail(path + ".covariance_rtn[" + std::to_string(n) + "]", "expected a number");
       m(i, jj) = m(jj, i) = cov[n].get<double>();
     }
   }
@@ -172,8 +174,9 @@ ScenarioObject decode_object(const Json& o, const Reader& r, std::size_t k, Kepl
   obj.fuel_mps = r.number(o, path, "fuel_mps");
   const Json& el = r.member(o, path, "elements");
   const std::string ep = path + ".elements";
-  *written = {r.number(el, ep, "a_m"),      r.number(el, ep, "e"),        r.number(el, ep, "i_rad"),
-              r.number(el, ep, "raan_rad"), r.number(el, ep, "argp_rad"), r.number(el, ep, "mean_anomaly_rad")};
+  *written = {r.number(el, ep, "a_m"),      r.number(el, ep, "e"),
+              r.number(el, ep, "i_rad"),    r.number(el, ep, "raan_rad"),
+              r.number(el, ep, "argp_rad"), r.number(el, ep, "mean_anomaly_rad")};
   obj.covariance_rtn = decode_covariance(o, r, path);
   obj.covariance_epoch_s = r.number(o, path, "covariance_epoch_s");
   // Optional (banks written before it existed lack it).
@@ -183,7 +186,8 @@ ScenarioObject decode_object(const Json& o, const Reader& r, std::size_t k, Kepl
 }
 
 // The elements are written for people reading the bank; the state is what counts, and they must agree.
-void check_written_elements(const Scenario& s, const std::vector<KeplerianElements>& written, const Reader& r) {
+void check_written_elements(const Scenario& s, const std::vector<KeplerianElements>& written,
+                            const Reader& r) {
   for (std::size_t k = 0; k < written.size(); ++k) {
     const std::string ep = "objects[" + std::to_string(k) + "].elements";
     CartesianState from_elements;
@@ -245,7 +249,8 @@ Scenario scenario_from_json_line(std::string_view line, const std::string& file,
   const Json& objects = r.member(j, "", "objects");
   if (!objects.is_array() || objects.empty()) r.fail("objects", "expected a non-empty array");
   std::vector<KeplerianElements> written(objects.size());
-  for (std::size_t k = 0; k < objects.size(); ++k) s.objects.push_back(decode_object(objects[k], r, k, &written[k]));
+  for (std::size_t k = 0; k < objects.size(); ++k)
+    s.objects.push_back(decode_object(objects[k], r, k, &written[k]));
   s.source = decode_source(j, r);
   if (const auto problem = scenario_problem(s)) r.fail(problem->field, problem->what);
   check_written_elements(s, written, r);

@@ -233,8 +233,8 @@ TEST(ScenarioTest, CdmImportPutsTheConjunctionOneLeadAfterTheEpoch) {
   EXPECT_EQ(scenario_to_json_line(scenario_from_json_line(scenario_to_json_line(s), "b", 1)),
             scenario_to_json_line(s));
   // Without any HBR the import asks for one.
-  const Cdm no_hbr = read_cdm_file(
-      (fs::path(CAMBENCH_DATA_DIR) / "cdm" / "ccsds-examples" / "CDMExample1.txt").string());
+  const Cdm no_hbr =
+      read_cdm_file((fs::path(CAMBENCH_DATA_DIR) / "cdm" / "ccsds-examples" / "CDMExample1.txt").string());
   EXPECT_THROW(scenario_from_cdm(no_hbr), CdmError);
   CdmImportOptions with_hbr;
   with_hbr.hbr_m = 5.0;

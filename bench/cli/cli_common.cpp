@@ -82,4 +82,16 @@ void add_episode_options(CLI::App* cmd, EpisodeArgs* args, const std::string& th
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
 }
 
+JobOptions job_options(const EpisodeArgs& args, const std::string& command_line) {
+  JobOptions o;
+  o.preset = args.preset;
+  o.environment = key_values(args.env, "--env");
+  o.threads = parse_thread_count(args.threads);
+  o.timings = !args.no_timings;
+  o.progress = !args.quiet;
+  o.command_line = command_line;
+  o.build = this_build();
+  return o;
+}
+
 }  // namespace cambench::cli

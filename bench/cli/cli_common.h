@@ -50,5 +50,7 @@ struct EpisodeArgs {
 // empty without timings.
 void add_episode_options(CLI::App* command, EpisodeArgs* args, const std::string& threads_doc,
                          const std::string& timings_doc);
+// The options they give, with this build and the command line; throws UsageError.
+JobOptions job_options(const EpisodeArgs& args, const std::string& command_line);
 
 }  // namespace cambench::cli

@@ -185,8 +185,8 @@ TEST(CliTest, GenerateIsDeterministicAndChecksItsParameters) {
   // A scenario that cannot be made (a fixed speed ratio cannot clear this floor for about half of
   // the protected orbits): exit 1 naming it, and no bank.
   const std::string never = a + ".never";
-  const Result unmade =
-      run("generate --count 40 --seed 2 --param vel_ratio_sigma=0 --param perigee_floor_m=7.5e6 --out " + never);
+  const Result unmade = run(
+      "generate --count 40 --seed 2 --param vel_ratio_sigma=0 --param perigee_floor_m=7.5e6 --out " + never);
   EXPECT_EQ(unmade.exit_code, 1);
   EXPECT_NE(unmade.err.find("generator: scenario 1 DEBRIS2: no orbit above the perigee floor in 1000 draws"),
             std::string::npos)
@@ -252,7 +252,8 @@ TEST(CliTest, PcBadInputNamesTheProblem) {
       {"pc", 2, "give either --cdm FILE... or --encounter-plane"},
       {"pc --encounter-plane 0,10,25,50", 2, "--encounter-plane: expected 5 comma-separated numbers"},
       {"pc --encounter-plane 0,10,-25,50,5", 2, "sigmas must be positive"},
-      {"pc --encounter-plane 0,10,25,50,5 --method foster", 2, "--method: unknown Pc method 'foster' (valid: circle,"},
+      {"pc --encounter-plane 0,10,25,50,5 --method foster", 2,
+       "--method: unknown Pc method 'foster' (valid: circle,"},
       {"pc --encounter-plane 0,10,25,50,5 --samples many", 2, "--samples: 'many' is not an integer"},
       {"pc --cdm CDMEXAMPLE --hbr 0", 2, "--hbr: must be positive"},
       {"pc --cdm CDMEXAMPLE", 2, "no hard-body radius"},

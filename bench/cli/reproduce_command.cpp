@@ -4,8 +4,8 @@
 #include <memory>
 #include <thread>
 
-#include "cli_common.h"
 #include "cambench/runner/reproduce.h"
+#include "cli_common.h"
 
 namespace cambench::cli {
 namespace {

@@ -9,8 +9,8 @@
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/policies/registry.h"
-#include "cli_common.h"
 #include "cambench/runner/runner.h"
+#include "cli_common.h"
 
 namespace cambench::cli {
 namespace {
@@ -26,6 +26,7 @@ struct RunArgs {
 
 int run_run(const RunArgs& args, const std::string& command_line) {
   RunOptions o;
+  static_cast<JobOptions&>(o) = job_options(args.episode, command_line);
   o.bank_path = args.bank;
   o.policies = args.policies;
   o.plugins = args.plugins;
@@ -37,14 +38,7 @@ int run_run(const RunArgs& args, const std::string& command_line) {
   if (a < 0 || b < a) throw UsageError("--seeds: expected A:B with 0 <= A <= B, got '" + args.seeds + "'");
   o.first_seed = static_cast<std::uint64_t>(a);
   o.last_seed = static_cast<std::uint64_t>(b);
-  o.threads = parse_thread_count(args.episode.threads);
-  o.preset = args.episode.preset;
-  o.environment = key_values(args.episode.env, "--env");
   o.out_dir = args.out;
-  o.timings = !args.episode.no_timings;
-  o.progress = !args.episode.quiet;
-  o.command_line = command_line;
-  o.build = this_build();
   const RunReport report = run_benchmark(o);
   std::cerr << "cambench run: " << report.episodes << " episode(s) in " << args.out << "/episodes.csv";
   if (report.resumed > 0) std::cerr << " (" << report.resumed << " found finished)";

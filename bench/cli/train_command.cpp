@@ -11,8 +11,8 @@
 #include "cambench/core/format.h"
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/drqn.h"
-#include "cli_common.h"
 #include "cambench/runner/training.h"
+#include "cli_common.h"
 
 namespace cambench::cli {
 namespace {
@@ -30,6 +30,7 @@ struct TrainArgs {
 
 int run_train(const TrainArgs& args, const std::string& command_line) {
   TrainOptions o;
+  static_cast<JobOptions&>(o) = job_options(args.episode, command_line);
   o.policy = args.policy;
   o.bank_path = args.bank;
   const long long episodes = parse_whole_number(args.episodes, "--episodes");
@@ -37,17 +38,10 @@ int run_train(const TrainArgs& args, const std::string& command_line) {
   o.episodes = static_cast<int>(episodes);
   o.seed = parse_seed(args.seed);
   o.model_path = args.out;
-  o.preset = args.episode.preset;
-  o.environment = key_values(args.episode.env, "--env");
   const long long every = parse_whole_number(args.checkpoint_every, "--checkpoint-every");
   if (every < 0) throw UsageError("--checkpoint-every: must be >= 0");
   o.checkpoint_every = static_cast<int>(every);
   o.sweep = args.sweep;
-  o.threads = parse_thread_count(args.episode.threads);
-  o.timings = !args.episode.no_timings;
-  o.progress = !args.episode.quiet;
-  o.command_line = command_line;
-  o.build = this_build();
   const TrainReport report = run_training(o);
   std::cerr << "cambench train: " << report.episodes << " episode(s), mean return of the last fifth "
             << format_double(report.final_return) << "; model " << args.out;

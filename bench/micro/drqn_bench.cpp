@@ -13,10 +13,10 @@
 
 #include "cambench/core/environment.h"
 #include "cambench/core/random.h"
-#include "cambench/policies/drqn.h"
 #include "cambench/drqn/lstm_q_network.h"
-#include "cambench/policies/drqn_model_file.h"
 #include "cambench/drqn/td_learning.h"
+#include "cambench/policies/drqn.h"
+#include "cambench/policies/drqn_model_file.h"
 
 namespace cambench {
 namespace {

@@ -1,11 +1,11 @@
 #include "cambench/runner/reproduce.h"
 
 #include <chrono>
-#include <functional>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -14,10 +14,10 @@
 
 #include "cambench/core/collision_probability.h"
 #include "cambench/core/files.h"
+#include "cambench/runner/training.h"
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
 #include "provenance.h"
-#include "cambench/runner/training.h"
 
 namespace cambench {
 
@@ -149,8 +149,25 @@ struct Reproduction {
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     record_steps.push_back({{"step", what}, {"wall_s", std::round(10.0 * wall_s) / 10.0}});
   }
+  // What its trainings and its run share: the paper's preset, paths under the folder, no timings.
+  JobOptions job() const {
+    JobOptions j;
+    j.preset = "paper";
+    j.base_dir = root.string();
+    j.threads = o.threads;
+    j.timings = false;
+    j.progress = o.progress;
+    j.command_line = o.command_line;
+    j.build = o.build;
+    return j;
+  }
   std::vector<std::string> policies() const {
-    return {"noop", "threshold", "nlopt", "cem", "drqn(model=drqn-1env/model.json)", "drqn(model=" + many + "/model.json)"};
+    return {"noop",
+            "threshold",
+            "nlopt",
+            "cem",
+            "drqn(model=drqn-1env/model.json)",
+            "drqn(model=" + many + "/model.json)"};
   }
 };
 
@@ -183,42 +200,32 @@ void write_banks(const Reproduction& r) {
 void train(const Reproduction& r, const std::string& bank, const std::string& model, int episodes,
            const std::string& sweep) {
   const fs::path dir = (r.root / model).parent_path();
-  if (fs::exists(r.root / model) && fs::exists(dir / "training.csv") && (sweep.empty() || fs::exists(dir / "sweep.csv"))) {
+  if (fs::exists(r.root / model) && fs::exists(dir / "training.csv") &&
+      (sweep.empty() || fs::exists(dir / "sweep.csv"))) {
     step_line(r.o.progress, static_cast<int>(r.record_steps.size()) + 1, r.steps, "finished before, kept");
     return;
   }
   TrainOptions to;
+  static_cast<JobOptions&>(to) = r.job();
   to.policy = "drqn";
   to.bank_path = bank;
   to.episodes = episodes;
   to.seed = r.o.seed;
   to.model_path = model;
-  to.base_dir = r.root.string();
   to.checkpoint_every = sweep.empty() ? std::max(1, episodes / 4) : 0;
   to.sweep = sweep;
-  to.threads = r.o.threads;
-  to.timings = false;
-  to.progress = r.o.progress;
-  to.command_line = r.o.command_line;
-  to.build = r.o.build;
   run_training(to);
 }
 
 // 5. Every policy on the held-out bank.
 void benchmark(const Reproduction& r) {
   RunOptions run;
+  static_cast<JobOptions&>(run) = r.job();
   run.bank_path = "banks/heldout.jsonl";
   run.policies = r.policies();
   run.first_seed = 0;
   run.last_seed = static_cast<std::uint64_t>(r.plan.seeds - 1);
-  run.threads = r.o.threads;
-  run.preset = "paper";
   run.out_dir = "run";
-  run.base_dir = r.root.string();
-  run.timings = false;
-  run.progress = r.o.progress;
-  run.command_line = r.o.command_line;
-  run.build = r.o.build;
   run_benchmark(run);
 }
 

@@ -17,7 +17,8 @@ constexpr const char* kRecordFile = ".cambench-run.json";
 void check_or_write_record(const fs::path& dir, const Json& fingerprint, bool results_present) {
   const fs::path record = dir / kRecordFile;
   if (!fs::exists(record)) {
-    if (results_present) throw UsageError(dir.string() + " holds results without a run record: give another --out");
+    if (results_present)
+      throw UsageError(dir.string() + " holds results without a run record: give another --out");
     fs::create_directories(dir);
     write_file_atomically(record, fingerprint.dump(2) + "\n");
     return;
@@ -40,7 +41,9 @@ void check_or_write_record(const fs::path& dir, const Json& fingerprint, bool re
 }  // namespace
 
 ResumableTable::ResumableTable(const fs::path& dir, const Json& fingerprint, std::vector<RowKey> expected)
-    : episodes_(dir / "episodes.csv"), partial_(dir / "episodes.csv.partial"), expected_(std::move(expected)) {
+    : episodes_(dir / "episodes.csv"),
+      partial_(dir / "episodes.csv.partial"),
+      expected_(std::move(expected)) {
   finished_ = fs::exists(episodes_);
   check_or_write_record(dir, fingerprint, finished_ || fs::exists(partial_));
   std::uintmax_t valid_bytes = 0;
@@ -71,7 +74,8 @@ std::vector<EpisodeRow> ResumableTable::read_rows(const fs::path& path, std::uin
     const std::string_view line(text.data() + pos, end - pos);
     const std::string where = path.string() + ":" + std::to_string(++line_number) + ": ";
     if (line_number == 1) {
-      if (line != episode_header()) throw UsageError(where + "not a cambench episodes table (header differs)");
+      if (line != episode_header())
+        throw UsageError(where + "not a cambench episodes table (header differs)");
     } else {
       EpisodeRow row;
       try {

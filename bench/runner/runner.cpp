@@ -85,7 +85,8 @@ void load_bank(const RunOptions& o, RunPlan* plan) {
   if (plan->bank.empty()) throw UsageError("--bank: " + o.bank_path + " holds no scenario");
   std::set<std::string> ids;
   for (const Scenario& s : plan->bank) {
-    if (!ids.insert(s.id).second) throw UsageError(o.bank_path + ": scenario id '" + s.id + "' appears twice");
+    if (!ids.insert(s.id).second)
+      throw UsageError(o.bank_path + ": scenario id '" + s.id + "' appears twice");
   }
 }
 
@@ -132,12 +133,13 @@ RunPlan plan_run(const RunOptions& o) {
 void run_remaining(const RunOptions& o, const RunPlan& plan, ResumableTable* table) {
   const std::size_t first = table->rows().size();
   std::vector<std::optional<EpisodeRow>> done(plan.tasks.size());
-  Progress progress("cambench run", static_cast<long>(plan.tasks.size()), static_cast<long>(first), o.progress);
+  Progress progress("cambench run", static_cast<long>(plan.tasks.size()), static_cast<long>(first),
+                    o.progress);
   const auto work = [&](std::size_t k) {
     const Task& t = plan.tasks[k];
     Environment env(plan.environment);
-    done[k] = run_episode(env, PolicyRegistry::global(), plan.configs[t.policy], plan.bank[t.scenario], t.seed,
-                          o.timings);
+    done[k] = run_episode(env, PolicyRegistry::global(), plan.configs[t.policy], plan.bank[t.scenario],
+                          t.seed, o.timings);
   };
   const auto consume = [&](std::size_t k) {
     table->append(std::move(*done[k]));
@@ -233,7 +235,8 @@ RunReport run_benchmark(const RunOptions& o) {
   const fs::path dir = in_base(o, o.out_dir);
   std::vector<RowKey> expected;
   expected.reserve(plan.tasks.size());
-  for (const Task& t : plan.tasks) expected.push_back({plan.policies[t.policy], plan.bank[t.scenario].id, t.seed});
+  for (const Task& t : plan.tasks)
+    expected.push_back({plan.policies[t.policy], plan.bank[t.scenario].id, t.seed});
   ResumableTable table(dir, plan.fingerprint, std::move(expected));
   RunReport report;
   report.resumed = static_cast<long>(table.resumed());

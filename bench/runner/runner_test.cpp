@@ -8,9 +8,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "cambench/runner/reproduce.h"
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
-#include "cambench/runner/reproduce.h"
 #include "cambench/testing/test_support.h"
 
 namespace cambench {

@@ -16,8 +16,8 @@
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/drqn.h"
 #include "cambench/scenarios/scenario.h"
-#include "provenance.h"
 #include "progress.h"
+#include "provenance.h"
 
 namespace cambench {
 
@@ -153,9 +153,11 @@ std::pair<Spec, DrqnOptions> configure_drqn(const std::string& spec_text) {
       throw UsageError(std::string("--policy: ") + e.what());
     }
   }();
-  if (c.spec().name != "drqn") throw UsageError("--policy: only drqn(...) is trained, got '" + spec_text + "'");
+  if (c.spec().name != "drqn")
+    throw UsageError("--policy: only drqn(...) is trained, got '" + spec_text + "'");
   for (const auto& [key, value] : c.spec().params) {
-    if (key == "model") throw UsageError("--policy: 'model' is what training writes (--out), not a parameter");
+    if (key == "model")
+      throw UsageError("--policy: 'model' is what training writes (--out), not a parameter");
   }
   try {
     return {c.spec(), DrqnOptions::from_config(c)};
@@ -198,8 +200,8 @@ std::vector<std::vector<DrqnEpisodeRecord>> train_all(const Shared& shared, cons
 // sweep.csv, one row per grid point, and the best point's model and training.csv as the result (the
 // best final return wins, the first among ties).
 void report_sweep(const TrainOptions& o, const Grid& grid, const std::vector<Job>& jobs,
-                  const std::vector<std::vector<DrqnEpisodeRecord>>& results, const std::vector<double>& walls,
-                  const fs::path& model, TrainReport* report) {
+                  const std::vector<std::vector<DrqnEpisodeRecord>>& results,
+                  const std::vector<double>& walls, const fs::path& model, TrainReport* report) {
   std::string csv = "point";
   for (const auto& [key, value] : grid[0]) csv += "," + key;
   csv += ",policy,final_return,final_loss,wall_s\n";
@@ -214,7 +216,8 @@ void report_sweep(const TrainOptions& o, const Grid& grid, const std::vector<Job
     p.policy = jobs[k].spec.to_string();
     std::tie(p.final_return, p.final_loss) = final_means(results[k]);
     p.wall_s = walls[k];
-    if (report->best < 0 || p.final_return > report->sweep[static_cast<std::size_t>(report->best)].final_return)
+    if (report->best < 0 ||
+        p.final_return > report->sweep[static_cast<std::size_t>(report->best)].final_return)
       report->best = static_cast<int>(k);
     csv += std::to_string(k);
     for (const auto& [key, value] : p.values) field(csv_field(value));

@@ -1,11 +1,9 @@
-// GCC 12 warns "may be used uninitialized" inside Eigen's AVX-512 packet code (Eigen/src/Core/arch/
-// AVX512/PacketMath.h) instantiated by these float products; the code is Eigen's, not ours.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-
 // Model files (design §11): writing them in PyTorch's state_dict layout, and DrqnModel, a file loaded
 // with its checks, acting on feature vectors.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // Eigen's AVX-512 code, see lstm_q_network.cpp
+#endif
+
 #include "cambench/policies/drqn_model_file.h"
 
 #include <array>

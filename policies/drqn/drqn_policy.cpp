@@ -64,7 +64,8 @@ PolicyInfo drqn_policy_info() {
     // The model as the spec names it (the same text wherever the run's folder is), with its contents' hash.
     const std::string& named = c.string("model");
     if (named.empty()) return {};
-    return "model " + named + " (fnv1a64 " + DrqnModel::load(c.file("model")).file_hash() + "), greedy: epsilon 0";
+    return "model " + named + " (fnv1a64 " + DrqnModel::load(c.file("model")).file_hash() +
+           "), greedy: epsilon 0";
   };
   return info;
 }

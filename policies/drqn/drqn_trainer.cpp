@@ -1,11 +1,9 @@
-// GCC 12 warns "may be used uninitialized" inside Eigen's AVX-512 packet code (Eigen/src/Core/arch/
-// AVX512/PacketMath.h) instantiated by these float products; the code is Eigen's, not ours.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-
 // DrqnTrainer (design §15): epsilon-greedy episodes through play_episode, episodic replay, TD
 // learning with a soft-updated target network; and the rows of training.csv.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // Eigen's AVX-512 code, see lstm_q_network.cpp
+#endif
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,13 +15,13 @@
 #include "cambench/core/format.h"
 #include "cambench/core/random.h"
 #include "cambench/core/seed_purposes.h"
-#include "cambench/policies/drqn.h"
-#include "cambench/policies/episode.h"
-#include "drqn/actions.h"
 #include "cambench/drqn/episode_replay.h"
 #include "cambench/drqn/lstm_q_network.h"
-#include "cambench/policies/drqn_model_file.h"
 #include "cambench/drqn/td_learning.h"
+#include "cambench/policies/drqn.h"
+#include "cambench/policies/drqn_model_file.h"
+#include "cambench/policies/episode.h"
+#include "drqn/actions.h"
 
 namespace cambench {
 

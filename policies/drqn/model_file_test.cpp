@@ -4,12 +4,11 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // Eigen's AVX-512 code, see lstm_q_network.cpp
 #endif
 
-#include "cambench/policies/drqn_model_file.h"
-
 #include <gtest/gtest.h>
 
 #include "cambench/core/random.h"
 #include "cambench/policies/drqn.h"
+#include "cambench/policies/drqn_model_file.h"
 
 namespace cambench::drqn {
 namespace {

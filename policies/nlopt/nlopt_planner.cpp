@@ -138,14 +138,15 @@ class NloptPlanner final : public RecedingHorizonPlanner {
         }
       }
     }
-    std::stable_sort(scan.begin(), scan.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::stable_sort(scan.begin(), scan.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
     const int n_starts = std::min<int>(starts_, static_cast<int>(scan.size()));
     const int per_start = std::max(4, (per_epoch - static_cast<int>(scan.size())) / n_starts);
     Vec3 x = scan.front().second;
     double fx = scan.front().first;
     for (int s = 0; s < n_starts; ++s) {
-      Vec3 y = search(f, algorithm_, local_ ? per_start * 3 / 4 : per_start, scan[static_cast<std::size_t>(s)].second,
-                      k);
+      Vec3 y = search(f, algorithm_, local_ ? per_start * 3 / 4 : per_start,
+                      scan[static_cast<std::size_t>(s)].second, k);
       if (local_) y = search(f, *local_, per_start - per_start * 3 / 4, y, k);
       if (y.norm() > fuel) y *= fuel / y.norm();
       const double fy = f(y);
@@ -175,9 +176,8 @@ class NloptPlanner final : public RecedingHorizonPlanner {
     }
     opt.set_initial_step(std::vector<double>(3, std::min(0.05, max_dv_)));
     // Stochastic algorithms draw from NLopt's generator: seed it per episode, decision and epoch.
-    nlopt::srand(
-        derive_seed(info().seed, static_cast<std::uint64_t>(decision()),
-                    seed_purpose::kNloptRestartBase + static_cast<std::uint64_t>(epoch)));
+    nlopt::srand(derive_seed(info().seed, static_cast<std::uint64_t>(decision()),
+                             seed_purpose::kNloptRestartBase + static_cast<std::uint64_t>(epoch)));
     std::vector<double> x{start[0], start[1], start[2]};
     for (double& xi : x) xi = std::clamp(xi, -max_dv_, max_dv_);
     double value = 0.0;

@@ -89,9 +89,9 @@ PcResult pc_chen_bai(const CartesianState& primary, const Vec3& sigma_primary_nt
 // ---- One list of methods, one dispatch (the CLI's `pc --method` and the environment's `pc_method`).
 
 enum class PcMethod { kCircle, kSquareEqualArea, kSquareCircumscribing, kChan, kMonteCarlo, kChenBai };
-inline constexpr std::array<PcMethod, 6> kPcMethods{PcMethod::kCircle,       PcMethod::kSquareEqualArea,
-                                                   PcMethod::kSquareCircumscribing, PcMethod::kChan,
-                                                   PcMethod::kMonteCarlo,   PcMethod::kChenBai};
+inline constexpr std::array<PcMethod, 6> kPcMethods{
+    PcMethod::kCircle, PcMethod::kSquareEqualArea, PcMethod::kSquareCircumscribing,
+    PcMethod::kChan,   PcMethod::kMonteCarlo,      PcMethod::kChenBai};
 // "circle", "square-equal-area", "square-circumscribing", "chan", "monte-carlo", "chen-bai".
 std::string_view to_string(PcMethod method);
 // Throws std::invalid_argument naming `name` and listing the valid names.

@@ -16,7 +16,7 @@ namespace cambench {
 // The Pc of one encounter from the two states at TCA. `chen-bai` uses fixed per-object sigmas (Space
 // Navigator's); the other methods use the position blocks of the covariances given (inertial).
 struct PcModel {
-  PcMethod method = PcMethod::kCircle;  // any but monte-carlo (usable_in_episodes)
+  PcMethod method = PcMethod::kCircle;           // any but monte-carlo (usable_in_episodes)
   Vec3 sigma_protected_ntw_m{50.0, 50.0, 50.0};  // chen-bai only
   Vec3 sigma_debris_ntw_m{300.0, 300.0, 300.0};
 

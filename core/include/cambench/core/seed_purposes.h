@@ -9,12 +9,12 @@
 namespace cambench::seed_purpose {
 
 // The scenario generator (master: the bank's seed; index: the scenario's).
-inline constexpr std::uint64_t kScenario = 0;             // a scenario's draws
+inline constexpr std::uint64_t kScenario = 0;              // a scenario's draws
 inline constexpr std::uint64_t kRandomisedParameters = 1;  // the randomised mode's parameters
 inline constexpr std::uint64_t kDebrisBase = 100;          // + k: debris k's draws
 
 // An episode (master: the run's seed; index: the scenario id's FNV-1a hash).
-inline constexpr std::uint64_t kEpisodeNoise = 0x6e6f697365;    // "noise": Environment::reset's seed
+inline constexpr std::uint64_t kEpisodeNoise = 0x6e6f697365;     // "noise": Environment::reset's seed
 inline constexpr std::uint64_t kEpisodePolicy = 0x706f6c696379;  // "policy": EpisodeInfo::seed
 
 // The environment (master: the episode's noise seed).
@@ -26,10 +26,10 @@ inline constexpr std::uint64_t kCemSamples = 0x63656d;  // "cem"
 inline constexpr std::uint64_t kNloptRestartBase = 0;   // + the restart's number
 
 // DRQN training (master: the training seed; index: the episode, or 0).
-inline constexpr std::uint64_t kDrqnInit = 0x696e6974;       // "init": initial weights
+inline constexpr std::uint64_t kDrqnInit = 0x696e6974;      // "init": initial weights
 inline constexpr std::uint64_t kDrqnNoise = kEpisodeNoise;  // episode e's observation noise
-inline constexpr std::uint64_t kDrqnExplore = 0x6578706c;    // "expl": episode e's exploration
-inline constexpr std::uint64_t kDrqnReplay = 0x7265706c;     // "repl": replay sampling
-inline constexpr std::uint64_t kDrqnOrder = 0x6f72646572;    // "order": pass p's shuffle of the bank
+inline constexpr std::uint64_t kDrqnExplore = 0x6578706c;   // "expl": episode e's exploration
+inline constexpr std::uint64_t kDrqnReplay = 0x7265706c;    // "repl": replay sampling
+inline constexpr std::uint64_t kDrqnOrder = 0x6f72646572;   // "order": pass p's shuffle of the bank
 
 }  // namespace cambench::seed_purpose

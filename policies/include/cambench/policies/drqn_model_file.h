@@ -6,8 +6,8 @@
 #include <string_view>
 
 #include "cambench/core/environment.h"
-#include "cambench/policies/drqn.h"
 #include "cambench/drqn/lstm_q_network.h"
+#include "cambench/policies/drqn.h"
 
 namespace cambench::drqn {
 

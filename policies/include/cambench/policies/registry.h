@@ -34,8 +34,8 @@ class PolicyConfig {
   double number(std::string_view name) const;
   long long integer(std::string_view name) const;
   const std::string& string(std::string_view name) const;  // as written
-  std::string file(std::string_view name) const;            // the path to open: base_dir / value if relative
-  const Spec& spec() const { return spec_; }                // as written (canonical form), for outputs
+  std::string file(std::string_view name) const;           // the path to open: base_dir / value if relative
+  const Spec& spec() const { return spec_; }               // as written (canonical form), for outputs
 
  private:
   const std::string& value(std::string_view name) const;

@@ -26,8 +26,8 @@ struct BuildInfo {
 // Sets each key=value on `options` (Options::set, which throws std::invalid_argument naming the key),
 // then checks them (Options::IsValid); what is wrong is a UsageError naming `option` (--env, --param).
 template <class Options>
-void apply_overrides(const std::vector<std::pair<std::string, std::string>>& overrides, const std::string& option,
-                     Options* options) {
+void apply_overrides(const std::vector<std::pair<std::string, std::string>>& overrides,
+                     const std::string& option, Options* options) {
   for (const auto& [key, value] : overrides) {
     try {
       options->set(key, value);
@@ -38,6 +38,20 @@ void apply_overrides(const std::vector<std::pair<std::string, std::string>>& ove
   std::string why;
   if (!options->IsValid(&why)) throw UsageError(option + ": " + why);
 }
+
+// What a command that plays episodes (run, train) is told besides its own work.
+struct JobOptions {
+  std::string preset = "paper";
+  std::vector<std::pair<std::string, std::string>> environment;  // --env key=value, in order
+  // Relative paths (banks, outputs, plug-ins, policies' files) are in this folder; empty: the working
+  // directory. They are recorded as written.
+  std::string base_dir;
+  int threads = 1;       // run: episodes at once; train: sweep points at once
+  bool timings = true;   // false: the wall-time columns left empty, so that the files are byte-reproducible
+  bool progress = true;  // on stderr
+  std::string command_line;
+  BuildInfo build;
+};
 
 // A preset with `--env` overrides applied, checked; throws UsageError naming --preset or --env.
 EnvironmentOptions environment_options(const std::string& preset,

@@ -18,23 +18,14 @@
 
 namespace cambench {
 
-struct RunOptions {
+// JobOptions::timings: the decision latencies, the only columns that differ between runs.
+struct RunOptions : JobOptions {
   std::string bank_path;
   std::vector<std::string> policies;  // spec strings
   std::vector<std::string> plugins;   // shared libraries registering more policies (--plugin)
   std::uint64_t first_seed = 0;       // seeds first..last, both included
   std::uint64_t last_seed = 0;
-  int threads = 1;
-  std::string preset = "paper";
-  std::vector<std::pair<std::string, std::string>> environment;  // --env key=value, in order
   std::string out_dir;
-  // Relative paths (the bank, the output folder, plug-ins, policies' files) are in this folder; empty:
-  // the working directory. They are recorded as written.
-  std::string base_dir;
-  bool timings = true;   // decision latencies in the CSVs (the only columns that differ between runs)
-  bool progress = true;  // on stderr
-  std::string command_line;
-  BuildInfo build;
   BootstrapOptions bootstrap;
 };
 

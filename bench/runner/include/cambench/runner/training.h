@@ -12,23 +12,17 @@
 
 namespace cambench {
 
-struct TrainOptions {
+// JobOptions::threads: sweep points trained at once (each is deterministic on its own); timings:
+// training.csv's wall_s.
+struct TrainOptions : JobOptions {
   std::string policy = "drqn";  // a drqn spec with training parameters
   std::string bank_path;
   int episodes = 200;
   std::uint64_t seed = 0;
-  std::string model_path;  // MODEL.json; training.csv, checkpoints/ and sweep/ go beside it
-  std::string base_dir;    // relative bank and model paths are in this folder (empty: the working one)
-  std::string preset = "paper";
-  std::vector<std::pair<std::string, std::string>> environment;
+  std::string model_path;     // MODEL.json; training.csv, checkpoints/ and sweep/ go beside it
   int checkpoint_every = 50;  // episodes; 0: none
   // Grid search: "key=v1,v2;key2=w1,w2" over drqn parameters (every combination).
   std::string sweep;
-  int threads = 1;      // sweep points trained at once (each is deterministic on its own)
-  bool timings = true;  // false: training.csv's wall_s left empty (byte-reproducible files)
-  bool progress = true;
-  std::string command_line;
-  BuildInfo build;
 };
 
 struct SweepPoint {
