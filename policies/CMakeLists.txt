@@ -16,12 +16,12 @@ set_target_properties(cambench_drqn PROPERTIES POSITION_INDEPENDENT_CODE ON EXPO
 add_library(cambench_policies
   builtin.cpp
   burn_evaluator.cpp
+  discrete_actions.cpp
   episode.cpp
   planning.cpp
   plugin.cpp
   registry.cpp
   cem/cem_planner.cpp
-  drqn/actions.cpp
   drqn/drqn_options.cpp
   drqn/drqn_policy.cpp
   drqn/drqn_model_file.cpp
@@ -29,6 +29,8 @@ add_library(cambench_policies
   nlopt/nlopt_planner.cpp
   noop/noop.cpp
   threshold/threshold.cpp
+  random/random_policy.cpp
+  blind/blind.cpp
 )
 add_library(cambench::policies ALIAS cambench_policies)
 target_include_directories(cambench_policies
@@ -44,7 +46,7 @@ add_subdirectory(examples/radial_kick)
 
 if(CAMBENCH_BUILD_TESTS)
   cambench_add_test(cambench_policies_test
-    SOURCES registry_test.cpp conformance_test.cpp burn_evaluator_test.cpp episode_test.cpp
+    SOURCES registry_test.cpp conformance_test.cpp burn_evaluator_test.cpp episode_test.cpp controls_test.cpp
     LIBS cambench_policies cambench_scenarios cambench_core_testing)
   target_compile_definitions(cambench_policies_test PRIVATE
     CAMBENCH_EXAMPLE_PLUGIN="$<TARGET_FILE:radial_kick>")

@@ -9,6 +9,8 @@ PolicyInfo noop_policy_info();
 PolicyInfo threshold_policy_info();
 PolicyInfo nlopt_policy_info();
 PolicyInfo cem_policy_info();
+PolicyInfo random_policy_info();
+PolicyInfo blind_policy_info();
 PolicyInfo drqn_policy_info();  // declared with its classes in cambench/policies/drqn.h
 
 }  // namespace cambench

@@ -6,6 +6,17 @@
 
 namespace cambench {
 
+Vec3 direction_rtn(const std::string& name, const std::string& policy) {
+  const bool signed_name = !name.empty() && (name[0] == '-' || name[0] == '+');
+  const double sign = signed_name && name[0] == '-' ? -1.0 : 1.0;
+  const std::string axis = name.substr(signed_name ? 1 : 0);
+  if (axis == "R") return Vec3(sign, 0, 0);
+  if (axis == "T") return Vec3(0, sign, 0);
+  if (axis == "N") return Vec3(0, 0, sign);
+  throw std::invalid_argument("policy '" + policy +
+                              "': parameter 'direction': expected R, T, N, -R, -T or -N, got '" + name + "'");
+}
+
 bool parse_info(const PolicyConfig& config) {
   const std::string& info = config.string("info");
   if (info != "observation" && info != "truth")

@@ -14,6 +14,11 @@ namespace cambench {
 inline const char* kInfoDoc = "observation, or truth: an oracle with perfect knowledge, for calibration only";
 bool parse_info(const PolicyConfig& config);
 
+// "R", "T", "N", "-R", "-T" or "-N": a unit vector of the protected object's RTN frame; throws
+// std::invalid_argument naming the policy's `direction` parameter otherwise.
+Vec3 direction_rtn(const std::string& name, const std::string& policy);
+inline const char* kDirectionDoc = "R, T, N, -R, -T or -N of the protected object's RTN frame";
+
 // The schedule parameters every planner takes, with these defaults.
 std::vector<PolicyParameter> schedule_parameters();
 PlannerSchedule read_schedule(const PolicyConfig& config);

@@ -17,7 +17,7 @@
 
 #include "cambench/core/files.h"
 #include "cambench/core/random.h"
-#include "drqn/actions.h"
+#include "discrete_actions.h"
 #include "drqn/hyperparameters.h"
 
 namespace cambench {
@@ -308,6 +308,6 @@ const std::vector<float>& DrqnModel::step(const std::vector<double>& features) {
   return m.q;
 }
 
-int DrqnModel::greedy_action() const { return drqn::argmax(impl_->q.data(), action_count()); }
+int DrqnModel::greedy_action() const { return argmax(impl_->q.data(), action_count()); }
 
 }  // namespace cambench

@@ -2,7 +2,7 @@
 #include <stdexcept>
 
 #include "cambench/policies/drqn.h"
-#include "drqn/actions.h"
+#include "discrete_actions.h"
 
 namespace cambench {
 
@@ -30,7 +30,7 @@ class DrqnPolicy final : public Policy {
   }
   Action act(const Observation& observation) override {
     const std::vector<float>& q = model_.step(observation.features);
-    return discrete_action(drqn::feasible_argmax(q.data(), observation.fuel_left_mps));
+    return discrete_action(feasible_argmax(q.data(), observation.fuel_left_mps));
   }
 
  private:

@@ -21,7 +21,7 @@
 #include "cambench/policies/drqn.h"
 #include "cambench/policies/drqn_model_file.h"
 #include "cambench/policies/episode.h"
-#include "drqn/actions.h"
+#include "discrete_actions.h"
 
 namespace cambench {
 
@@ -176,8 +176,8 @@ class Learner final : public Policy {
     }
     drqn::lstm_step(m_.online, x_, &state_);
     const MatrixX<float> q = drqn::head_forward<float>(m_.online, state_.h);
-    int action = drqn::feasible_argmax(q.data(), observation.fuel_left_mps);
-    if (explore_.uniform() < epsilon_) action = drqn::feasible_random(explore_, observation.fuel_left_mps);
+    int action = feasible_argmax(q.data(), observation.fuel_left_mps);
+    if (explore_.uniform() < epsilon_) action = feasible_random(explore_, observation.fuel_left_mps);
     stored_.actions.push_back(action);
     return discrete_action(action);
   }

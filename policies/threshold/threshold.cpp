@@ -12,17 +12,6 @@ namespace cambench {
 
 namespace {
 
-Vec3 direction_rtn(const std::string& name) {
-  const bool signed_name = !name.empty() && (name[0] == '-' || name[0] == '+');
-  const double sign = signed_name && name[0] == '-' ? -1.0 : 1.0;
-  const std::string axis = name.substr(signed_name ? 1 : 0);
-  if (axis == "R") return Vec3(sign, 0, 0);
-  if (axis == "T") return Vec3(0, sign, 0);
-  if (axis == "N") return Vec3(0, 0, sign);
-  throw std::invalid_argument(
-      "policy 'threshold': parameter 'direction': expected R, T, N, -R, -T or -N, got '" + name + "'");
-}
-
 class ThresholdPolicy final : public Policy {
  public:
   ThresholdPolicy(double pc, double dv, const Vec3& direction, double lead_s, int max_burns, double wait_s,
@@ -73,7 +62,7 @@ PolicyInfo threshold_policy_info() {
           "burns a fixed delta-v when a predicted Pc exceeds a threshold (the operational baseline)",
           {{"pc", T::kNumber, "1e-4", "trigger: predicted Pc of one conjunction"},
            {"dv", T::kNumber, "0.1", "delta-v of a burn [m/s]"},
-           {"direction", T::kString, "T", "R, T, N, -R, -T or -N of the protected object's RTN frame"},
+           {"direction", T::kString, "T", kDirectionDoc},
            {"lead_hours", T::kNumber, "12", "burn only when the risky TCA is at most this far ahead"},
            {"max_burns", T::kInteger, "2", "burns per episode at most"},
            {"wait_days", T::kNumber, "0.02", "time between decisions"},
@@ -89,7 +78,7 @@ PolicyInfo threshold_policy_info() {
             if (!(wait > 0.0)) throw std::invalid_argument("policy 'threshold': wait_days must be positive");
             if (max_burns < 0 || max_burns > 1000)
               throw std::invalid_argument("policy 'threshold': max_burns must be in 0..1000");
-            return std::make_unique<ThresholdPolicy>(pc, dv, direction_rtn(c.string("direction")), lead,
+            return std::make_unique<ThresholdPolicy>(pc, dv, direction_rtn(c.string("direction"), "threshold"), lead,
                                                      static_cast<int>(max_burns), wait, parse_info(c));
           }};
 }

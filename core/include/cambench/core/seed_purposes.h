@@ -24,6 +24,7 @@ inline constexpr std::uint64_t kObservationNoise = 2;  // index: the decision
 // Policies (master: EpisodeInfo::seed; index: the decision).
 inline constexpr std::uint64_t kCemSamples = 0x63656d;  // "cem"
 inline constexpr std::uint64_t kNloptRestartBase = 0;   // + the restart's number
+inline constexpr std::uint64_t kRandomPolicy = 0x72616e64;  // "rand": the random control's draws (index 0)
 
 // DRQN training (master: the training seed; index: the episode, or 0).
 inline constexpr std::uint64_t kDrqnInit = 0x696e6974;      // "init": initial weights

@@ -1,11 +1,12 @@
-// Choosing among the 625 discrete actions (design §9): greedily or at random, only among the burns that
-// fit in the fuel left, so that the environment never refuses one (action 0, no burn, always fits).
+// Choosing among the paper's 625 discrete actions (design §9), greedily on values or at random, only
+// among the burns that fit in the fuel left, so that the environment never refuses one (action 0, no
+// burn, always fits). Used by the DRQN (acting and exploring) and the `random` control.
 #pragma once
 
 #include "cambench/core/environment.h"
 #include "cambench/core/random.h"
 
-namespace cambench::drqn {
+namespace cambench {
 
 // First index of the largest value: ties (an untrained network's) resolve the same everywhere.
 int argmax(const float* q, int n);
@@ -14,4 +15,4 @@ int feasible_argmax(const float* q, double fuel_left_mps);
 // A uniformly random action whose burn fits.
 int feasible_random(Random& random, double fuel_left_mps);
 
-}  // namespace cambench::drqn
+}  // namespace cambench

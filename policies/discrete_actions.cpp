@@ -1,8 +1,8 @@
-#include "drqn/actions.h"
+#include "discrete_actions.h"
 
 #include <array>
 
-namespace cambench::drqn {
+namespace cambench {
 
 namespace {
 
@@ -44,4 +44,4 @@ int feasible_random(Random& random, double fuel_left_mps) {
   }
 }
 
-}  // namespace cambench::drqn
+}  // namespace cambench
