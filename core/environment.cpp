@@ -142,9 +142,8 @@ StepResult Environment::step(const Action& action) {
     s.outcome.pc_total = s.values[static_cast<std::size_t>(RewardComponent::kPc)];
     s.outcome.dv_mps = s.values[static_cast<std::size_t>(RewardComponent::kFuel)];
     s.outcome.reward = evaluate_reward(s.values, s.options.thresholds);
-  } else {
-    s.observe(s.outcome.n_decisions);
   }
+  s.observe(s.outcome.n_decisions);  // at the end too: what a learner bootstrapping there would see
   return result;
 }
 

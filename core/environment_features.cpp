@@ -40,7 +40,7 @@ std::vector<double> Environment::features(const Observation& obs) const {
   for (int c = static_cast<int>(RewardComponent::kA); c <= static_cast<int>(RewardComponent::kArgp); ++c) {
     f.push_back(
         clip(obs.known_values[static_cast<std::size_t>(c)] / o.thresholds.values[static_cast<std::size_t>(c)],
-             10.0));
+             o.deviation_clip));
   }
   std::vector<PredictedConjunction> ahead =
       obs.predictions.size() == obs.debris.size() && !obs.debris.empty() ? obs.predictions : predict(obs);

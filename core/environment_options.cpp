@@ -108,6 +108,7 @@ const std::vector<OptionKey>& option_keys() {
          o.feature_slots = static_cast<int>(parse_integer(v, "feature_slots"));
        },
        [](const O& o) { return std::to_string(o.feature_slots); }},
+      number_key("deviation_clip", &O::deviation_clip),
       threshold_key("threshold_pc", RewardComponent::kPc),
       threshold_key("threshold_dv_mps", RewardComponent::kFuel),
       threshold_key("threshold_da_m", RewardComponent::kA),
@@ -179,6 +180,7 @@ bool EnvironmentOptions::IsValid(std::string* error) const {
   if (!(screening_distance_m > 0.0)) return fail("screening_distance_m must be positive");
   if (!(end_margin_s >= 0.0)) return fail("end_margin_s must not be negative");
   if (feature_slots < 1 || feature_slots > 64) return fail("feature_slots must be in [1, 64]");
+  if (!(deviation_clip >= 1.0 && deviation_clip <= 1e6)) return fail("deviation_clip must be in [1, 1e6]");
   for (std::size_t k = 0; k < thresholds.values.size(); ++k) {
     if (!(thresholds.values[k] > 0.0))
       return fail("threshold_" + std::string(component_name(static_cast<RewardComponent>(k))) +

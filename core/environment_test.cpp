@@ -318,5 +318,28 @@ TEST(EnvironmentTest, FeaturesAreBoundedAndRankTheDanger) {
   EXPECT_EQ(raw.features(raw.observation()).size(), 24u);
 }
 
+// The deviation features are |value| / threshold clipped at deviation_clip: at 10 (default) a burn of
+// 5 m/s along-track (the semi-major axis about 9 km off) reads 10; at 1e4 it reads its size.
+TEST(EnvironmentTest, DeviationFeaturesClipWhereTheOptionSays) {
+  for (double clip : {10.0, 1e4}) {
+    EnvironmentOptions o = EnvironmentOptions::preset_by_name("paper");
+    o.set("noise", "off");
+    o.set("deviation_clip", std::to_string(clip));
+    Environment env(o);
+    env.reset(planted_scenario(3000.0, {{2500.0, 3000.0}}), 1);
+    Action burn;
+    burn.dv_mps = Vec3(0.0, 5.0, 0.0);
+    burn.wait_s = 600.0;
+    env.step(burn);
+    const double da_m = env.observation().known_values[static_cast<std::size_t>(RewardComponent::kA)];
+    ASSERT_GT(da_m, 5000.0);
+    const double feature = env.features(env.observation())[2];  // da over its 100 m threshold
+    EXPECT_DOUBLE_EQ(feature, std::min(clip, da_m / 100.0));
+  }
+  EnvironmentOptions bad;
+  bad.set("deviation_clip", "0.5");
+  EXPECT_FALSE(bad.IsValid(nullptr));
+}
+
 }  // namespace
 }  // namespace cambench

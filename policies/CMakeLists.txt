@@ -26,6 +26,7 @@ add_library(cambench_policies
   drqn/drqn_policy.cpp
   drqn/drqn_model_file.cpp
   drqn/drqn_trainer.cpp
+  drqn/inputs.cpp
   nlopt/nlopt_planner.cpp
   noop/noop.cpp
   threshold/threshold.cpp
@@ -53,7 +54,10 @@ if(CAMBENCH_BUILD_TESTS)
   add_dependencies(cambench_policies_test radial_kick)
   cambench_add_test(cambench_drqn_test
     SOURCES drqn/lstm_q_network_test.cpp drqn/memory_task_test.cpp drqn/model_file_test.cpp
-    LIBS cambench_policies cambench_core_testing)
+            drqn/training_options_test.cpp
+    LIBS cambench_policies cambench_scenarios cambench_core_testing)
+  # The policies library's own tests also check its private pieces (the action choice, the inputs).
+  target_include_directories(cambench_drqn_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
   # The network against PyTorch (python3-torch; skips without it): Q-values through `cambench
   # q-values`, one learning step's gradients through this helper.

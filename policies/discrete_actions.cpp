@@ -1,5 +1,6 @@
 #include "discrete_actions.h"
 
+#include <algorithm>
 #include <array>
 
 namespace cambench {
@@ -41,6 +42,18 @@ int feasible_random(Random& random, double fuel_left_mps) {
   for (;;) {
     const int a = static_cast<int>(random.next_u64() % kDiscreteActionCount);
     if (dv[static_cast<std::size_t>(a)] <= fuel_left_mps) return a;
+  }
+}
+
+int feasible_random_factored(Random& random, double fuel_left_mps) {
+  // The no-burn actions are iR = iT = iN = 0: indices 0..4 (the wait).
+  static const double smallest_burn_mps =
+      *std::min_element(action_dv_mps().begin() + 5, action_dv_mps().end());
+  if (random.uniform() < 0.5 || !(smallest_burn_mps <= fuel_left_mps))
+    return static_cast<int>(random.next_u64() % 5);
+  for (;;) {
+    const int a = static_cast<int>(random.next_u64() % kDiscreteActionCount);
+    if (a >= 5 && action_dv_mps()[static_cast<std::size_t>(a)] <= fuel_left_mps) return a;
   }
 }
 

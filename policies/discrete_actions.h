@@ -14,5 +14,9 @@ int argmax(const float* q, int n);
 int feasible_argmax(const float* q, double fuel_left_mps);
 // A uniformly random action whose burn fits.
 int feasible_random(Random& random, double fuel_left_mps);
+// Factored: with probability 1/2 no burn (one of the 5 waits, uniformly), else a uniformly random burn
+// that fits (no burn when none does), so that coasting is tried as often as burning: uniform draws burn
+// in 620 of 625 actions.
+int feasible_random_factored(Random& random, double fuel_left_mps);
 
 }  // namespace cambench

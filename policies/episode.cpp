@@ -57,7 +57,7 @@ EpisodeSummary play_episode(Environment& environment, Policy& policy, const Scen
     summary.decision_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (hooks.on_decision) hooks.on_decision(observation, action, environment);
     const StepResult result = environment.step(action);
-    if (hooks.on_step) hooks.on_step(result);
+    if (hooks.on_step) hooks.on_step(result, environment);
   }
   summary.outcome = &environment.outcome();
   return summary;

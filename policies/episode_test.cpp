@@ -119,7 +119,7 @@ TEST(EpisodeTest, PlaysTheEpisodeAsSteppingByHandDoes) {
     EXPECT_EQ(a.wait_s, 600.0);
     ++decisions;
   };
-  hooks.on_step = [&](const StepResult& r) {
+  hooks.on_step = [&](const StepResult& r, const Environment&) {
     ++steps;
     reward += r.reward;
   };

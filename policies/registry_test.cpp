@@ -21,7 +21,7 @@ std::string error_of(const std::function<void()>& f) {
 TEST(PolicyRegistryTest, UnknownNamesAndParametersListTheValidOnes) {
   const PolicyRegistry& r = PolicyRegistry::global();
   EXPECT_EQ(error_of([&] { r.make("nothing"); }),
-            "unknown policy 'nothing' (valid: cem, drqn, nlopt, noop, threshold)");
+            "unknown policy 'nothing' (valid: blind, cem, drqn, nlopt, noop, random, threshold)");
   EXPECT_EQ(error_of([&] { r.make("noop(wait=1)"); }),
             "policy 'noop': unknown parameter 'wait' (valid: wait_days)");
   EXPECT_NE(error_of([&] { r.make("noop(wait_days=soon)"); }).find("wait_days"), std::string::npos);
@@ -62,7 +62,8 @@ TEST(PolicyRegistryTest, DuplicateAndBadRegistrationsFail) {
                  {{"x", PolicyParameter::Type::kInteger, "1.5", ""}},
                  [](const PolicyConfig&) -> std::unique_ptr<Policy> { return nullptr; }};
   EXPECT_NE(error_of([&] { r.add(bad); }).find("'x'"), std::string::npos);
-  EXPECT_EQ(r.names(), (std::vector<std::string>{"cem", "drqn", "nlopt", "noop", "threshold"}));
+  EXPECT_EQ(r.names(),
+            (std::vector<std::string>{"blind", "cem", "drqn", "nlopt", "noop", "random", "threshold"}));
 }
 
 TEST(PolicyRegistryTest, DefaultsAndGivenValues) {

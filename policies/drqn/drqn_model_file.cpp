@@ -19,6 +19,7 @@
 #include "cambench/core/random.h"
 #include "discrete_actions.h"
 #include "drqn/hyperparameters.h"
+#include "drqn/inputs.h"
 
 namespace cambench {
 
@@ -31,8 +32,9 @@ using drqn::MatrixX;
 
 constexpr const char* kModelSchema = "cambench.drqn/1";
 // The environment keys that decide what the features are; the others (noise, presets) may differ
-// between training and evaluation.
-constexpr std::array<const char*, 2> kFeatureKeys{"obs", "feature_slots"};
+// between training and evaluation. A key a model file lacks (written before the key existed) had its
+// default value.
+constexpr std::array<const char*, 3> kFeatureKeys{"obs", "feature_slots", "deviation_clip"};
 
 std::string float_text(float v) {
   char buffer[32];
@@ -102,7 +104,9 @@ std::string drqn::model_file_text(const LstmQParameters<float>& p, const Environ
       {"units", "dv m/s in the environment's dv frame; wait days (0: one base step, < 0: coast)"}};
   Json env = Json::object();
   for (const auto& [key, value] : environment.key_values()) env[key] = value;
-  j["features"] = {{"count", p.input_size()}, {"environment", std::move(env)}};
+  // The environment's features; with prev_action the network takes 5 more inputs (drqn/inputs.h).
+  const int count = p.input_size() - (options.previous_action_input ? drqn::kPreviousActionInputs : 0);
+  j["features"] = {{"count", count}, {"environment", std::move(env)}};
   j["hyperparameters"] = drqn::hyperparameters_json(options);
   j["training"] = training_json.empty() ? Json::object() : Json::parse(training_json);
   j["evaluation"] = "greedy: epsilon 0, the first best action among ties";
@@ -119,6 +123,7 @@ namespace {
 struct LoadedModel {
   LstmQParameters<float> parameters;
   std::vector<std::pair<std::string, std::string>> environment;
+  bool previous_action = false;  // hyperparameters.prev_action (absent in older files: 0)
   std::string hash;
 };
 
@@ -213,13 +218,24 @@ std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::
     }
   }
   const Json& features = field(j, "features", "");
-  if (integer(features, "count", "features.") != inputs)
-    throw std::runtime_error(path + ": field 'features.count' differs from architecture.input_size");
   const Json& env = field(features, "environment", "features.");
   if (!env.is_object()) throw std::runtime_error(path + ": field 'features.environment' must be an object");
   for (const auto& [key, value] : env.items()) {
     if (!value.is_string()) field_error(path, "features.environment." + key, "must be a string");
     loaded->environment.emplace_back(key, value.get<std::string>());
+  }
+  const Json* hyper = j.contains("hyperparameters") ? &j.at("hyperparameters") : nullptr;
+  if (hyper && hyper->is_object() && hyper->contains("prev_action")) {
+    const Json& p = hyper->at("prev_action");
+    if (!p.is_number_integer() || (p.get<int>() != 0 && p.get<int>() != 1))
+      field_error(path, "hyperparameters.prev_action", "must be 0 or 1");
+    loaded->previous_action = p.get<int>() == 1;
+  }
+  const int count = inputs - (loaded->previous_action ? drqn::kPreviousActionInputs : 0);
+  if (integer(features, "count", "features.") != count) {
+    throw std::runtime_error(
+        path + ": field 'features.count' differs from architecture.input_size" +
+        std::string(loaded->previous_action ? " less the 5 previous-action inputs" : ""));
   }
   loaded->hash = hex64(fnv1a64(text));
   return loaded;
@@ -259,6 +275,8 @@ DrqnModel DrqnModel::parse(std::string_view text, const std::string& path) {
   return DrqnModel(std::make_unique<Impl>(parse_model_file(text, path)));
 }
 
+bool DrqnModel::previous_action_input() const { return impl_->loaded->previous_action; }
+
 int DrqnModel::input_size() const { return impl_->loaded->parameters.input_size(); }
 int DrqnModel::hidden_size() const { return impl_->loaded->parameters.hidden_size(); }
 int DrqnModel::action_count() const { return impl_->loaded->parameters.action_count(); }
@@ -270,8 +288,12 @@ const std::string& DrqnModel::file_hash() const { return impl_->loaded->hash; }
 std::string DrqnModel::feature_mismatch(const EnvironmentOptions& options) const {
   std::string out;
   const auto now = options.key_values();
+  const auto defaults = EnvironmentOptions{}.key_values();
   for (const char* key : kFeatureKeys) {
     std::string trained = "(absent)";
+    for (const auto& [k, v] : defaults) {
+      if (k == key) trained = v;
+    }
     for (const auto& [k, v] : environment()) {
       if (k == key) trained = v;
     }

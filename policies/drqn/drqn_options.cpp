@@ -28,6 +28,11 @@ std::vector<PolicyParameter> DrqnOptions::parameters() {
       {"eps_decay", T::kNumber, "0.5", "fraction of the episodes over which epsilon falls linearly"},
       {"train_every", T::kInteger, "4", "environment steps per learning step"},
       {"learning_starts", T::kInteger, "2", "episodes in the replay before learning"},
+      {"explore", T::kString, "uniform",
+       "uniform over the feasible actions, or factored: no burn half the time"},
+      {"time_limit", T::kString, "terminal", "the window's end: terminal (no bootstrap) or bootstrap"},
+      {"prev_action", T::kInteger, "0", "1: the previous action as 5 more inputs"},
+      {"replay_unit", T::kString, "episodes", "what `replay` counts: episodes or transitions"},
   };
 }
 
@@ -50,9 +55,27 @@ nlohmann::json drqn::hyperparameters_json(const DrqnOptions& o) {
           {"eps_decay", o.epsilon_decay},
           {"train_every", o.train_every},
           {"learning_starts", o.learning_starts},
+          {"explore", o.factored_exploration ? "factored" : "uniform"},
+          {"time_limit", o.bootstrap_at_time_limit ? "bootstrap" : "terminal"},
+          {"prev_action", o.previous_action_input ? 1 : 0},
+          {"replay_unit", o.replay_in_transitions ? "transitions" : "episodes"},
           {"optimizer", "adam(beta1=0.9,beta2=0.999,eps=1e-8)"},
           {"loss", "huber"}};
 }
+
+namespace {
+
+// A parameter of two values: false for `off`, true for `on`; anything else is an error naming both.
+bool choice(const PolicyConfig& c, const char* name, const char* off, const char* on) {
+  const std::string& value = c.string(name);
+  if (value != off && value != on) {
+    throw std::invalid_argument(std::string("drqn: parameter '") + name + "' must be " + off + " or " + on +
+                                ", got '" + value + "'");
+  }
+  return value == on;
+}
+
+}  // namespace
 
 DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
   DrqnOptions o;
@@ -64,15 +87,8 @@ DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
   o.gamma = c.number("gamma");
   o.unroll = static_cast<int>(c.integer("unroll"));
   o.burn_in = static_cast<int>(c.integer("burn_in"));
-  const std::string& initial = c.string("initial_state");
-  if (initial != "zero" && initial != "stored")
-    throw std::invalid_argument("drqn: parameter 'initial_state' must be zero or stored, got '" + initial +
-                                "'");
-  o.stored_state = initial == "stored";
-  const long long double_dqn = c.integer("double_dqn");
-  if (double_dqn != 0 && double_dqn != 1)
-    throw std::invalid_argument("drqn: parameter 'double_dqn' must be 0 or 1");
-  o.double_dqn = double_dqn == 1;
+  o.stored_state = choice(c, "initial_state", "zero", "stored");
+  o.double_dqn = choice(c, "double_dqn", "0", "1");
   o.huber_delta = c.number("huber");
   o.max_grad_norm = c.number("max_grad_norm");
   o.reward_scale = c.number("reward_scale");
@@ -81,6 +97,10 @@ DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
   o.epsilon_decay = c.number("eps_decay");
   o.train_every = static_cast<int>(c.integer("train_every"));
   o.learning_starts = static_cast<int>(c.integer("learning_starts"));
+  o.factored_exploration = choice(c, "explore", "uniform", "factored");
+  o.bootstrap_at_time_limit = choice(c, "time_limit", "terminal", "bootstrap");
+  o.previous_action_input = choice(c, "prev_action", "0", "1");
+  o.replay_in_transitions = choice(c, "replay_unit", "episodes", "transitions");
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("drqn: " + error);
   return o;

@@ -3,6 +3,7 @@
 
 #include "cambench/policies/drqn.h"
 #include "discrete_actions.h"
+#include "drqn/inputs.h"
 
 namespace cambench {
 
@@ -22,23 +23,35 @@ class DrqnPolicy final : public Policy {
       if (!mismatch.empty())
         throw std::invalid_argument("drqn: model " + path_ + " was trained on other features: " + mismatch);
     }
-    if (info.feature_count != model_.input_size()) {
-      throw std::invalid_argument("drqn: model " + path_ + " takes " + std::to_string(model_.input_size()) +
+    const int extra = model_.previous_action_input() ? drqn::kPreviousActionInputs : 0;
+    if (info.feature_count + extra != model_.input_size()) {
+      throw std::invalid_argument("drqn: model " + path_ + " takes " +
+                                  std::to_string(model_.input_size() - extra) +
                                   " features, this environment gives " + std::to_string(info.feature_count));
     }
     model_.reset_state();
+    previous_ = -1;
   }
   Action act(const Observation& observation) override {
-    const std::vector<float>& q = model_.step(observation.features);
-    return discrete_action(feasible_argmax(q.data(), observation.fuel_left_mps));
+    input_ = observation.features;
+    if (model_.previous_action_input()) drqn::append_previous_action(previous_, &input_);
+    const std::vector<float>& q = model_.step(input_);
+    previous_ = feasible_argmax(q.data(), observation.fuel_left_mps);
+    return discrete_action(previous_);
   }
 
  private:
   DrqnModel model_;
   std::string path_;
+  std::vector<double> input_;
+  int previous_ = -1;
 };
 
 }  // namespace
+
+std::unique_ptr<Policy> drqn_greedy_policy(DrqnModel model, std::string label) {
+  return std::make_unique<DrqnPolicy>(std::move(model), std::move(label));
+}
 
 PolicyInfo drqn_policy_info() {
   std::vector<PolicyParameter> parameters{{"model", PolicyParameter::Type::kFile, "",
@@ -58,7 +71,7 @@ PolicyInfo drqn_policy_info() {
                                         "' is for training; a model's own are in its file");
           }
         }
-        return std::make_unique<DrqnPolicy>(DrqnModel::load(path), path);
+        return drqn_greedy_policy(DrqnModel::load(path), path);
       }};
   info.describe = [](const PolicyConfig& c) -> std::string {
     // The model as the spec names it (the same text wherever the run's folder is), with its contents' hash.

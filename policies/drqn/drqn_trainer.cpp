@@ -22,6 +22,7 @@
 #include "cambench/policies/drqn_model_file.h"
 #include "cambench/policies/episode.h"
 #include "discrete_actions.h"
+#include "drqn/inputs.h"
 
 namespace cambench {
 
@@ -35,14 +36,17 @@ using drqn::MatrixX;
 }  // namespace
 
 std::string drqn_training_header() {
-  return "episode,scenario_id,return,mean_loss,epsilon,steps,learning_steps,wall_s";
+  return "episode,scenario_id,return,mean_loss,epsilon,steps,learning_steps,q_taken,discounted_return,burns,"
+         "dv_mps,wall_s";
 }
 
 std::string drqn_training_line(const DrqnEpisodeRecord& r, bool timings) {
   std::string line =
       std::to_string(r.episode) + "," + csv_field(r.scenario_id) + "," + format_double(r.episode_return) +
       "," + (std::isnan(r.mean_loss) ? std::string() : format_double(r.mean_loss)) + "," +
-      format_double(r.epsilon) + "," + std::to_string(r.steps) + "," + std::to_string(r.learning_steps) + ",";
+      format_double(r.epsilon) + "," + std::to_string(r.steps) + "," + std::to_string(r.learning_steps) +
+      "," + format_double(r.q_taken_mean) + "," + format_double(r.discounted_return_mean) + "," +
+      std::to_string(r.burns) + "," + format_double(r.dv_mps) + ",";
   if (timings) {
     char buffer[32];
     std::snprintf(buffer, sizeof buffer, "%.3f", r.wall_s);
@@ -57,7 +61,8 @@ struct DrqnTrainer::Impl {
   DrqnOptions options;
   std::uint64_t seed;
   int episodes;
-  int input_size = 0;
+  int feature_count = 0;  // the environment's
+  int input_size = 0;     // the network's: the features and, with previous_action_input, 5 more
   LstmQParameters<float> online;
   LstmQParameters<float> target;
   LstmQParameters<float> grads;
@@ -71,19 +76,21 @@ struct DrqnTrainer::Impl {
   long long learning_steps = 0;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
 
-  Impl(std::vector<Scenario> b, EnvironmentOptions env, DrqnOptions o, std::uint64_t s, int n, int inputs)
+  Impl(std::vector<Scenario> b, EnvironmentOptions env, DrqnOptions o, std::uint64_t s, int n, int features,
+       int inputs)
       : bank(std::move(b)),
         environment(std::move(env)),
         options(o),
         seed(s),
         episodes(n),
+        feature_count(features),
         input_size(inputs),
         online(LstmQParameters<float>::initial(inputs, o.hidden, kDiscreteActionCount,
                                                derive_seed(s, 0, seed_purpose::kDrqnInit))),
         target(online),
         grads(LstmQParameters<float>::zeros(inputs, o.hidden, kDiscreteActionCount)),
         adam(online, {o.learning_rate, 0.9, 0.999, 1e-8}),
-        replay(o.replay_episodes),
+        replay(o.replay_episodes, o.replay_in_transitions),
         replay_random(derive_seed(s, 0, seed_purpose::kDrqnReplay)) {}
 
   double epsilon(int episode) const {
@@ -131,8 +138,10 @@ DrqnTrainer::DrqnTrainer(std::vector<Scenario> bank, EnvironmentOptions environm
   if (!options.IsValid(&error)) throw std::invalid_argument("drqn: " + error);
   Environment probe(environment);
   probe.reset(bank.front(), 0);
-  const int inputs = probe.feature_count();
-  impl_ = std::make_unique<Impl>(std::move(bank), std::move(environment), options, seed, episodes, inputs);
+  const int features = probe.feature_count();
+  const int inputs = features + (options.previous_action_input ? drqn::kPreviousActionInputs : 0);
+  impl_ = std::make_unique<Impl>(std::move(bank), std::move(environment), options, seed, episodes, features,
+                                 inputs);
 }
 
 DrqnTrainer::~DrqnTrainer() = default;
@@ -156,10 +165,10 @@ class Learner final : public Policy {
   }
 
   void reset(const EpisodeInfo& info) override {
-    if (info.feature_count != m_.input_size) {
+    if (info.feature_count != m_.feature_count) {
       throw std::invalid_argument("drqn training: scenario '" + info.scenario_id + "' gives " +
                                   std::to_string(info.feature_count) + " features, the first gave " +
-                                  std::to_string(m_.input_size));
+                                  std::to_string(m_.feature_count));
     }
     explore_ = Random(info.seed);
     state_ = LstmState<float>::zeros(m_.options.hidden, 1);
@@ -167,23 +176,30 @@ class Learner final : public Policy {
   }
 
   Action act(const Observation& observation) override {
-    for (int k = 0; k < m_.input_size; ++k)
-      x_(k, 0) = static_cast<float>(observation.features[static_cast<std::size_t>(k)]);
-    observations_.insert(observations_.end(), x_.data(), x_.data() + m_.input_size);
+    store_input(observation.features);
     if (m_.options.stored_state) {
       h_before_.insert(h_before_.end(), state_.h.data(), state_.h.data() + m_.options.hidden);
       c_before_.insert(c_before_.end(), state_.c.data(), state_.c.data() + m_.options.hidden);
     }
     drqn::lstm_step(m_.online, x_, &state_);
     const MatrixX<float> q = drqn::head_forward<float>(m_.online, state_.h);
-    int action = feasible_argmax(q.data(), observation.fuel_left_mps);
-    if (explore_.uniform() < epsilon_) action = feasible_random(explore_, observation.fuel_left_mps);
+    const double fuel = observation.fuel_left_mps;
+    int action = feasible_argmax(q.data(), fuel);
+    if (explore_.uniform() < epsilon_) {
+      action = m_.options.factored_exploration ? feasible_random_factored(explore_, fuel)
+                                               : feasible_random(explore_, fuel);
+    }
+    q_taken_sum_ += q(action, 0);
     stored_.actions.push_back(action);
-    return discrete_action(action);
+    const Action a = discrete_action(action);
+    record_->burns += a.dv_mps.norm() > 0.0;
+    record_->dv_mps += a.dv_mps.norm();
+    return a;
   }
 
-  // After each step: its reward, and a learning step every train_every environment steps.
-  void learn_from(const StepResult& result) {
+  // After each step: its reward, and a learning step every train_every environment steps; after the
+  // last, with time-limit bootstrapping, the observation at the end.
+  void learn_from(const StepResult& result, const Environment& environment) {
     stored_.rewards.push_back(static_cast<float>(result.reward * m_.options.reward_scale));
     record_->episode_return += result.reward;
     ++record_->steps;
@@ -192,32 +208,59 @@ class Learner final : public Policy {
       loss_sum_ += m_.learn();
       ++losses_;
     }
+    if (result.done && m_.options.bootstrap_at_time_limit) {
+      Observation scratch;
+      store_input(observation_for(needs(), environment, &scratch).features);
+      stored_.truncated = true;
+    }
   }
 
-  // The episode for the replay: each decision's observation and a zero one after the end.
+  // The episode for the replay: each decision's input, then the one at the end (zeros for a terminal
+  // end, where nothing bootstraps); the record's diagnostics.
   drqn::StoredEpisode finish() {
     const int steps = record_->steps;
-    observations_.insert(observations_.end(), static_cast<std::size_t>(m_.input_size), 0.0F);
+    if (!stored_.truncated)
+      observations_.insert(observations_.end(), static_cast<std::size_t>(m_.input_size), 0.0F);
     stored_.observations = Eigen::Map<MatrixX<float>>(observations_.data(), m_.input_size, steps + 1);
     if (m_.options.stored_state) {
       stored_.h_before = Eigen::Map<MatrixX<float>>(h_before_.data(), m_.options.hidden, steps);
       stored_.c_before = Eigen::Map<MatrixX<float>>(c_before_.data(), m_.options.hidden, steps);
     }
     record_->mean_loss = losses_ > 0 ? loss_sum_ / losses_ : std::numeric_limits<double>::quiet_NaN();
+    record_->q_taken_mean = q_taken_sum_ / std::max(1, steps);
+    // Each decision's discounted return from then on, in the network's (scaled) reward units.
+    double g = 0.0, g_sum = 0.0;
+    for (int t = steps - 1; t >= 0; --t) {
+      g = stored_.rewards[static_cast<std::size_t>(t)] + m_.options.gamma * g;
+      g_sum += g;
+    }
+    record_->discounted_return_mean = g_sum / std::max(1, steps);
     return std::move(stored_);
   }
 
  private:
+  // The network's input for these features (and the previous action), kept for the replay.
+  void store_input(const std::vector<double>& features) {
+    input_ = features;
+    if (m_.options.previous_action_input)
+      drqn::append_previous_action(stored_.actions.empty() ? -1 : stored_.actions.back(), &input_);
+    for (int k = 0; k < m_.input_size; ++k)
+      x_(k, 0) = static_cast<float>(input_[static_cast<std::size_t>(k)]);
+    observations_.insert(observations_.end(), x_.data(), x_.data() + m_.input_size);
+  }
+
   DrqnTrainer::Impl& m_;
   double epsilon_;
   DrqnEpisodeRecord* record_;
   Random explore_{0};
   LstmState<float> state_;
   MatrixX<float> x_;
+  std::vector<double> input_;
   std::vector<float> observations_, h_before_, c_before_;
   drqn::StoredEpisode stored_;
   double loss_sum_ = 0.0;
   int losses_ = 0;
+  double q_taken_sum_ = 0.0;
 };
 
 }  // namespace
@@ -235,7 +278,9 @@ DrqnEpisodeRecord DrqnTrainer::run_episode() {
   const EpisodeSeeds seeds{derive_seed(m.seed, index, seed_purpose::kDrqnNoise),
                            derive_seed(m.seed, index, seed_purpose::kDrqnExplore)};
   EpisodeHooks hooks;
-  hooks.on_step = [&learner](const StepResult& result) { learner.learn_from(result); };
+  hooks.on_step = [&learner](const StepResult& result, const Environment& environment) {
+    learner.learn_from(result, environment);
+  };
   play_episode(m.environment, learner, scenario, seeds, hooks);
   m.replay.add(learner.finish());
   ++m.done;
@@ -252,6 +297,10 @@ std::string DrqnTrainer::model_json(std::string_view provenance_json) const {
   training["environment_steps"] = m.total_steps;
   training["learning_steps"] = m.learning_steps;
   return drqn::model_file_text(m.online, m.environment.options(), m.options, training.dump());
+}
+
+std::unique_ptr<Policy> DrqnTrainer::greedy_policy() const {
+  return drqn_greedy_policy(DrqnModel::parse(model_json(""), "(training)"), "(the network in training)");
 }
 
 }  // namespace cambench

@@ -6,8 +6,16 @@ namespace cambench::drqn {
 
 void EpisodeReplay::add(StoredEpisode episode) {
   if (episode.size() == 0) return;
+  transitions_ += episode.size();
   episodes_.push_back(std::move(episode));
-  while (static_cast<int>(episodes_.size()) > capacity_) episodes_.pop_front();
+  const auto full = [&] {
+    return count_transitions_ ? transitions_ > capacity_
+                              : static_cast<long long>(episodes_.size()) > capacity_;
+  };
+  while (episodes_.size() > 1 && full()) {
+    transitions_ -= episodes_.front().size();
+    episodes_.pop_front();
+  }
 }
 
 SequenceBatch<float> EpisodeReplay::sample(int batch, int steps, int burn_in, bool stored_state, int hidden,
@@ -50,7 +58,7 @@ SequenceBatch<float> EpisodeReplay::sample(int batch, int steps, int burn_in, bo
       const std::size_t s = static_cast<std::size_t>(t) * batch + j;
       b.actions[s] = e.actions[static_cast<std::size_t>(u)];
       b.rewards[s] = e.rewards[static_cast<std::size_t>(u)];
-      b.terminal[s] = u == length - 1 ? 1 : 0;
+      b.terminal[s] = u == length - 1 && !e.truncated ? 1 : 0;
       b.valid[s] = 1;
     }
   }

@@ -61,6 +61,9 @@ struct EnvironmentOptions {
   double end_margin_s = 600.0;           // encounters just after the window's end still count
   FeatureSet features = FeatureSet::kRelative;
   int feature_slots = 3;  // debris slots of the relative features (most dangerous first)
+  // The relative features' element deviations are |value| / threshold, clipped at this. 10 (1 km of
+  // semi-major axis) is below what the policy's own burns reach (10 m/s along-track: about 19 km).
+  double deviation_clip = 10.0;
   RewardThresholds thresholds;
   double rtol = 1e-12;            // truth propagation
   double prediction_rtol = 1e-9;  // the policies' ConjunctionPredictor
@@ -146,6 +149,8 @@ class Environment {
   // the same seed see the same noise (common random numbers). Throws std::invalid_argument for a
   // scenario the environment cannot run, PropagationError when integration fails.
   void reset(const Scenario& scenario, std::uint64_t episode_seed);
+  // The observation of the current decision; after the last step, that of the window's end (plus
+  // the screening margin), for learners that bootstrap there.
   const Observation& observation() const;
   StepResult step(const Action& action);
   bool done() const;

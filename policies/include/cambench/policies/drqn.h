@@ -36,6 +36,18 @@ struct DrqnOptions {
   double epsilon_decay = 0.5;  // fraction of the episodes over which epsilon falls linearly
   int train_every = 4;         // environment steps per learning step
   int learning_starts = 2;     // episodes in the replay before learning starts
+  // The choices the paper leaves open (issue 14); each default is the behaviour before they existed.
+  // Exploration: uniform over the feasible actions, or factored: "no burn" (any wait) half the time,
+  // else a uniform feasible burn, so that not burning is tried as often as burning.
+  bool factored_exploration = false;
+  // The window's end: a terminal transition (no bootstrap; the reward is complete there), or a time
+  // limit (bootstrap from the observation at the end, as for a truncated episode).
+  bool bootstrap_at_time_limit = false;
+  // The previous action as 5 more inputs (dv R, T, N over 0.1 m/s, wait over 0.1 day, a flag that
+  // there was one): the paper's LSTM tracks "past observations and actions".
+  bool previous_action_input = false;
+  // Replay capacity counted in transitions (the paper's "replay 1000") instead of episodes.
+  bool replay_in_transitions = false;
 
   // The drqn policy's parameters besides `model`, in spec syntax (names as in `drqn(...)`).
   static std::vector<PolicyParameter> parameters();
@@ -52,7 +64,14 @@ struct DrqnEpisodeRecord {
   double epsilon = 0.0;
   int steps = 0;
   long long learning_steps = 0;  // cumulative
-  double wall_s = 0.0;           // since training began
+  // Diagnostics: the online network's Q of the actions taken and the discounted return that followed,
+  // each a mean over the decisions in scaled reward units (Q above the return: overestimation); the
+  // burns and their total delta-v.
+  double q_taken_mean = 0.0;
+  double discounted_return_mean = 0.0;
+  int burns = 0;
+  double dv_mps = 0.0;
+  double wall_s = 0.0;  // since training began
 };
 std::string drqn_training_header();
 std::string drqn_training_line(const DrqnEpisodeRecord& record, bool timings);
@@ -76,6 +95,9 @@ class DrqnTrainer {
   // The model file (design §11) of the online network now: weights, hyperparameters, the feature
   // definition (every environment key) and `provenance` (a JSON object text) under "training".
   std::string model_json(std::string_view provenance_json) const;
+  // The greedy policy of the online network now (a copy of its weights): what the model file would
+  // run as drqn(model=...), for evaluation during training.
+  std::unique_ptr<Policy> greedy_policy() const;
 
   struct Impl;  // the networks, optimiser and replay (drqn_trainer.cpp)
 
@@ -100,6 +122,9 @@ class DrqnModel {
   const std::vector<std::pair<std::string, std::string>>& environment() const;
   // Empty when `options` produce the features this model was trained on, else what differs.
   std::string feature_mismatch(const EnvironmentOptions& options) const;
+  // Whether the network takes the previous action after the environment's features
+  // (DrqnOptions::previous_action_input; its input size is then feature_count + 5).
+  bool previous_action_input() const;
   const std::string& file_hash() const;  // FNV-1a 64 of the file's bytes, hex
 
   void reset_state();
@@ -114,5 +139,7 @@ class DrqnModel {
 };
 
 PolicyInfo drqn_policy_info();
+// The policy drqn(model=...) of a loaded model; `label` names it in errors.
+std::unique_ptr<Policy> drqn_greedy_policy(DrqnModel model, std::string label);
 
 }  // namespace cambench

@@ -35,8 +35,9 @@ const Observation& observation_for(const ObservationNeeds& needs, const Environm
 struct EpisodeHooks {
   // At each decision, with what the policy saw and answered, before the step.
   std::function<void(const Observation&, const Action&, const Environment&)> on_decision;
-  // After each step, with its result.
-  std::function<void(const StepResult&)> on_step;
+  // After each step, with its result (the environment then shows the next observation, or after the
+  // last step that of the window's end).
+  std::function<void(const StepResult&, const Environment&)> on_step;
 };
 
 struct EpisodeSummary {
