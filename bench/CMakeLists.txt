@@ -86,6 +86,9 @@ if(CAMBENCH_BUILD_TESTS)
   add_test(NAME reproduce_quick
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/reproduce_test.sh $<TARGET_FILE:cambench> ${Python3_EXECUTABLE})
   set_tests_properties(reproduce_quick PROPERTIES TIMEOUT 1800 LABELS end-to-end)
+  add_test(NAME analysis_training_diagnostics
+           COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/training_diagnostics_test.sh $<TARGET_FILE:cambench>
+                   ${Python3_EXECUTABLE})
   add_test(NAME analysis_plot_trajectory
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/plot_trajectory_test.sh $<TARGET_FILE:cambench>
                    ${Python3_EXECUTABLE})

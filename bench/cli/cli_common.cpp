@@ -33,6 +33,18 @@ int parse_thread_count(std::string_view text) {
   return static_cast<int>(threads);
 }
 
+std::pair<std::uint64_t, std::uint64_t> parse_seed_range(const std::string& text, std::string_view option) {
+  const auto colon = text.find(':');
+  const std::string first = text.substr(0, colon);
+  const std::string last = colon == std::string::npos ? first : text.substr(colon + 1);
+  const long long a = parse_whole_number(first, option);
+  const long long b = parse_whole_number(last, option);
+  if (a < 0 || b < a) {
+    throw UsageError(std::string(option) + ": expected A:B with 0 <= A <= B, got '" + text + "'");
+  }
+  return {static_cast<std::uint64_t>(a), static_cast<std::uint64_t>(b)};
+}
+
 std::pair<std::string, std::string> split_key_value(std::string_view text, std::string_view option) {
   const auto eq = text.find('=');
   if (eq == std::string_view::npos) {

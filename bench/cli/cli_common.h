@@ -25,6 +25,8 @@ long long parse_whole_number(std::string_view text, std::string_view option);
 // A seed (a whole number >= 0) or a worker-thread count (1..256), or a UsageError naming the option.
 std::uint64_t parse_seed(std::string_view text, std::string_view option = "--seed");
 int parse_thread_count(std::string_view text);
+// Seeds "A:B" (both included) or "A": the first and the last, or a UsageError naming the option.
+std::pair<std::uint64_t, std::uint64_t> parse_seed_range(const std::string& text, std::string_view option);
 // `key=value` split at the first '=', or a UsageError naming the option.
 std::pair<std::string, std::string> split_key_value(std::string_view text, std::string_view option);
 // Exactly `names.size()` comma-separated finite numbers; errors name the option and the field.

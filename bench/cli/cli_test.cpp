@@ -410,7 +410,10 @@ TEST(CliTest, TrainRunAndQValues) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   const std::string training = slurp(a + "/training.csv");
-  EXPECT_EQ(training.rfind("episode,scenario_id,return,mean_loss,epsilon,steps,learning_steps,wall_s\n", 0),
+  EXPECT_EQ(training.rfind(
+                "episode,scenario_id,return,mean_loss,epsilon,steps,learning_steps,q_taken,discounted_return,"
+                "burns,dv_mps,wall_s\n",
+                0),
             0u);
   EXPECT_EQ(std::count(training.begin(), training.end(), '\n'), 7);
   EXPECT_EQ(training, slurp(b + "/training.csv"));
@@ -446,6 +449,50 @@ TEST(CliTest, TrainRunAndQValues) {
   r = run("q-values --model " + a + "/model.json --input " + features);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(features + ":3: 3 fields, the model takes 43 features"), std::string::npos) << r.err;
+}
+
+// Several training seeds (one folder each, seeds.csv) and greedy evaluation while training: seed S of a
+// multi-seed training is the training with --seed S, and evaluating changes nothing of the training.
+TEST(CliTest, TrainOverSeedsWithEvaluation) {
+  const std::string bank = temp_path("seeds_bank") + ".jsonl";
+  const std::string validation = temp_path("seeds_validation") + ".jsonl";
+  ASSERT_EQ(run("generate --count 2 --seed 5 --param window_days=0.2 --out " + bank).exit_code, 0);
+  ASSERT_EQ(run("generate --count 2 --seed 6 --param window_days=0.2 --out " + validation).exit_code, 0);
+  const std::string spec = "'drqn(hidden=8,batch=4,unroll=4,learning_starts=1,train_every=1)'";
+  const std::string common = "train --policy " + spec + " --bank " + bank +
+                             " --episodes 4 --checkpoint-every 0 --no-timings --quiet ";
+  const std::string multi = temp_path("seeds_multi"), single = temp_path("seeds_single");
+  Result r = run(common + "--seeds 3:4 --eval-bank " + validation + " --eval-every 2 --out " + multi +
+                 "/model.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("models in seed-3 .. seed-4/"), std::string::npos) << r.err;
+  r = run(common + "--seed 4 --out " + single + "/model.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(slurp(multi + "/seed-4/training.csv"), slurp(single + "/training.csv"));
+  EXPECT_EQ(weights_of(slurp(multi + "/seed-4/model.json")), weights_of(slurp(single + "/model.json")));
+  EXPECT_FALSE(std::filesystem::exists(multi + "/model.json"));
+  const std::string seeds = slurp(multi + "/seeds.csv");
+  EXPECT_EQ(seeds.rfind("point,seed,model,final_return,final_loss,wall_s\n0,3,seed-3/model.json,", 0), 0u)
+      << seeds;
+  EXPECT_EQ(std::count(seeds.begin(), seeds.end(), '\n'), 3);
+  // Evaluations before training and after episodes 2 and 4, on the 2 validation scenarios.
+  const std::string eval = slurp(multi + "/seed-3/eval.csv");
+  EXPECT_EQ(
+      eval.rfind(
+          "episode,return_mean,collision_rate,thresholds_met_rate,no_burn_rate,dv_mean_mps,da_mean_m\n0,", 0),
+      0u)
+      << eval;
+  EXPECT_EQ(std::count(eval.begin(), eval.end(), '\n'), 4);
+  EXPECT_NE(eval.find("\n4,"), std::string::npos);
+  const std::string actions = slurp(multi + "/seed-3/eval_actions.csv");
+  EXPECT_EQ(actions.rfind("episode,action,dv_r_mps,dv_t_mps,dv_n_mps,wait_days,decisions\n0,", 0), 0u)
+      << actions;
+  EXPECT_FALSE(std::filesystem::exists(multi + "/seed-3/eval.csv.partial"));
+  // Bad combinations are usage errors.
+  EXPECT_EQ(run(common + "--seeds 4:3 --out " + multi + "/m.json").exit_code, 2);
+  EXPECT_EQ(run(common + "--seed 1 --seeds 1:2 --out " + multi + "/m.json").exit_code, 2);
+  EXPECT_EQ(run(common + "--eval-bank " + validation + " --out " + multi + "/m.json").exit_code, 2);
+  EXPECT_EQ(run(common + "--eval-every 2 --out " + multi + "/m.json").exit_code, 2);
 }
 
 TEST(CliTest, TrainRefusesBadInputAndSweeps) {

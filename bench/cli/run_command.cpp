@@ -30,14 +30,7 @@ int run_run(const RunArgs& args, const std::string& command_line) {
   o.bank_path = args.bank;
   o.policies = args.policies;
   o.plugins = args.plugins;
-  const auto colon = args.seeds.find(':');
-  const std::string first = args.seeds.substr(0, colon);
-  const std::string last = colon == std::string::npos ? first : args.seeds.substr(colon + 1);
-  const long long a = parse_whole_number(first, "--seeds");
-  const long long b = parse_whole_number(last, "--seeds");
-  if (a < 0 || b < a) throw UsageError("--seeds: expected A:B with 0 <= A <= B, got '" + args.seeds + "'");
-  o.first_seed = static_cast<std::uint64_t>(a);
-  o.last_seed = static_cast<std::uint64_t>(b);
+  std::tie(o.first_seed, o.last_seed) = parse_seed_range(args.seeds, "--seeds");
   o.out_dir = args.out;
   const RunReport report = run_benchmark(o);
   std::cerr << "cambench run: " << report.episodes << " episode(s) in " << args.out << "/episodes.csv";

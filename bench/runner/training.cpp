@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cambench/core/files.h"
 #include "cambench/core/format.h"
@@ -15,6 +17,7 @@
 #include "cambench/core/random.h"
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/drqn.h"
+#include "cambench/policies/episode.h"
 #include "cambench/scenarios/scenario.h"
 #include "progress.h"
 #include "provenance.h"
@@ -29,9 +32,10 @@ namespace {
 struct Job {
   Spec spec;  // canonical drqn spec
   DrqnOptions options;
-  fs::path model_path;
-  fs::path training_csv;
-  fs::path checkpoints;
+  std::uint64_t seed = 0;
+  fs::path model_path;    // training.csv, eval.csv and checkpoints/ beside it
+  std::size_t point = 0;  // in the grid
+  fs::path dir() const { return model_path.parent_path().empty() ? fs::path(".") : model_path.parent_path(); }
 };
 
 struct Shared {
@@ -39,7 +43,70 @@ struct Shared {
   const std::vector<Scenario>& bank;
   const EnvironmentOptions& environment;
   std::string bank_hash;
+  std::vector<Scenario> eval_bank;  // empty: no evaluation
 };
+
+// A CSV written row by row as NAME.partial and renamed when complete.
+class PartialCsv {
+ public:
+  PartialCsv(fs::path path, const std::string& header)
+      : path_(std::move(path)), partial_(path_.string() + ".partial") {
+    out_.open(partial_, std::ios::binary | std::ios::trunc);
+    write(header);
+  }
+  void write(const std::string& line) {
+    out_ << line << "\n";
+    out_.flush();
+    if (!out_) throw std::runtime_error(partial_.string() + ": cannot be written");
+  }
+  void finish() {
+    out_.close();
+    fs::rename(partial_, path_);
+  }
+
+ private:
+  fs::path path_, partial_;
+  std::ofstream out_;
+};
+
+// The greedy network after `episode` training episodes on every scenario of the evaluation bank: a
+// row of eval.csv, and the actions it chose, counted, as rows of eval_actions.csv.
+void evaluate(const Shared& s, const DrqnTrainer& trainer, int episode, PartialCsv* eval,
+              PartialCsv* actions) {
+  std::map<int, long> counts;  // action index -> decisions
+  double ret = 0.0, dv = 0.0, da = 0.0;
+  int collisions = 0, met = 0, no_burn = 0;
+  for (const Scenario& scenario : s.eval_bank) {
+    Environment env(s.environment);
+    std::unique_ptr<Policy> policy = trainer.greedy_policy();
+    EpisodeHooks hooks;
+    hooks.on_decision = [&](const Observation&, const Action& a, const Environment&) {
+      for (int k = 0; k < kDiscreteActionCount; ++k) {
+        const Action g = discrete_action(k);
+        if (g.dv_mps == a.dv_mps && g.wait_s == a.wait_s) ++counts[k];
+      }
+    };
+    const EpisodeOutcome& out =
+        *play_episode(env, *policy, scenario, EpisodeSeeds::for_scenario(scenario.id, s.o.eval_seed), hooks)
+             .outcome;
+    ret += out.reward.total;
+    collisions += out.collision;
+    met += out.reward.thresholds_met;
+    no_burn += out.n_burns == 0;
+    dv += out.dv_mps;
+    da += out.values[static_cast<std::size_t>(RewardComponent::kA)];
+  }
+  const double n = static_cast<double>(s.eval_bank.size());
+  eval->write(std::to_string(episode) + "," + format_double(ret / n) + "," + format_double(collisions / n) +
+              "," + format_double(met / n) + "," + format_double(no_burn / n) + "," + format_double(dv / n) +
+              "," + format_double(da / n));
+  for (const auto& [a, count] : counts) {
+    const Action g = discrete_action(a);
+    actions->write(std::to_string(episode) + "," + std::to_string(a) + "," + format_double(g.dv_mps.x()) +
+                   "," + format_double(g.dv_mps.y()) + "," + format_double(g.dv_mps.z()) + "," +
+                   format_double(g.wait_s / 86400.0) + "," + std::to_string(count));
+  }
+}
 
 std::string provenance_text(const Shared& s, const Job& job) {
   nlohmann::ordered_json j = provenance_record("cambench.training/1", s.o.build, s.o.command_line);
@@ -50,35 +117,43 @@ std::string provenance_text(const Shared& s, const Job& job) {
   return j.dump();
 }
 
-// Trains one configuration; returns its rows.
+// Trains one configuration with one seed; returns its rows.
 std::vector<DrqnEpisodeRecord> train_one(const Shared& s, const Job& job, Progress* progress,
                                          std::mutex* progress_mutex, long* progress_done) {
-  DrqnTrainer trainer(s.bank, s.environment, job.options, s.o.seed, s.o.episodes);
+  DrqnTrainer trainer(s.bank, s.environment, job.options, job.seed, s.o.episodes);
   const std::string provenance = provenance_text(s, job);
-  const fs::path partial = job.training_csv.string() + ".partial";
-  std::ofstream csv(partial, std::ios::binary | std::ios::trunc);
-  if (!csv) throw std::runtime_error(partial.string() + ": cannot be written");
-  csv << drqn_training_header() << "\n";
+  PartialCsv csv(job.dir() / "training.csv", drqn_training_header());
+  std::optional<PartialCsv> eval, actions;
+  if (!s.eval_bank.empty()) {
+    eval.emplace(job.dir() / "eval.csv",
+                 "episode,return_mean,collision_rate,thresholds_met_rate,no_burn_rate,dv_mean_mps,da_mean_m");
+    actions.emplace(job.dir() / "eval_actions.csv",
+                    "episode,action,dv_r_mps,dv_t_mps,dv_n_mps,wait_days,decisions");
+    evaluate(s, trainer, 0, &*eval, &*actions);
+  }
   std::vector<DrqnEpisodeRecord> rows;
   for (int e = 0; e < s.o.episodes; ++e) {
     rows.push_back(trainer.run_episode());
-    csv << drqn_training_line(rows.back(), s.o.timings) << "\n";
-    csv.flush();
-    if (!csv) throw std::runtime_error(partial.string() + ": cannot be written");
+    csv.write(drqn_training_line(rows.back(), s.o.timings));
     if (s.o.checkpoint_every > 0 && (e + 1) % s.o.checkpoint_every == 0 && e + 1 < s.o.episodes) {
-      fs::create_directories(job.checkpoints);
+      fs::create_directories(job.dir() / "checkpoints");
       char name[32];
       std::snprintf(name, sizeof name, "episode-%06d.json", e + 1);
-      write_file_atomically(job.checkpoints / name, trainer.model_json(provenance));
+      write_file_atomically(job.dir() / "checkpoints" / name, trainer.model_json(provenance));
     }
+    if (eval && ((e + 1) % s.o.eval_every == 0 || e + 1 == s.o.episodes))
+      evaluate(s, trainer, e + 1, &*eval, &*actions);
     if (progress) {
       const std::lock_guard<std::mutex> lock(*progress_mutex);
       progress->update(++*progress_done);
     }
   }
-  csv.close();
+  if (eval) {
+    eval->finish();
+    actions->finish();
+  }
+  csv.finish();
   write_file_atomically(job.model_path, trainer.model_json(provenance));
-  fs::rename(partial, job.training_csv);
   return rows;
 }
 
@@ -166,16 +241,22 @@ std::pair<Spec, DrqnOptions> configure_drqn(const std::string& spec_text) {
   }
 }
 
-// One training, or one per grid point under sweep/K/ beside the model.
+// One training per grid point (under sweep/K/ beside the model; or the model itself without a grid)
+// and training seed (under seed-S/ when there are several).
 std::vector<Job> plan_jobs(const TrainOptions& o, const fs::path& model, const Grid& grid) {
   const auto [base, base_options] = configure_drqn(o.policy);
   const fs::path dir = model.parent_path().empty() ? fs::path(".") : model.parent_path();
-  if (grid.empty()) return {{base, base_options, model, dir / "training.csv", dir / "checkpoints"}};
+  const Grid points = grid.empty() ? Grid{{}} : grid;
   std::vector<Job> jobs;
-  for (std::size_t k = 0; k < grid.size(); ++k) {
-    const auto [spec, options] = configure_drqn(with_overrides(base, grid[k]).to_string());
-    const fs::path point = dir / "sweep" / std::to_string(k);
-    jobs.push_back({spec, options, point / "model.json", point / "training.csv", point / "checkpoints"});
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto [spec, options] = grid.empty() ? std::make_pair(base, base_options)
+                                              : configure_drqn(with_overrides(base, grid[k]).to_string());
+    const fs::path point = grid.empty() ? dir : dir / "sweep" / std::to_string(k);
+    for (int j = 0; j < o.seeds; ++j) {
+      const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(j);
+      const fs::path folder = o.seeds > 1 ? point / ("seed-" + std::to_string(seed)) : point;
+      jobs.push_back({spec, options, seed, grid.empty() && o.seeds == 1 ? model : folder / "model.json", k});
+    }
   }
   return jobs;
 }
@@ -197,8 +278,32 @@ std::vector<std::vector<DrqnEpisodeRecord>> train_all(const Shared& shared, cons
   return results;
 }
 
-// sweep.csv, one row per grid point, and the best point's model and training.csv as the result (the
-// best final return wins, the first among ties).
+// The wall time as sweep.csv and seeds.csv write it (empty without timings).
+std::string wall_text(bool timings, double wall_s) {
+  if (!timings) return {};
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f", wall_s);
+  return buffer;
+}
+
+// seeds.csv beside the model with several seeds: one row per job of one grid point.
+void report_seeds(const TrainOptions& o, const std::vector<Job>& jobs,
+                  const std::vector<std::vector<DrqnEpisodeRecord>>& results,
+                  const std::vector<double>& walls, const fs::path& dir) {
+  std::string csv = "point,seed,model,final_return,final_loss,wall_s\n";
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    const auto [ret, loss] = final_means(results[k]);
+    csv += std::to_string(jobs[k].point) + "," + std::to_string(jobs[k].seed) + "," +
+           csv_field(fs::relative(jobs[k].model_path, dir).string()) + "," + format_double(ret) + "," +
+           (std::isnan(loss) ? std::string() : format_double(loss)) + "," + wall_text(o.timings, walls[k]) +
+           "\n";
+  }
+  write_file_atomically(dir / "seeds.csv", csv);
+}
+
+// sweep.csv, one row per grid point (its seeds' mean final return and loss, their total wall time);
+// with one seed the best point's model and training.csv become the result (the best final return
+// wins, the first among ties).
 void report_sweep(const TrainOptions& o, const Grid& grid, const std::vector<Job>& jobs,
                   const std::vector<std::vector<DrqnEpisodeRecord>>& results,
                   const std::vector<double>& walls, const fs::path& model, TrainReport* report) {
@@ -210,12 +315,23 @@ void report_sweep(const TrainOptions& o, const Grid& grid, const std::vector<Job
     csv += ',';
     csv += text;
   };
-  for (std::size_t k = 0; k < jobs.size(); ++k) {
+  for (std::size_t k = 0; k < grid.size(); ++k) {
     SweepPoint p;
     p.values = grid[k];
-    p.policy = jobs[k].spec.to_string();
-    std::tie(p.final_return, p.final_loss) = final_means(results[k]);
-    p.wall_s = walls[k];
+    double loss_sum = 0.0;
+    int losses = 0;
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      if (jobs[j].point != k) continue;
+      p.policy = jobs[j].spec.to_string();
+      const auto [ret, loss] = final_means(results[j]);
+      p.final_return += ret / o.seeds;
+      if (!std::isnan(loss)) {
+        loss_sum += loss;
+        ++losses;
+      }
+      p.wall_s += walls[j];
+    }
+    p.final_loss = losses ? loss_sum / losses : std::numeric_limits<double>::quiet_NaN();
     if (report->best < 0 ||
         p.final_return > report->sweep[static_cast<std::size_t>(report->best)].final_return)
       report->best = static_cast<int>(k);
@@ -224,21 +340,17 @@ void report_sweep(const TrainOptions& o, const Grid& grid, const std::vector<Job
     field(csv_field(p.policy));
     field(format_double(p.final_return));
     field(std::isnan(p.final_loss) ? std::string() : format_double(p.final_loss));
-    csv += ',';
-    if (o.timings) {
-      char buffer[32];
-      std::snprintf(buffer, sizeof buffer, "%.3f", p.wall_s);
-      csv += buffer;
-    }
+    field(wall_text(o.timings, p.wall_s));
     csv += "\n";
     report->sweep.push_back(std::move(p));
   }
   const fs::path dir = model.parent_path().empty() ? fs::path(".") : model.parent_path();
   write_file_atomically(dir / "sweep.csv", csv);
+  report->final_return = report->sweep[static_cast<std::size_t>(report->best)].final_return;
+  if (o.seeds > 1) return;  // several models a point: nothing to copy
   const Job& best = jobs[static_cast<std::size_t>(report->best)];
   write_file_atomically(model, read_file(best.model_path));
-  write_file_atomically(dir / "training.csv", read_file(best.training_csv));
-  report->final_return = report->sweep[static_cast<std::size_t>(report->best)].final_return;
+  write_file_atomically(dir / "training.csv", read_file(best.dir() / "training.csv"));
 }
 
 }  // namespace
@@ -247,6 +359,10 @@ TrainReport run_training(const TrainOptions& o) {
   if (o.episodes < 1) throw UsageError("--episodes: must be at least 1");
   if (o.model_path.empty()) throw UsageError("--out: a model file is needed");
   if (o.threads < 1) throw UsageError("--threads: must be at least 1");
+  if (o.seeds < 1 || o.seeds > 1000) throw UsageError("--seeds: between 1 and 1000 training seeds");
+  if (o.eval_bank_path.empty() != (o.eval_every == 0))
+    throw UsageError("--eval-bank and --eval-every go together (every K >= 1 episodes)");
+  if (o.eval_every < 0) throw UsageError("--eval-every: must be positive");
   const fs::path model = in_base(o, o.model_path);
   const Grid grid = o.sweep.empty() ? Grid{} : parse_sweep(o.sweep);
   const std::vector<Job> jobs = plan_jobs(o, model, grid);
@@ -257,15 +373,21 @@ TrainReport run_training(const TrainOptions& o) {
   for (const Job& job : jobs)
     fs::create_directories(job.model_path.parent_path().empty() ? "." : job.model_path.parent_path());
 
-  const Shared shared{o, bank, environment, hex64(fnv1a64(bank_bytes))};
+  Shared shared{o, bank, environment, hex64(fnv1a64(bank_bytes)), {}};
+  if (!o.eval_bank_path.empty()) {
+    shared.eval_bank = read_bank(in_base(o, o.eval_bank_path).string());
+    if (shared.eval_bank.empty()) throw UsageError("--eval-bank: " + o.eval_bank_path + " holds no scenario");
+  }
   std::vector<double> walls;
   const std::vector<std::vector<DrqnEpisodeRecord>> results = train_all(shared, jobs, &walls);
   TrainReport report;
   report.episodes = o.episodes;
-  if (grid.empty()) {
-    report.final_return = final_means(results[0]).first;
-  } else {
+  const fs::path dir = model.parent_path().empty() ? fs::path(".") : model.parent_path();
+  if (o.seeds > 1) report_seeds(o, jobs, results, walls, dir);
+  if (!grid.empty()) {
     report_sweep(o, grid, jobs, results, walls, model, &report);
+  } else {
+    for (const auto& rows : results) report.final_return += final_means(rows).first / o.seeds;
   }
   return report;
 }

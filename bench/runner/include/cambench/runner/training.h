@@ -19,10 +19,18 @@ struct TrainOptions : JobOptions {
   std::string bank_path;
   int episodes = 200;
   std::uint64_t seed = 0;
+  // Training seeds seed .. seed + seeds - 1, one model each in seed-S/ beside MODEL.json's name.
+  int seeds = 1;
   std::string model_path;     // MODEL.json; training.csv, checkpoints/ and sweep/ go beside it
   int checkpoint_every = 50;  // episodes; 0: none
   // Grid search: "key=v1,v2;key2=w1,w2" over drqn parameters (every combination).
   std::string sweep;
+  // Greedy evaluation while training: every `eval_every` episodes (and before the first) on each
+  // scenario of this bank, with the run's seeds for `eval_seed`: eval.csv and eval_actions.csv beside
+  // training.csv. Empty: none.
+  std::string eval_bank_path;
+  int eval_every = 0;
+  std::uint64_t eval_seed = 0;
 };
 
 struct SweepPoint {
