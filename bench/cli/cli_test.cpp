@@ -488,6 +488,14 @@ TEST(CliTest, TrainOverSeedsWithEvaluation) {
   EXPECT_EQ(actions.rfind("episode,action,dv_r_mps,dv_t_mps,dv_n_mps,wait_days,decisions\n0,", 0), 0u)
       << actions;
   EXPECT_FALSE(std::filesystem::exists(multi + "/seed-3/eval.csv.partial"));
+  // Both models in one run: one configuration row over them.
+  const std::string run_dir = temp_path("seeds_run");
+  r = run("run --bank " + validation + " --policy 'drqn(model=" + multi +
+          "/seed-3/model.json)' --policy 'drqn(model=" + multi + "/seed-4/model.json)' --quiet --out " +
+          run_dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string configurations = slurp(run_dir + "/configurations.csv");
+  EXPECT_NE(configurations.find("/seed-*/model.json),2,4,"), std::string::npos) << configurations;
   // Bad combinations are usage errors.
   EXPECT_EQ(run(common + "--seeds 4:3 --out " + multi + "/m.json").exit_code, 2);
   EXPECT_EQ(run(common + "--seed 1 --seeds 1:2 --out " + multi + "/m.json").exit_code, 2);

@@ -1,6 +1,9 @@
 #include "reports.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+#include <regex>
 #include <utility>
 
 #include "cambench/core/format.h"
@@ -146,6 +149,128 @@ std::string pairwise_csv(const std::vector<EpisodeRow>& rows, const std::vector<
     }
   }
   return out;
+}
+
+std::string configuration_of(const std::string& policy) {
+  static const std::regex seed_part("seed-[0-9]+");
+  return std::regex_replace(policy, seed_part, "seed-*");
+}
+
+namespace {
+
+// One configuration's episodes: by model (its policies) and scenario, each cell the episodes of the
+// scenario's seeds.
+struct Crossed {
+  std::vector<std::string> models;
+  std::vector<std::vector<std::vector<const EpisodeRow*>>> cells;  // [model][scenario]
+
+  // The episodes of the drawn models and scenarios.
+  std::vector<const EpisodeRow*> pick(const std::vector<int>& m, const std::vector<int>& s) const {
+    std::vector<const EpisodeRow*> out;
+    for (int a : m) {
+      for (int b : s) {
+        const auto& cell = cells[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)];
+        out.insert(out.end(), cell.begin(), cell.end());
+      }
+    }
+    return out;
+  }
+};
+
+Crossed crossed_table(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& models) {
+  Crossed c;
+  c.models = models;
+  std::map<std::string, std::map<std::string, std::vector<const EpisodeRow*>>>
+      by;  // scenario -> model -> rows
+  std::vector<std::string> scenario_order;
+  for (const EpisodeRow& r : rows) {
+    if (!r.ok || std::find(models.begin(), models.end(), r.policy) == models.end()) continue;
+    if (!by.count(r.scenario_id)) scenario_order.push_back(r.scenario_id);
+    by[r.scenario_id][r.policy].push_back(&r);
+  }
+  c.cells.assign(models.size(), {});
+  for (const std::string& s : scenario_order) {
+    if (by[s].size() != models.size()) continue;  // not run by every model
+    for (std::size_t m = 0; m < models.size(); ++m) c.cells[m].push_back(by[s][models[m]]);
+  }
+  return c;
+}
+
+double mean_return(const std::vector<const EpisodeRow*>& episodes) {
+  double sum = 0.0;
+  for (const EpisodeRow* r : episodes) sum += r->return_value;
+  return episodes.empty() ? NAN : sum / static_cast<double>(episodes.size());
+}
+
+double iqm_return(const std::vector<const EpisodeRow*>& episodes) {
+  std::vector<double> v;
+  v.reserve(episodes.size());
+  for (const EpisodeRow* r : episodes) v.push_back(r->return_value);
+  return interquartile_mean(v);
+}
+
+std::string configuration_line(const std::string& label, const Crossed& c,
+                               const BootstrapOptions& bootstrap) {
+  const int models = static_cast<int>(c.models.size());
+  const int scenarios = c.cells.empty() ? 0 : static_cast<int>(c.cells[0].size());
+  std::vector<int> all_models(static_cast<std::size_t>(models)),
+      all_scenarios(static_cast<std::size_t>(scenarios));
+  for (int k = 0; k < models; ++k) all_models[static_cast<std::size_t>(k)] = k;
+  for (int k = 0; k < scenarios; ++k) all_scenarios[static_cast<std::size_t>(k)] = k;
+  const std::vector<const EpisodeRow*> episodes = c.pick(all_models, all_scenarios);
+  const auto ci = [&](double (*statistic)(const std::vector<const EpisodeRow*>&)) {
+    return crossed_bootstrap_interval(
+        models, scenarios,
+        [&](const std::vector<int>& m, const std::vector<int>& s) { return statistic(c.pick(m, s)); },
+        bootstrap);
+  };
+  const Interval mean_ci = ci(&mean_return), iqm_ci = ci(&iqm_return);
+  double collisions = 0, met = 0, no_burn = 0, dv = 0, da = 0;
+  for (const EpisodeRow* r : episodes) {
+    collisions += r->collision;
+    met += r->thresholds_met;
+    no_burn += r->n_burns == 0;
+    dv += r->dv_mps;
+    da += r->da_m;
+  }
+  std::vector<double> model_means;
+  for (int k = 0; k < models; ++k) model_means.push_back(mean_return(c.pick({k}, all_scenarios)));
+  double sd = 0.0;
+  const double mm = mean(model_means);
+  for (double x : model_means) sd += (x - mm) * (x - mm);
+  sd = models > 1 ? std::sqrt(sd / (models - 1)) : NAN;
+  const double n = static_cast<double>(episodes.size());
+  return csv_field(label) + "," + std::to_string(models) + "," + std::to_string(episodes.size()) + "," +
+         field(mean_return(episodes)) + "," + field(mean_ci.low) + "," + field(mean_ci.high) + "," +
+         field(iqm_return(episodes)) + "," + field(iqm_ci.low) + "," + field(iqm_ci.high) + "," +
+         field(collisions / n) + "," + field(met / n) + "," + field(no_burn / n) + "," + field(dv / n) + "," +
+         field(da / n) + "," + field(sd) + "\n";
+}
+
+}  // namespace
+
+std::string configurations_csv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& policies,
+                               const BootstrapOptions& bootstrap) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups;  // in the policies' order
+  for (const std::string& p : policies) {
+    const std::string label = configuration_of(p);
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == label; });
+    if (it == groups.end()) {
+      groups.push_back({label, {p}});
+    } else {
+      it->second.push_back(p);
+    }
+  }
+  std::string out;
+  for (const auto& [label, models] : groups) {
+    if (models.size() < 2) continue;
+    out += configuration_line(label, crossed_table(rows, models), bootstrap);
+  }
+  if (out.empty()) return out;
+  return "configuration,models,n,return_mean,return_mean_ci_low,return_mean_ci_high,return_iqm,"
+         "return_iqm_ci_low,return_iqm_ci_high,collision_rate,thresholds_met_rate,no_burn_rate,dv_mean_mps,"
+         "abs_da_mean_m,model_return_sd\n" +
+         out;
 }
 
 }  // namespace cambench

@@ -22,4 +22,15 @@ std::string summary_csv(const std::vector<EpisodeRow>& rows, const std::vector<s
 std::string pairwise_csv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& policies,
                          const BootstrapOptions& bootstrap = {});
 
+// A configuration trained with several seeds is one row: policies whose specs differ only in a
+// `seed-N` part of a path (`drqn(model=cfg/seed-3/model.json)`) are its models, and the row's label has
+// `seed-*` there. Per configuration: models, episodes; mean and IQM return with 95 % intervals of the
+// crossed bootstrap over models and scenarios; collision, thresholds-met and no-burn shares; mean dv,
+// |da|; the standard deviation across models of their mean returns. Only scenarios every model ran
+// enter. Empty (no header) when no configuration has two models or more.
+std::string configurations_csv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& policies,
+                               const BootstrapOptions& bootstrap = {});
+// The configuration label of a policy spec (`seed-*` for `seed-N`), or the spec itself.
+std::string configuration_of(const std::string& policy);
+
 }  // namespace cambench

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace cambench {
 namespace {
 
@@ -118,6 +120,62 @@ TEST(ReportsTest, IntervalsBracketTheEstimates) {
   EXPECT_LT(iqm_lo, iqm);
   EXPECT_GT(iqm_hi, iqm);
   EXPECT_EQ(fields[10], "0.3333333333333333");
+}
+
+// Configurations trained with several seeds: their models grouped by the seed-N part of the spec, the
+// statistics over all their episodes, intervals from the crossed bootstrap.
+TEST(ConfigurationsTest, SeedsOfAConfigurationAreOneRow) {
+  EXPECT_EQ(configuration_of("drqn(model=runs/a/seed-12/model.json)"),
+            "drqn(model=runs/a/seed-*/model.json)");
+  EXPECT_EQ(configuration_of("noop"), "noop");
+  std::vector<EpisodeRow> rows;
+  std::vector<std::string> policies{"noop"};
+  // Three models of one configuration, 4 scenarios x 2 seeds; model k's returns are -10 (k + 1) on
+  // scenario 0 and -1 elsewhere; model 2 burned nothing anywhere.
+  for (int k = 0; k < 3; ++k) {
+    const std::string policy = "drqn(model=a/seed-" + std::to_string(k) + "/model.json)";
+    policies.push_back(policy);
+    for (int s = 0; s < 4; ++s) {
+      for (std::uint64_t seed = 0; seed < 2; ++seed) {
+        EpisodeRow r = ok_row(policy, "sc" + std::to_string(s), seed, s == 0 ? -10.0 * (k + 1) : -1.0, false);
+        if (k == 2) r.n_burns = 0;
+        rows.push_back(r);
+      }
+    }
+  }
+  for (int s = 0; s < 4; ++s) rows.push_back(ok_row("noop", "sc" + std::to_string(s), 0, -5.0, true));
+  const std::string csv = configurations_csv(rows, policies);
+  ASSERT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2)
+      << csv;  // header, one configuration (noop alone is not)
+  const std::vector<std::string> f =
+      split_csv_line(csv.substr(csv.find('\n') + 1, csv.rfind('\n') - csv.find('\n') - 1));
+  ASSERT_EQ(f.size(), 15U);
+  EXPECT_EQ(f[0], "drqn(model=a/seed-*/model.json)");
+  EXPECT_EQ(f[1], "3");
+  EXPECT_EQ(f[2], "24");
+  // Mean: (2 x (-10 - 20 - 30) + 18 x -1) / 24 = -138 / 24.
+  EXPECT_DOUBLE_EQ(std::stod(f[3]), -138.0 / 24.0);
+  const double low = std::stod(f[4]), high = std::stod(f[5]);
+  EXPECT_LT(low, -138.0 / 24.0);
+  EXPECT_GT(high, -138.0 / 24.0);
+  EXPECT_GE(low, -30.0);  // no resample is worse than every episode at model 3's -30 on scenario 0
+  EXPECT_LE(high, -1.0);
+  EXPECT_DOUBLE_EQ(std::stod(f[11]), 8.0 / 24.0);  // no-burn share: model 2's 8 episodes
+  // Per-model mean returns -3.25, -5.75, -8.25: their standard deviation is 2.5.
+  EXPECT_NEAR(std::stod(f[14]), 2.5, 1e-12);
+  // Identical models: the interval comes from the scenarios alone, and the spread across models is 0.
+  std::vector<EpisodeRow> same;
+  for (const EpisodeRow& r : rows) {
+    if (r.policy == "noop") continue;
+    EpisodeRow c = r;
+    c.return_value = r.scenario_id == "sc0" ? -20.0 : -1.0;
+    same.push_back(c);
+  }
+  const std::string same_csv = configurations_csv(same, policies);
+  const std::vector<std::string> g = split_csv_line(
+      same_csv.substr(same_csv.find('\n') + 1, same_csv.rfind('\n') - same_csv.find('\n') - 1));
+  EXPECT_EQ(g[14], "0");
+  EXPECT_EQ(configurations_csv(rows, {"noop", "drqn(model=a/seed-0/model.json)"}), "");  // one model: no row
 }
 
 }  // namespace

@@ -156,6 +156,9 @@ void write_reports(const RunOptions& o, const RunPlan& plan, const fs::path& dir
                    const std::vector<EpisodeRow>& rows) {
   write_file_atomically(dir / "summary.csv", summary_csv(rows, plan.policies, o.bootstrap));
   write_file_atomically(dir / "pairwise.csv", pairwise_csv(rows, plan.policies, o.bootstrap));
+  // Configurations trained with several seeds, when the policies hold any (seed-N in their specs).
+  const std::string configurations = configurations_csv(rows, plan.policies, o.bootstrap);
+  if (!configurations.empty()) write_file_atomically(dir / "configurations.csv", configurations);
   Json j = provenance_record("cambench.provenance/1", o.build, o.command_line);
   j["bank_path"] = o.bank_path;
   j["run"] = plan.fingerprint;

@@ -88,4 +88,22 @@ Interval bootstrap_interval(const std::vector<int>& group_sizes,
   return {quantile(estimates, tail), quantile(std::move(estimates), 1.0 - tail)};
 }
 
+Interval crossed_bootstrap_interval(
+    int models, int scenarios,
+    const std::function<double(const std::vector<int>& models, const std::vector<int>& scenarios)>& statistic,
+    const BootstrapOptions& options) {
+  if (models == 0 || scenarios == 0) return {kNaN, kNaN};
+  Random rng(options.seed);
+  std::vector<double> estimates;
+  estimates.reserve(static_cast<std::size_t>(options.resamples));
+  std::vector<int> m(static_cast<std::size_t>(models)), s(static_cast<std::size_t>(scenarios));
+  for (int r = 0; r < options.resamples; ++r) {
+    for (int& k : m) k = uniform_index(rng, models);
+    for (int& k : s) k = uniform_index(rng, scenarios);
+    estimates.push_back(statistic(m, s));
+  }
+  const double tail = (1.0 - options.level) / 2.0;
+  return {quantile(estimates, tail), quantile(std::move(estimates), 1.0 - tail)};
+}
+
 }  // namespace cambench

@@ -53,4 +53,13 @@ Interval bootstrap_interval(const std::vector<int>& group_sizes,
                             const std::function<double(const std::vector<Pick>&)>& statistic,
                             const BootstrapOptions& options = {});
 
+// A crossed bootstrap (Owen's "pigeonhole" bootstrap) for results of several trained models on the same
+// scenarios: each resample draws `models` models and `scenarios` scenarios with replacement,
+// independently, and `statistic` is applied to the drawn indices (a scenario's seeds stay together).
+// Both sources of variation enter the interval: training seeds, and the bank's sample of scenarios.
+Interval crossed_bootstrap_interval(
+    int models, int scenarios,
+    const std::function<double(const std::vector<int>& models, const std::vector<int>& scenarios)>& statistic,
+    const BootstrapOptions& options = {});
+
 }  // namespace cambench
