@@ -7,9 +7,9 @@
 
 namespace cambench {
 
-// Calls work(k) once for every k in [0, count), on up to `threads` threads (the calling one
-// included), in no fixed order. After a failure no further item is started; the first exception is
-// rethrown once every thread has stopped.
+// Calls work(k) once for every k in [0, count), on up to `threads` worker threads while the calling
+// one waits, in no fixed order (parallel_for_ordered with nothing to consume). After a failure no
+// further item is started; the first exception is rethrown once every thread has stopped.
 void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& work);
 
 // work(k) for every k in [first, count) on `threads` worker threads, started in index order, while the
