@@ -501,6 +501,12 @@ TEST(CliTest, TrainOverSeedsWithEvaluation) {
   EXPECT_EQ(run(common + "--seed 1 --seeds 1:2 --out " + multi + "/m.json").exit_code, 2);
   EXPECT_EQ(run(common + "--eval-bank " + validation + " --out " + multi + "/m.json").exit_code, 2);
   EXPECT_EQ(run(common + "--eval-every 2 --out " + multi + "/m.json").exit_code, 2);
+  // A validation bank that cannot be read fails before any folder is made.
+  const std::string fresh = temp_path("seeds_fresh");
+  EXPECT_EQ(run(common + "--eval-bank " + fresh + "-none.jsonl --eval-every 1 --out " + fresh + "/m.json")
+                .exit_code,
+            1);
+  EXPECT_FALSE(std::filesystem::exists(fresh));
 }
 
 TEST(CliTest, TrainRefusesBadInputAndSweeps) {

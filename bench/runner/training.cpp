@@ -370,14 +370,14 @@ TrainReport run_training(const TrainOptions& o) {
   const std::string bank_bytes = read_file(in_base(o, o.bank_path));
   const std::vector<Scenario> bank = parse_bank(bank_bytes, o.bank_path);
   if (bank.empty()) throw UsageError("--bank: " + o.bank_path + " holds no scenario");
-  for (const Job& job : jobs)
-    fs::create_directories(job.model_path.parent_path().empty() ? "." : job.model_path.parent_path());
-
   Shared shared{o, bank, environment, hex64(fnv1a64(bank_bytes)), {}};
   if (!o.eval_bank_path.empty()) {
     shared.eval_bank = read_bank(in_base(o, o.eval_bank_path).string());
     if (shared.eval_bank.empty()) throw UsageError("--eval-bank: " + o.eval_bank_path + " holds no scenario");
   }
+  // Everything is read and checked; now the folders.
+  for (const Job& job : jobs)
+    fs::create_directories(job.model_path.parent_path().empty() ? "." : job.model_path.parent_path());
   std::vector<double> walls;
   const std::vector<std::vector<DrqnEpisodeRecord>> results = train_all(shared, jobs, &walls);
   TrainReport report;
