@@ -43,12 +43,6 @@ struct RunPlan {
   Json fingerprint;
 };
 
-// A path as the run reads it: relative ones are in the run's folder.
-fs::path in_base(const RunOptions& o, const std::string& path) {
-  const fs::path p(path);
-  return o.base_dir.empty() || p.is_absolute() ? p : fs::path(o.base_dir) / p;
-}
-
 void check_options(const RunOptions& o) {
   if (o.policies.empty()) throw UsageError("--policy: at least one policy is needed");
   if (o.threads < 1) throw UsageError("--threads: must be at least 1");
@@ -59,7 +53,7 @@ void check_options(const RunOptions& o) {
 void configure_policies(const RunOptions& o, PolicyRegistry& registry, RunPlan* plan) {
   for (const std::string& plugin : o.plugins) {
     try {
-      load_plugin(in_base(o, plugin).string(), registry);
+      load_plugin(o.path(plugin).string(), registry);
     } catch (const PluginError& e) {
       throw UsageError(std::string("--plugin: ") + e.what());
     }
@@ -80,7 +74,7 @@ void configure_policies(const RunOptions& o, PolicyRegistry& registry, RunPlan* 
 
 // Read once: the bytes hashed into the run record are the bytes parsed.
 void load_bank(const RunOptions& o, RunPlan* plan) {
-  plan->bank_bytes = read_file(in_base(o, o.bank_path));
+  plan->bank_bytes = read_file(o.path(o.bank_path));
   plan->bank = parse_bank(plan->bank_bytes, o.bank_path);
   if (plan->bank.empty()) throw UsageError("--bank: " + o.bank_path + " holds no scenario");
   std::set<std::string> ids;
@@ -235,7 +229,7 @@ EnvironmentOptions environment_options(const std::string& preset,
 
 RunReport run_benchmark(const RunOptions& o) {
   const RunPlan plan = plan_run(o);
-  const fs::path dir = in_base(o, o.out_dir);
+  const fs::path dir = o.path(o.out_dir);
   std::vector<RowKey> expected;
   expected.reserve(plan.tasks.size());
   for (const Task& t : plan.tasks)

@@ -29,13 +29,18 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
+// The folder a file is in ("." for a bare name).
+fs::path folder_of(const fs::path& file) {
+  return file.parent_path().empty() ? fs::path(".") : file.parent_path();
+}
+
 struct Job {
   Spec spec;  // canonical drqn spec
   DrqnOptions options;
   std::uint64_t seed = 0;
   fs::path model_path;    // training.csv, eval.csv and checkpoints/ beside it
   std::size_t point = 0;  // in the grid
-  fs::path dir() const { return model_path.parent_path().empty() ? fs::path(".") : model_path.parent_path(); }
+  fs::path dir() const { return folder_of(model_path); }
 };
 
 struct Shared {
@@ -73,19 +78,25 @@ class PartialCsv {
 // row of eval.csv, and the actions it chose, counted, as rows of eval_actions.csv.
 void evaluate(const Shared& s, const DrqnTrainer& trainer, int episode, PartialCsv* eval,
               PartialCsv* actions) {
+  std::vector<Action> grid;  // the actions the greedy policy chooses among
+  for (int k = 0; k < kDiscreteActionCount; ++k) grid.push_back(discrete_action(k));
   std::map<int, long> counts;  // action index -> decisions
   double ret = 0.0, dv = 0.0, da = 0.0;
   int collisions = 0, met = 0, no_burn = 0;
+  // One snapshot of the network for the whole evaluation (play_episode resets it each episode).
+  const std::unique_ptr<Policy> policy = trainer.greedy_policy();
+  EpisodeHooks hooks;
+  hooks.on_decision = [&](const Observation&, const Action& a, const Environment&) {
+    for (int k = 0; k < kDiscreteActionCount; ++k) {
+      const Action& g = grid[static_cast<std::size_t>(k)];
+      if (g.dv_mps == a.dv_mps && g.wait_s == a.wait_s) {
+        ++counts[k];
+        break;
+      }
+    }
+  };
   for (const Scenario& scenario : s.eval_bank) {
     Environment env(s.environment);
-    std::unique_ptr<Policy> policy = trainer.greedy_policy();
-    EpisodeHooks hooks;
-    hooks.on_decision = [&](const Observation&, const Action& a, const Environment&) {
-      for (int k = 0; k < kDiscreteActionCount; ++k) {
-        const Action g = discrete_action(k);
-        if (g.dv_mps == a.dv_mps && g.wait_s == a.wait_s) ++counts[k];
-      }
-    };
     const EpisodeOutcome& out =
         *play_episode(env, *policy, scenario, EpisodeSeeds::for_scenario(scenario.id, s.o.eval_seed), hooks)
              .outcome;
@@ -101,7 +112,7 @@ void evaluate(const Shared& s, const DrqnTrainer& trainer, int episode, PartialC
               "," + format_double(met / n) + "," + format_double(no_burn / n) + "," + format_double(dv / n) +
               "," + format_double(da / n));
   for (const auto& [a, count] : counts) {
-    const Action g = discrete_action(a);
+    const Action& g = grid[static_cast<std::size_t>(a)];
     actions->write(std::to_string(episode) + "," + std::to_string(a) + "," + format_double(g.dv_mps.x()) +
                    "," + format_double(g.dv_mps.y()) + "," + format_double(g.dv_mps.z()) + "," +
                    format_double(g.wait_s / 86400.0) + "," + std::to_string(count));
@@ -213,12 +224,6 @@ Grid parse_sweep(const std::string& text) {
 
 namespace {
 
-// A path as training reads it: relative ones are in the training's folder.
-fs::path in_base(const TrainOptions& o, const std::string& path) {
-  const fs::path p(path);
-  return o.base_dir.empty() || p.is_absolute() ? p : fs::path(o.base_dir) / p;
-}
-
 // A drqn spec with training parameters, checked, and its options.
 std::pair<Spec, DrqnOptions> configure_drqn(const std::string& spec_text) {
   PolicyConfig c = [&] {
@@ -245,7 +250,7 @@ std::pair<Spec, DrqnOptions> configure_drqn(const std::string& spec_text) {
 // and training seed (under seed-S/ when there are several).
 std::vector<Job> plan_jobs(const TrainOptions& o, const fs::path& model, const Grid& grid) {
   const auto [base, base_options] = configure_drqn(o.policy);
-  const fs::path dir = model.parent_path().empty() ? fs::path(".") : model.parent_path();
+  const fs::path dir = folder_of(model);
   const Grid points = grid.empty() ? Grid{{}} : grid;
   std::vector<Job> jobs;
   for (std::size_t k = 0; k < points.size(); ++k) {
@@ -344,7 +349,7 @@ void report_sweep(const TrainOptions& o, const Grid& grid, const std::vector<Job
     csv += "\n";
     report->sweep.push_back(std::move(p));
   }
-  const fs::path dir = model.parent_path().empty() ? fs::path(".") : model.parent_path();
+  const fs::path dir = folder_of(model);
   write_file_atomically(dir / "sweep.csv", csv);
   report->final_return = report->sweep[static_cast<std::size_t>(report->best)].final_return;
   if (o.seeds > 1) return;  // several models a point: nothing to copy
@@ -363,26 +368,25 @@ TrainReport run_training(const TrainOptions& o) {
   if (o.eval_bank_path.empty() != (o.eval_every == 0))
     throw UsageError("--eval-bank and --eval-every go together (every K >= 1 episodes)");
   if (o.eval_every < 0) throw UsageError("--eval-every: must be positive");
-  const fs::path model = in_base(o, o.model_path);
+  const fs::path model = o.path(o.model_path);
   const Grid grid = o.sweep.empty() ? Grid{} : parse_sweep(o.sweep);
   const std::vector<Job> jobs = plan_jobs(o, model, grid);
   const EnvironmentOptions environment = environment_options(o.preset, o.environment);
-  const std::string bank_bytes = read_file(in_base(o, o.bank_path));
+  const std::string bank_bytes = read_file(o.path(o.bank_path));
   const std::vector<Scenario> bank = parse_bank(bank_bytes, o.bank_path);
   if (bank.empty()) throw UsageError("--bank: " + o.bank_path + " holds no scenario");
   Shared shared{o, bank, environment, hex64(fnv1a64(bank_bytes)), {}};
   if (!o.eval_bank_path.empty()) {
-    shared.eval_bank = read_bank(in_base(o, o.eval_bank_path).string());
+    shared.eval_bank = read_bank(o.path(o.eval_bank_path).string());
     if (shared.eval_bank.empty()) throw UsageError("--eval-bank: " + o.eval_bank_path + " holds no scenario");
   }
   // Everything is read and checked; now the folders.
-  for (const Job& job : jobs)
-    fs::create_directories(job.model_path.parent_path().empty() ? "." : job.model_path.parent_path());
+  for (const Job& job : jobs) fs::create_directories(job.dir());
   std::vector<double> walls;
   const std::vector<std::vector<DrqnEpisodeRecord>> results = train_all(shared, jobs, &walls);
   TrainReport report;
   report.episodes = o.episodes;
-  const fs::path dir = model.parent_path().empty() ? fs::path(".") : model.parent_path();
+  const fs::path dir = folder_of(model);
   if (o.seeds > 1) report_seeds(o, jobs, results, walls, dir);
   if (!grid.empty()) {
     report_sweep(o, grid, jobs, results, walls, model, &report);

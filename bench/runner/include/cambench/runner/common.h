@@ -2,6 +2,7 @@
 // this binary was built, and the environment a preset with `--env` overrides gives.
 #pragma once
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -51,6 +52,12 @@ struct JobOptions {
   bool progress = true;  // on stderr
   std::string command_line;
   BuildInfo build;
+
+  // A path as the job reads it: relative ones are in base_dir.
+  std::filesystem::path path(const std::string& given) const {
+    const std::filesystem::path p(given);
+    return base_dir.empty() || p.is_absolute() ? p : std::filesystem::path(base_dir) / p;
+  }
 };
 
 // A preset with `--env` overrides applied, checked; throws UsageError naming --preset or --env.
