@@ -84,6 +84,18 @@ void Environment::reset(const Scenario& scenario, std::uint64_t episode_seed) {
   s.truth->watch_closest_approaches(0);
   s.done = false;
   s.started = true;
+  if (s.options.first_decision_lead_s) {
+    // Coast to the first decision; what passes before it is scored and enters the first step's reward.
+    double first_tca_s = std::numeric_limits<double>::infinity();
+    for (double t : s.nominal_tca_s) {
+      if (std::isfinite(t)) first_tca_s = std::min(first_tca_s, t);
+    }
+    const double latest_s = std::max(0.0, s.end_s - s.options.base_step_s);
+    const double t1 = std::isfinite(first_tca_s)
+                          ? std::clamp(first_tca_s - *s.options.first_decision_lead_s, 0.0, latest_s)
+                          : 0.0;
+    if (t1 > 0.0) s.score(s.truth->propagate_to(t1, Propagator::Landing::kInterpolated));
+  }
   s.observe(0);
 }
 
@@ -119,9 +131,11 @@ StepResult Environment::step(const Action& action) {
       result.burned = true;
     }
   }
-  const double next =
-      action.wait_s < 0.0 ? s.end_s : t + (action.wait_s == 0.0 ? s.options.base_step_s : action.wait_s);
   ++s.outcome.n_decisions;
+  const bool last_decision = s.options.max_decisions > 0 && s.outcome.n_decisions >= s.options.max_decisions;
+  const double next = action.wait_s < 0.0 || last_decision
+                          ? s.end_s
+                          : t + (action.wait_s == 0.0 ? s.options.base_step_s : action.wait_s);
   // Waits that add up to the window (10 x 86.4 s) may miss its end by rounding: that is the end.
   if (next < s.end_s - 1e-9 * s.end_s) {
     s.score(s.truth->propagate_to(next, Propagator::Landing::kInterpolated));

@@ -116,6 +116,24 @@ const std::vector<OptionKey>& option_keys() {
       threshold_key("threshold_di_rad", RewardComponent::kI),
       threshold_key("threshold_draan_rad", RewardComponent::kRaan),
       threshold_key("threshold_dargp_rad", RewardComponent::kArgp),
+      {"max_decisions",
+       [](O& o, std::string_view v) {
+         const long long n = parse_integer(v, "max_decisions");
+         if (n < 0 || n > 1000000)
+           throw std::invalid_argument("max_decisions: expected 0..1000000, got '" + std::string(v) + "'");
+         o.max_decisions = static_cast<int>(n);
+       },
+       [](const O& o) { return std::to_string(o.max_decisions); }},
+      {"first_decision_lead_s",
+       [](O& o, std::string_view v) {
+         if (v == "start")
+           o.first_decision_lead_s.reset();
+         else
+           o.first_decision_lead_s = parse_finite_double(v, "first_decision_lead_s");
+       },
+       [](const O& o) {
+         return o.first_decision_lead_s ? format_double(*o.first_decision_lead_s) : std::string("start");
+       }},
       number_key("rtol", &O::rtol),
       number_key("prediction_rtol", &O::prediction_rtol),
   };
@@ -181,6 +199,9 @@ bool EnvironmentOptions::IsValid(std::string* error) const {
   if (!(end_margin_s >= 0.0)) return fail("end_margin_s must not be negative");
   if (feature_slots < 1 || feature_slots > 64) return fail("feature_slots must be in [1, 64]");
   if (!(deviation_clip >= 1.0 && deviation_clip <= 1e6)) return fail("deviation_clip must be in [1, 1e6]");
+  if (max_decisions < 0 || max_decisions > 1000000) return fail("max_decisions must be in [0, 1000000]");
+  if (first_decision_lead_s && !(*first_decision_lead_s >= 0.0 && *first_decision_lead_s <= 1e9))
+    return fail("first_decision_lead_s must be 'start' or in [0, 1e9] s");
   for (std::size_t k = 0; k < thresholds.values.size(); ++k) {
     if (!(thresholds.values[k] > 0.0))
       return fail("threshold_" + std::string(component_name(static_cast<RewardComponent>(k))) +

@@ -259,6 +259,59 @@ TEST(EnvironmentTest, WaitsAndBaseStep) {
   EXPECT_THROW(env.step(wait(1.0)), std::logic_error);
 }
 
+// max_decisions=N: the N-th decision coasts to the end whatever its wait; the one-decision task.
+TEST(EnvironmentTest, MaxDecisionsEndsTheEpisodeAtTheNthDecision) {
+  EnvironmentOptions o = EnvironmentOptions::preset_by_name("paper");
+  o.set("max_decisions", "3");
+  Environment env(o);
+  env.reset(planted_scenario(864.0, {{400.0, 1000.0}}), 1);
+  EXPECT_EQ(run_to_end(env, 0.0).n_decisions, 3);  // 0, 86.4, then 172.8 to the end
+  o.set("max_decisions", "1");
+  Environment one(o);
+  one.reset(planted_scenario(864.0, {{400.0, 1000.0}}), 1);
+  EXPECT_TRUE(one.step(wait(10.0)).done);
+  for (const char* bad : {"-1", "1000001", "99999999999999", "1.5"})
+    EXPECT_THROW(o.set("max_decisions", bad), std::invalid_argument) << bad;
+}
+
+// first_decision_lead_s: the episode coasts to that long before the earliest nominal TCA and decides
+// there; a pass before it still counts, and coasting on gives the same truth as coasting from t = 0.
+TEST(EnvironmentTest, FirstDecisionComesALeadBeforeTheEarliestTca) {
+  EnvironmentOptions o = EnvironmentOptions::preset_by_name("space-navigator");
+  const Scenario s = planted_scenario(9000.0, {{5000.0, 0.0}, {3000.0, 50.0}});
+  Environment from_start(o);
+  from_start.reset(s, 1);
+  const EpisodeOutcome reference = run_to_end(from_start, -1.0);
+  o.set("first_decision_lead_s", "1200");
+  Environment env(o);
+  env.reset(s, 1);
+  EXPECT_DOUBLE_EQ(env.observation().time_s, 1800.0);
+  EXPECT_EQ(env.observation().decision, 0);
+  const double reward = env.step(wait(-1.0)).reward;
+  const EpisodeOutcome& out = env.outcome();
+  ASSERT_EQ(out.conjunctions.size(), 2u);
+  // The same truth up to the integrator's stop at the decision (a rounding of the step sequence).
+  EXPECT_NEAR(out.pc_total, reference.pc_total, 1e-8 * reference.pc_total);
+  EXPECT_NEAR(reward, reference.reward.total, 1e-8 * std::abs(reference.reward.total));
+  EXPECT_EQ(out.n_decisions, 1);
+  // Clamped to the window: at t = 0 when the lead reaches before it, one base step before the end at
+  // the latest; "start" restores the default.
+  o.set("first_decision_lead_s", "4000");
+  Environment early(o);
+  early.reset(s, 1);
+  EXPECT_DOUBLE_EQ(early.observation().time_s, 0.0);
+  o.set("first_decision_lead_s", "0");
+  Environment late(o);
+  late.reset(planted_scenario(1000.0, {{990.0, 0.0}}), 1);
+  EXPECT_DOUBLE_EQ(late.observation().time_s, 1000.0 - o.base_step_s);
+  o.set("first_decision_lead_s", "start");
+  EXPECT_FALSE(o.first_decision_lead_s.has_value());
+  o.set("first_decision_lead_s", "-5");
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("first_decision_lead_s"), std::string::npos) << why;
+}
+
 TEST(EnvironmentTest, OptionsAreValidatedByKey) {
   EnvironmentOptions o;
   try {
@@ -289,6 +342,8 @@ TEST(EnvironmentTest, OptionsAreValidatedByKey) {
   // Every key reads back what key_values() prints.
   EnvironmentOptions sn = EnvironmentOptions::preset_by_name("space-navigator");
   sn.set("bias_position_sigma_m", "1,2,3.5");
+  sn.set("first_decision_lead_s", "3600");
+  sn.set("max_decisions", "1");
   EnvironmentOptions copy;
   for (const auto& [key, value] : sn.key_values()) copy.set(key, value);
   EXPECT_EQ(copy.key_values(), sn.key_values());

@@ -65,6 +65,13 @@ struct EnvironmentOptions {
   // semi-major axis) is below what the policy's own burns reach (10 m/s along-track: about 19 km).
   double deviation_clip = 10.0;
   RewardThresholds thresholds;
+  // The decisions of an episode. 0: as many as the policy's waits make; N: after the N-th the episode
+  // coasts to the window's end whatever the wait (1: the one-decision task of issue 14).
+  int max_decisions = 0;
+  // Unset: the first decision is at t = 0. Set: the episode coasts (observed by no one) to this long
+  // before the earliest nominal TCA, and decides first there (at t = 0 when that is earlier, one base
+  // step before the end at the latest).
+  std::optional<double> first_decision_lead_s;
   double rtol = 1e-12;            // truth propagation
   double prediction_rtol = 1e-9;  // the policies' ConjunctionPredictor
 
