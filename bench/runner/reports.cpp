@@ -94,13 +94,18 @@ std::string summary_csv(const std::vector<EpisodeRow>& rows, const std::vector<s
 
 std::string pairwise_csv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& policies,
                          const BootstrapOptions& bootstrap) {
-  std::string out = "policy_a,policy_b,n_pairs,prob_improvement,ci_low,ci_high\n";
-  // Returns by (scenario, seed) for each policy.
+  std::string out =
+      "policy_a,policy_b,n_pairs,prob_improvement,ci_low,ci_high,burn_agreement,burn_agreement_ci_low,"
+      "burn_agreement_ci_high\n";
+  // Returns by (scenario, seed) for each policy, and whether it burned.
   std::vector<std::map<std::pair<std::string, std::uint64_t>, double>> by_key(policies.size());
+  std::vector<std::map<std::pair<std::string, std::uint64_t>, bool>> burned(policies.size());
   for (const EpisodeRow& r : rows) {
     if (!r.ok) continue;
     for (std::size_t p = 0; p < policies.size(); ++p) {
-      if (r.policy == policies[p]) by_key[p][{r.scenario_id, r.seed}] = r.return_value;
+      if (r.policy != policies[p]) continue;
+      by_key[p][{r.scenario_id, r.seed}] = r.return_value;
+      burned[p][{r.scenario_id, r.seed}] = r.n_burns > 0;
     }
   }
   // The scenario order of the rows, for grouping pairs.
@@ -115,10 +120,12 @@ std::string pairwise_csv(const std::vector<EpisodeRow>& rows, const std::vector<
       if (a == b) continue;
       std::vector<std::vector<std::pair<double, double>>> groups(scenario_order.size());
       std::vector<double> ra, rb;
+      int agree = 0;  // pairs where both burned or neither did
       for (const auto& [key, value] : by_key[a]) {
         const auto other = by_key[b].find(key);
         if (other == by_key[b].end()) continue;
         groups[scenario_index.at(key.first)].emplace_back(value, other->second);
+        if (burned[a].at(key) == burned[b].at(key)) ++agree;
       }
       std::vector<std::vector<std::pair<double, double>>> kept;
       for (auto& g : groups) {
@@ -145,7 +152,11 @@ std::string pairwise_csv(const std::vector<EpisodeRow>& rows, const std::vector<
           },
           bootstrap);
       out += csv_field(policies[a]) + "," + csv_field(policies[b]) + "," + std::to_string(ra.size()) + "," +
-             field(probability_of_improvement(ra, rb)) + "," + field(ci.low) + "," + field(ci.high) + "\n";
+             field(probability_of_improvement(ra, rb)) + "," + field(ci.low) + "," + field(ci.high) + ",";
+      const int n_pairs = static_cast<int>(ra.size());
+      const Interval agreement_ci = wilson_interval(agree, n_pairs);
+      out += field(n_pairs ? static_cast<double>(agree) / n_pairs : NAN) + "," + field(agreement_ci.low) +
+             "," + field(agreement_ci.high) + "\n";
     }
   }
   return out;

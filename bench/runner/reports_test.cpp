@@ -82,6 +82,7 @@ TEST(ReportsTest, GoldenSummaryAndPairwise) {
   for (const char* scenario : {"s1", "s2"}) {
     for (std::uint64_t seed : {0, 1}) rows.push_back(ok_row("noop", scenario, seed, -2.0, true));
   }
+  rows[4].n_burns = 1;  // noop "burned" in one of its four episodes: agreement 1/4 with careful
   EpisodeRow failed;
   failed.policy = "noop";
   failed.scenario_id = "s3";
@@ -95,9 +96,10 @@ TEST(ReportsTest, GoldenSummaryAndPairwise) {
       "careful,4,0,-1,-1,-1,-1,-1,-1,-1,0,0,0.4898908364545973,1,1e-05,0.1,12.5,2.5\n"
       "noop,4,1,-2,-2,-2,-2,-2,-2,-2,1,0.5101091635454027,1,0,0.5,0,0,2.5\n");
   EXPECT_EQ(pairwise_csv(rows, {"careful", "noop"}),
-            "policy_a,policy_b,n_pairs,prob_improvement,ci_low,ci_high\n"
-            "careful,noop,4,1,1,1\n"
-            "noop,careful,4,0,0,0\n");
+            "policy_a,policy_b,n_pairs,prob_improvement,ci_low,ci_high,burn_agreement,burn_agreement_ci_low,"
+            "burn_agreement_ci_high\n"
+            "careful,noop,4,1,1,1,0.25,0.04558726080970055,0.6993581574175981\n"
+            "noop,careful,4,0,0,0,0.25,0.04558726080970055,0.6993581574175981\n");
 }
 
 // A varied set: the CI brackets the estimate and the bootstrap seed fixes it.
