@@ -148,7 +148,7 @@ StepResult Environment::step(const Action& action) {
       s.score(s.truth->propagate_to(s.end_s + s.options.end_margin_s, Propagator::Landing::kInterpolated));
     s.done = true;
   }
-  result.reward = s.shaped.step(s.values);
+  result.reward = s.shaped.step(s.values) - (result.burned ? s.options.burn_cost : 0.0);
   s.outcome.shaped_return += result.reward;
   result.done = s.done;
   if (s.done) {
@@ -156,6 +156,7 @@ StepResult Environment::step(const Action& action) {
     s.outcome.pc_total = s.values[static_cast<std::size_t>(RewardComponent::kPc)];
     s.outcome.dv_mps = s.values[static_cast<std::size_t>(RewardComponent::kFuel)];
     s.outcome.reward = evaluate_reward(s.values, s.options.thresholds);
+    s.outcome.reward.total -= s.options.burn_cost * s.outcome.n_burns;
   }
   s.observe(s.outcome.n_decisions);  // at the end too: what a learner bootstrapping there would see
   return result;

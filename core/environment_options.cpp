@@ -116,6 +116,7 @@ const std::vector<OptionKey>& option_keys() {
       threshold_key("threshold_di_rad", RewardComponent::kI),
       threshold_key("threshold_draan_rad", RewardComponent::kRaan),
       threshold_key("threshold_dargp_rad", RewardComponent::kArgp),
+      number_key("burn_cost", &O::burn_cost),
       {"max_decisions",
        [](O& o, std::string_view v) {
          const long long n = parse_integer(v, "max_decisions");
@@ -199,6 +200,7 @@ bool EnvironmentOptions::IsValid(std::string* error) const {
   if (!(end_margin_s >= 0.0)) return fail("end_margin_s must not be negative");
   if (feature_slots < 1 || feature_slots > 64) return fail("feature_slots must be in [1, 64]");
   if (!(deviation_clip >= 1.0 && deviation_clip <= 1e6)) return fail("deviation_clip must be in [1, 1e6]");
+  if (!(burn_cost >= 0.0 && burn_cost <= 1e6)) return fail("burn_cost must be in [0, 1e6]");
   if (max_decisions < 0 || max_decisions > 1000000) return fail("max_decisions must be in [0, 1000000]");
   if (first_decision_lead_s && !(*first_decision_lead_s >= 0.0 && *first_decision_lead_s <= 1e9))
     return fail("first_decision_lead_s must be 'start' or in [0, 1e9] s");

@@ -119,6 +119,38 @@ TEST(EnvironmentTest, BurnDeviationsAndReturn) {
   EXPECT_LT(out.pc_total, 0.052);  // the burn moved the protected object off the debris' path
 }
 
+// burn_cost: each burn made costs that much reward, in the step that makes it and in the return; a
+// refused burn costs nothing.
+TEST(EnvironmentTest, BurnCostIsChargedPerBurnMade) {
+  const Scenario s = planted_scenario(6000.0, {{3000.0, 0.0}});
+  const auto play = [&](double cost, std::vector<double>* rewards) {
+    EnvironmentOptions o = EnvironmentOptions::preset_by_name("space-navigator");
+    o.set("burn_cost", std::to_string(cost));
+    Environment env(o);
+    env.reset(s, 1);
+    rewards->push_back(env.step(wait(500.0, Vec3(0.3, 0, 0))).reward);
+    rewards->push_back(env.step(wait(500.0, Vec3(0, 0.2, 0))).reward);
+    rewards->push_back(env.step(wait(500.0, Vec3(0, 0, 50.0))).reward);  // beyond the budget: refused
+    while (!env.done()) rewards->push_back(env.step(wait(500.0)).reward);
+    return env.outcome();
+  };
+  std::vector<double> free_rewards, costly_rewards;
+  const EpisodeOutcome free = play(0.0, &free_rewards);
+  const EpisodeOutcome costly = play(2.5, &costly_rewards);
+  EXPECT_EQ(costly.n_burns, 2);
+  EXPECT_EQ(costly.infeasible_actions, 1);
+  EXPECT_NEAR(costly.reward.total, free.reward.total - 5.0, 1e-9);
+  EXPECT_NEAR(costly.shaped_return, costly.reward.total, 1e-9 * std::abs(costly.reward.total));
+  ASSERT_EQ(costly_rewards.size(), free_rewards.size());
+  EXPECT_NEAR(costly_rewards[0], free_rewards[0] - 2.5, 1e-12);
+  EXPECT_NEAR(costly_rewards[1], free_rewards[1] - 2.5, 1e-12);
+  EXPECT_EQ(costly_rewards[2], free_rewards[2]);
+  EXPECT_EQ(costly.reward.thresholds_met, free.reward.thresholds_met);
+  EnvironmentOptions bad;
+  bad.set("burn_cost", "-1");
+  EXPECT_FALSE(bad.IsValid(nullptr));
+}
+
 TEST(EnvironmentTest, BurnsBeyondTheBudgetAreRefused) {
   Environment env(EnvironmentOptions::preset_by_name("paper"));
   Scenario s = planted_scenario(3000.0, {{1500.0, 500.0}});
@@ -344,6 +376,7 @@ TEST(EnvironmentTest, OptionsAreValidatedByKey) {
   sn.set("bias_position_sigma_m", "1,2,3.5");
   sn.set("first_decision_lead_s", "3600");
   sn.set("max_decisions", "1");
+  sn.set("burn_cost", "0.5");
   EnvironmentOptions copy;
   for (const auto& [key, value] : sn.key_values()) copy.set(key, value);
   EXPECT_EQ(copy.key_values(), sn.key_values());

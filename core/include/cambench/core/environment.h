@@ -65,6 +65,11 @@ struct EnvironmentOptions {
   // semi-major axis) is below what the policy's own burns reach (10 m/s along-track: about 19 km).
   double deviation_clip = 10.0;
   RewardThresholds thresholds;
+  // Reward lost per burn made, whatever its size (0: the paper's reward). In the paper's reward a
+  // 0.01 m/s radial burn costs about 1e-3, so "burn a little, always" is nearly free; a cost per
+  // burn (an operator's cost of a manoeuvre) makes not burning worth something. 1 equals a Pc at
+  // its threshold.
+  double burn_cost = 0.0;
   // The decisions of an episode. 0: as many as the policy's waits make; N: after the N-th the episode
   // coasts to the window's end whatever the wait (1: the one-decision task of issue 14).
   int max_decisions = 0;
@@ -131,7 +136,7 @@ struct EpisodeOutcome {
   int n_decisions = 0;
   int infeasible_actions = 0;
   RewardValues values{};
-  RewardBreakdown reward;
+  RewardBreakdown reward;                       // total includes burn_cost x n_burns
   double shaped_return = 0.0;                   // sum of the step rewards (= reward.total up to rounding)
   std::vector<ScoredConjunction> conjunctions;  // those within the screening distance (they carry Pc)
   std::vector<ScoredConjunction> closest_approaches;  // every closest approach of the truth
