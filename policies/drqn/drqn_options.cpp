@@ -2,6 +2,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cambench/core/spec_string.h"
 #include "cambench/policies/drqn.h"
 #include "drqn/hyperparameters.h"
 
@@ -33,6 +34,8 @@ std::vector<PolicyParameter> DrqnOptions::parameters() {
       {"time_limit", T::kString, "terminal", "the window's end: terminal (no bootstrap) or bootstrap"},
       {"prev_action", T::kInteger, "0", "1: the previous action as 5 more inputs"},
       {"replay_unit", T::kString, "episodes", "what `replay` counts: episodes or transitions"},
+      {"q_init", T::kString, "uniform",
+       "the head's start: uniform (PyTorch's) or a number Q: weights 0, every Q-value Q (scaled reward)"},
   };
 }
 
@@ -59,6 +62,7 @@ nlohmann::json drqn::hyperparameters_json(const DrqnOptions& o) {
           {"time_limit", o.bootstrap_at_time_limit ? "bootstrap" : "terminal"},
           {"prev_action", o.previous_action_input ? 1 : 0},
           {"replay_unit", o.replay_in_transitions ? "transitions" : "episodes"},
+          {"q_init", o.q_init ? nlohmann::json(*o.q_init) : nlohmann::json("uniform")},
           {"optimizer", "adam(beta1=0.9,beta2=0.999,eps=1e-8)"},
           {"loss", "huber"}};
 }
@@ -101,6 +105,13 @@ DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
   o.bootstrap_at_time_limit = choice(c, "time_limit", "terminal", "bootstrap");
   o.previous_action_input = choice(c, "prev_action", "0", "1");
   o.replay_in_transitions = choice(c, "replay_unit", "episodes", "transitions");
+  if (const std::string& q = c.string("q_init"); q != "uniform") {
+    try {
+      o.q_init = parse_finite_double(q, "q_init");
+    } catch (const std::invalid_argument&) {
+      throw std::invalid_argument("drqn: parameter 'q_init' must be uniform or a number, got '" + q + "'");
+    }
+  }
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("drqn: " + error);
   return o;
@@ -128,6 +139,7 @@ bool DrqnOptions::IsValid(std::string* error) const {
   if (!(epsilon_decay > 0.0 && epsilon_decay <= 1.0)) return fail("eps_decay must be in (0, 1]");
   if (train_every < 1) return fail("train_every must be at least 1");
   if (learning_starts < 1) return fail("learning_starts must be at least 1");
+  if (q_init && !(std::abs(*q_init) <= 1e6)) return fail("q_init must be uniform or in [-1e6, 1e6]");
   return true;
 }
 

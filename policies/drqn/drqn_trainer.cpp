@@ -33,6 +33,16 @@ using drqn::LstmQParameters;
 using drqn::LstmState;
 using drqn::MatrixX;
 
+// PyTorch's initialisation, then DrqnOptions::q_init's head when it is set.
+LstmQParameters<float> initial_parameters(int inputs, const DrqnOptions& o, std::uint64_t seed) {
+  LstmQParameters<float> p = LstmQParameters<float>::initial(inputs, o.hidden, kDiscreteActionCount, seed);
+  if (o.q_init) {
+    p.head_weight.setZero();
+    p.head_bias.setConstant(static_cast<float>(*o.q_init));
+  }
+  return p;
+}
+
 }  // namespace
 
 std::string drqn_training_header() {
@@ -85,8 +95,7 @@ struct DrqnTrainer::Impl {
         episodes(n),
         feature_count(features),
         input_size(inputs),
-        online(LstmQParameters<float>::initial(inputs, o.hidden, kDiscreteActionCount,
-                                               derive_seed(s, 0, seed_purpose::kDrqnInit))),
+        online(initial_parameters(inputs, o, derive_seed(s, 0, seed_purpose::kDrqnInit))),
         target(online),
         grads(LstmQParameters<float>::zeros(inputs, o.hidden, kDiscreteActionCount)),
         adam(online, {o.learning_rate, 0.9, 0.999, 1e-8}),

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cambench/core/random.h"
@@ -122,7 +123,7 @@ TEST(DrqnOptionsTest, EveryOptionTrainsDeterministicallyIsRecordedAndMatters) {
   std::string defaults;
   train("", 4, &defaults);
   for (const char* extra : {",explore=factored", ",time_limit=bootstrap", ",prev_action=1",
-                            ",replay_unit=transitions,replay=1"}) {
+                            ",replay_unit=transitions,replay=1", ",q_init=-1"}) {
     std::string model_a, model_b;
     const auto a = train(extra, 4, &model_a);
     const auto b = train(extra, 4, &model_b);
@@ -138,6 +139,29 @@ TEST(DrqnOptionsTest, EveryOptionTrainsDeterministicallyIsRecordedAndMatters) {
   EXPECT_THROW(small_options(",time_limit=maybe"), std::invalid_argument);
   EXPECT_THROW(small_options(",prev_action=2"), std::invalid_argument);
   EXPECT_THROW(small_options(",replay_unit=days"), std::invalid_argument);
+  EXPECT_THROW(small_options(",q_init=low"), std::invalid_argument);
+  EXPECT_THROW(small_options(",q_init=1e9"), std::invalid_argument);
+}
+
+// q_init=Q: before any learning every action's Q-value is Q, whatever the input (the head's weights
+// are zero), so no untried action looks better than another; the default gives them a spread.
+TEST(DrqnOptionsTest, QInitStartsEveryActionAtTheSameValue) {
+  for (const char* extra : {",q_init=-0.5", ""}) {
+    DrqnTrainer t(small_bank(), EnvironmentOptions::preset_by_name("paper"), small_options(extra), 4, 1);
+    DrqnModel m = DrqnModel::parse(t.model_json(""), "m.json");
+    std::vector<double> x(static_cast<std::size_t>(m.input_size()), 0.3);
+    const std::vector<float> q = m.step(x);
+    ASSERT_EQ(q.size(), static_cast<std::size_t>(kDiscreteActionCount));
+    const auto [lo, hi] = std::minmax_element(q.begin(), q.end());
+    if (*extra) {
+      EXPECT_EQ(*lo, -0.5F);
+      EXPECT_EQ(*hi, -0.5F);
+      EXPECT_NE(t.model_json("").find("\"q_init\": -0.5"), std::string::npos);
+    } else {
+      EXPECT_GT(*hi - *lo, 0.1F);
+      EXPECT_NE(t.model_json("").find("\"q_init\": \"uniform\""), std::string::npos);
+    }
+  }
 }
 
 TEST(DrqnOptionsTest, AModelWithThePreviousActionRunsAsAPolicy) {

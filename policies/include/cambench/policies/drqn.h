@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,6 +49,12 @@ struct DrqnOptions {
   bool previous_action_input = false;
   // Replay capacity counted in transitions (the paper's "replay 1000") instead of episodes.
   bool replay_in_transitions = false;
+  // The head's initial values. Unset: PyTorch's uniform initialisation, which gives every action a
+  // Q-value of about +-0.3 (scaled) that only that action's own samples move; with rewards that are
+  // never positive, an action never tried then looks better than one tried and found harmless. Set:
+  // head weights 0 and every bias this value, so that an untried action starts at it (pessimism below
+  // the returns' range).
+  std::optional<double> q_init;
 
   // The drqn policy's parameters besides `model`, in spec syntax (names as in `drqn(...)`).
   static std::vector<PolicyParameter> parameters();
