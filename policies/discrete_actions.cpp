@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <stdexcept>
+
+#include "cambench/core/spec_string.h"
 
 namespace cambench {
 
@@ -55,6 +58,71 @@ int feasible_random_factored(Random& random, double fuel_left_mps) {
     const int a = static_cast<int>(random.next_u64() % kDiscreteActionCount);
     if (a >= 5 && action_dv_mps()[static_cast<std::size_t>(a)] <= fuel_left_mps) return a;
   }
+}
+
+int feasible_argmax(const float* q, double fuel_left_mps, std::span<const int> allowed) {
+  if (allowed.empty()) return feasible_argmax(q, fuel_left_mps);
+  const auto& dv = action_dv_mps();
+  int best = -1;
+  for (int a : allowed) {
+    if (dv[static_cast<std::size_t>(a)] <= fuel_left_mps && (best < 0 || q[a] > q[best])) best = a;
+  }
+  return best;  // a no-burn action is allowed and always fits
+}
+
+int feasible_random(Random& random, double fuel_left_mps, std::span<const int> allowed) {
+  if (allowed.empty()) return feasible_random(random, fuel_left_mps);
+  std::vector<int> fits;
+  for (int a : allowed) {
+    if (action_dv_mps()[static_cast<std::size_t>(a)] <= fuel_left_mps) fits.push_back(a);
+  }
+  return fits[random.next_u64() % fits.size()];
+}
+
+int feasible_random_factored(Random& random, double fuel_left_mps, std::span<const int> allowed) {
+  if (allowed.empty()) return feasible_random_factored(random, fuel_left_mps);
+  std::vector<int> coasts, burns;
+  for (int a : allowed) {
+    const double dv = action_dv_mps()[static_cast<std::size_t>(a)];
+    if (dv == 0.0)
+      coasts.push_back(a);
+    else if (dv <= fuel_left_mps)
+      burns.push_back(a);
+  }
+  if (random.uniform() < 0.5 || burns.empty()) return coasts[random.next_u64() % coasts.size()];
+  return burns[random.next_u64() % burns.size()];
+}
+
+std::vector<int> parse_action_set(const std::string& text, const std::string& what) {
+  if (text == "all") return {};
+  std::vector<int> out;
+  for (std::string_view part : split(text, '+')) {
+    long long a = -1;
+    try {
+      a = parse_integer(part, what);
+    } catch (const std::invalid_argument&) {
+    }
+    if (a < 0 || a >= kDiscreteActionCount)
+      throw std::invalid_argument(what + ": '" + std::string(part) +
+                                  "' is not an action index in 0..624 (actions: all or indices joined by +)");
+    out.push_back(static_cast<int>(a));
+  }
+  std::sort(out.begin(), out.end());
+  if (std::adjacent_find(out.begin(), out.end()) != out.end())
+    throw std::invalid_argument(what + ": an action index is repeated in '" + text + "'");
+  if (out.front() >= 5)
+    throw std::invalid_argument(what + ": '" + text + "' has no no-burn action (indices 0..4)");
+  return out;
+}
+
+std::string action_set_text(std::span<const int> allowed) {
+  if (allowed.empty()) return "all";
+  std::string out;
+  for (int a : allowed) {
+    if (!out.empty()) out += '+';
+    out += std::to_string(a);
+  }
+  return out;
 }
 
 }  // namespace cambench

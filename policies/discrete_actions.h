@@ -3,6 +3,10 @@
 // burn, always fits). Used by the DRQN (acting and exploring) and the `random` control.
 #pragma once
 
+#include <span>
+#include <string>
+#include <vector>
+
 #include "cambench/core/environment.h"
 #include "cambench/core/random.h"
 
@@ -18,5 +22,17 @@ int feasible_random(Random& random, double fuel_left_mps);
 // that fits (no burn when none does), so that coasting is tried as often as burning: uniform draws burn
 // in 620 of 625 actions.
 int feasible_random_factored(Random& random, double fuel_left_mps);
+
+// The same three among `allowed` only (sorted action indices holding at least one no-burn action,
+// DrqnOptions::actions); an empty `allowed` is all 625 and gives exactly the choices above.
+int feasible_argmax(const float* q, double fuel_left_mps, std::span<const int> allowed);
+int feasible_random(Random& random, double fuel_left_mps, std::span<const int> allowed);
+int feasible_random_factored(Random& random, double fuel_left_mps, std::span<const int> allowed);
+
+// Parses an action set: "all" (empty) or action indices joined by '+', such as "0+75" (coast, or
+// 0.01 m/s along T... see the index formula in environment.h). Throws std::invalid_argument naming
+// `what` for an index outside [0, 625), a repeated one, or a set without a no-burn action.
+std::vector<int> parse_action_set(const std::string& text, const std::string& what);
+std::string action_set_text(std::span<const int> allowed);
 
 }  // namespace cambench

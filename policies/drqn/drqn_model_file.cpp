@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -124,6 +125,7 @@ struct LoadedModel {
   LstmQParameters<float> parameters;
   std::vector<std::pair<std::string, std::string>> environment;
   bool previous_action = false;  // hyperparameters.prev_action (absent in older files: 0)
+  std::vector<int> actions;      // hyperparameters.actions (absent in older files: all)
   std::string hash;
 };
 
@@ -231,6 +233,15 @@ std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::
       field_error(path, "hyperparameters.prev_action", "must be 0 or 1");
     loaded->previous_action = p.get<int>() == 1;
   }
+  if (hyper && hyper->is_object() && hyper->contains("actions")) {
+    const Json& a = hyper->at("actions");
+    if (!a.is_string()) field_error(path, "hyperparameters.actions", "must be a string");
+    try {
+      loaded->actions = parse_action_set(a.get<std::string>(), "actions");
+    } catch (const std::invalid_argument& e) {
+      field_error(path, "hyperparameters.actions", e.what());
+    }
+  }
   const int count = inputs - (loaded->previous_action ? drqn::kPreviousActionInputs : 0);
   if (integer(features, "count", "features.") != count) {
     throw std::runtime_error(
@@ -276,6 +287,7 @@ DrqnModel DrqnModel::parse(std::string_view text, const std::string& path) {
 }
 
 bool DrqnModel::previous_action_input() const { return impl_->loaded->previous_action; }
+const std::vector<int>& DrqnModel::actions() const { return impl_->loaded->actions; }
 
 int DrqnModel::input_size() const { return impl_->loaded->parameters.input_size(); }
 int DrqnModel::hidden_size() const { return impl_->loaded->parameters.hidden_size(); }
@@ -330,6 +342,9 @@ const std::vector<float>& DrqnModel::step(const std::vector<double>& features) {
   return m.q;
 }
 
-int DrqnModel::greedy_action() const { return argmax(impl_->q.data(), action_count()); }
+int DrqnModel::greedy_action() const {
+  if (actions().empty()) return argmax(impl_->q.data(), action_count());
+  return feasible_argmax(impl_->q.data(), std::numeric_limits<double>::infinity(), actions());
+}
 
 }  // namespace cambench

@@ -4,6 +4,7 @@
 
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/drqn.h"
+#include "discrete_actions.h"
 #include "drqn/hyperparameters.h"
 
 namespace cambench {
@@ -34,6 +35,7 @@ std::vector<PolicyParameter> DrqnOptions::parameters() {
       {"time_limit", T::kString, "terminal", "the window's end: terminal (no bootstrap) or bootstrap"},
       {"prev_action", T::kInteger, "0", "1: the previous action as 5 more inputs"},
       {"replay_unit", T::kString, "episodes", "what `replay` counts: episodes or transitions"},
+      {"actions", T::kString, "all", "the actions allowed: all, or indices joined by + (with a no-burn one)"},
       {"q_init", T::kString, "uniform",
        "the head's start: uniform (PyTorch's) or a number Q: weights 0, every Q-value Q (scaled reward)"},
   };
@@ -62,6 +64,7 @@ nlohmann::json drqn::hyperparameters_json(const DrqnOptions& o) {
           {"time_limit", o.bootstrap_at_time_limit ? "bootstrap" : "terminal"},
           {"prev_action", o.previous_action_input ? 1 : 0},
           {"replay_unit", o.replay_in_transitions ? "transitions" : "episodes"},
+          {"actions", action_set_text(o.actions)},
           {"q_init", o.q_init ? nlohmann::json(*o.q_init) : nlohmann::json("uniform")},
           {"optimizer", "adam(beta1=0.9,beta2=0.999,eps=1e-8)"},
           {"loss", "huber"}};
@@ -105,6 +108,7 @@ DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
   o.bootstrap_at_time_limit = choice(c, "time_limit", "terminal", "bootstrap");
   o.previous_action_input = choice(c, "prev_action", "0", "1");
   o.replay_in_transitions = choice(c, "replay_unit", "episodes", "transitions");
+  o.actions = parse_action_set(c.string("actions"), "drqn: parameter 'actions'");
   if (const std::string& q = c.string("q_init"); q != "uniform") {
     try {
       o.q_init = parse_finite_double(q, "q_init");

@@ -36,7 +36,7 @@ class DrqnPolicy final : public Policy {
     input_ = observation.features;
     if (model_.previous_action_input()) drqn::append_previous_action(previous_, &input_);
     const std::vector<float>& q = model_.step(input_);
-    previous_ = feasible_argmax(q.data(), observation.fuel_left_mps);
+    previous_ = feasible_argmax(q.data(), observation.fuel_left_mps, model_.actions());
     return discrete_action(previous_);
   }
 

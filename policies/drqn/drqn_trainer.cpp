@@ -129,6 +129,7 @@ struct DrqnTrainer::Impl {
     td.gamma = options.gamma;
     td.huber_delta = options.huber_delta;
     td.double_dqn = options.double_dqn;
+    td.actions = options.actions;
     const drqn::TdResult r = drqn::td_loss_and_gradient(online, target, b, td, &grads, &workspace);
     drqn::clip_gradient_norm(options.max_grad_norm, &grads);
     adam.step(grads, &online);
@@ -193,10 +194,11 @@ class Learner final : public Policy {
     drqn::lstm_step(m_.online, x_, &state_);
     const MatrixX<float> q = drqn::head_forward<float>(m_.online, state_.h);
     const double fuel = observation.fuel_left_mps;
-    int action = feasible_argmax(q.data(), fuel);
+    const std::vector<int>& allowed = m_.options.actions;
+    int action = feasible_argmax(q.data(), fuel, allowed);
     if (explore_.uniform() < epsilon_) {
-      action = m_.options.factored_exploration ? feasible_random_factored(explore_, fuel)
-                                               : feasible_random(explore_, fuel);
+      action = m_.options.factored_exploration ? feasible_random_factored(explore_, fuel, allowed)
+                                               : feasible_random(explore_, fuel, allowed);
     }
     q_taken_sum_ += q(action, 0);
     stored_.actions.push_back(action);

@@ -114,6 +114,33 @@ TEST_P(TdGradientTest, EveryParameterMatchesFiniteDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(PlainAndDoubleDqn, TdGradientTest, ::testing::Bool());
 
+// An action set (DrqnOptions::actions): the target's max keeps to it. Listing every action is the
+// same as no set; a subset changes the loss, and its gradient still matches finite differences.
+TEST_P(TdGradientTest, TheTargetMaxKeepsToTheActionSet) {
+  const LstmQParameters<double> online = random_parameters(1);
+  const LstmQParameters<double> target = random_parameters(2);
+  const SequenceBatch<double> batch = random_batch(3, 6, 2, 3);
+  TdOptions all;
+  all.double_dqn = GetParam();
+  TdOptions listed = all;
+  for (int a = 0; a < kActions; ++a) listed.actions.push_back(a);
+  EXPECT_EQ(td_loss(online, target, batch, all), td_loss(online, target, batch, listed));
+  TdOptions subset = all;
+  subset.actions = {1, 2};
+  EXPECT_NE(td_loss(online, target, batch, all), td_loss(online, target, batch, subset));
+  // One allowed action: the target is r + gamma Q_target(next, that action), in both variants.
+  TdOptions one = all, one_other = all;
+  one.actions = {2};
+  one_other.actions = {2};
+  one_other.double_dqn = !all.double_dqn;
+  EXPECT_EQ(td_loss(online, target, batch, one), td_loss(online, target, batch, one_other));
+  LstmQParameters<double> grads = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
+  td_loss_and_gradient(online, target, batch, subset, &grads);
+  expect_gradient_matches(online, grads, [&](const LstmQParameters<double>& p) {
+    return td_loss(p, target, batch, subset, &online);
+  });
+}
+
 // A loss on every Q-value (the dense head path) through a long sequence.
 TEST(LstmGradientTest, DenseHeadThroughTime) {
   const LstmQParameters<double> p0 = random_parameters(4);

@@ -58,7 +58,15 @@ Targets td_targets(const LstmQParameters<Scalar>& online, const LstmQParameters<
     double next = 0.0;
     if (!b.terminal[s]) {
       Eigen::Index best = 0;
-      if (options.double_dqn) {
+      if (!options.actions.empty()) {
+        // The best allowed action by the online network (double DQN) or the target, valued by the target.
+        const MatrixX<Scalar>& chooser = options.double_dqn ? next_online : next_target;
+        best = options.actions.front();
+        for (int a : options.actions) {
+          if (chooser(a, k) > chooser(best, k)) best = a;
+        }
+        next = static_cast<double>(next_target(best, k));
+      } else if (options.double_dqn) {
         next_online.col(k).maxCoeff(&best);
         next = static_cast<double>(next_target(best, k));
       } else {

@@ -1,5 +1,6 @@
 // The DRQN's options the paper leaves open (issue 14): factored exploration, time-limit bootstrapping,
-// the previous action as an input, replay counted in transitions; and training.csv's diagnostics.
+// the previous action as an input, replay counted in transitions, the head's initial values, action
+// sets; and training.csv's diagnostics.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // Eigen's AVX-512 code, see lstm_q_network.cpp
 #endif
@@ -161,6 +162,54 @@ TEST(DrqnOptionsTest, QInitStartsEveryActionAtTheSameValue) {
       EXPECT_GT(*hi - *lo, 0.1F);
       EXPECT_NE(t.model_json("").find("\"q_init\": \"uniform\""), std::string::npos);
     }
+  }
+}
+
+// An action set: parsed and refused by name; acting and exploring keep to it; the whole set is the
+// unrestricted choice, draw for draw.
+TEST(DrqnOptionsTest, TheActionSetBoundsEveryChoice) {
+  EXPECT_TRUE(parse_action_set("all", "a").empty());
+  EXPECT_EQ(parse_action_set("75+0", "a"), (std::vector<int>{0, 75}));
+  EXPECT_EQ(action_set_text(parse_action_set("75+0+3", "a")), "0+3+75");
+  for (const char* bad : {"625", "-1", "x", "0+0", "75", "0++75", ""})
+    EXPECT_THROW(parse_action_set(bad, "a"), std::invalid_argument) << bad;
+  const std::vector<int> allowed{0, 75, 600};
+  std::vector<float> q(kDiscreteActionCount, 0.0F);
+  q[3] = 5.0F;  // not allowed
+  q[75] = 2.0F;   // 0.1 m/s
+  q[600] = 1.0F;  // 0.071 m/s
+  EXPECT_EQ(feasible_argmax(q.data(), 10.0, allowed), 75);
+  EXPECT_EQ(feasible_argmax(q.data(), 0.08, allowed), 600);  // 75's burn does not fit
+  EXPECT_EQ(feasible_argmax(q.data(), 0.0, allowed), 0);
+  Random r(1), a(2), b(2);
+  int coasts = 0;
+  const int n = 2000;
+  for (int k = 0; k < n; ++k) {
+    const int x = feasible_random(r, 10.0, allowed);
+    EXPECT_TRUE(x == 0 || x == 75 || x == 600) << x;
+    coasts += feasible_random_factored(r, 10.0, allowed) == 0;
+    EXPECT_EQ(feasible_random(a, 10.0, {}), feasible_random(b, 10.0));
+    EXPECT_EQ(feasible_random_factored(a, 10.0, {}), feasible_random_factored(b, 10.0));
+  }
+  EXPECT_NEAR(coasts, n / 2.0, 5 * std::sqrt(n * 0.25));
+  EXPECT_THROW(small_options(",actions=75"), std::invalid_argument);
+}
+
+// A model trained on an action set records it and acts within it as a policy.
+TEST(DrqnOptionsTest, AModelKeepsToItsActionSet) {
+  std::string text;
+  const auto rows = train(",actions=0+75,eps_start=0.5", 3, &text);
+  EXPECT_NE(text.find("\"actions\": \"0+75\""), std::string::npos);
+  const DrqnModel model = DrqnModel::parse(text, "m.json");
+  EXPECT_EQ(model.actions(), (std::vector<int>{0, 75}));
+  for (const auto& row : rows) EXPECT_NEAR(row.dv_mps, 0.1 * row.burns, 1e-12);
+  std::string bad = text;
+  bad.replace(bad.find("\"0+75\""), 6, "\"75\"");
+  try {
+    DrqnModel::parse(bad, "m.json");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("hyperparameters.actions"), std::string::npos) << e.what();
   }
 }
 

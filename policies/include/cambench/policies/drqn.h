@@ -55,6 +55,9 @@ struct DrqnOptions {
   // head weights 0 and every bias this value, so that an untried action starts at it (pessimism below
   // the returns' range).
   std::optional<double> q_init;
+  // The actions the agent may take (sorted indices of the 625, with a no-burn one); empty: all. The
+  // network keeps its 625 outputs; acting, exploring and the TD target's max keep to these.
+  std::vector<int> actions;
 
   // The drqn policy's parameters besides `model`, in spec syntax (names as in `drqn(...)`).
   static std::vector<PolicyParameter> parameters();
@@ -132,12 +135,14 @@ class DrqnModel {
   // Whether the network takes the previous action after the environment's features
   // (DrqnOptions::previous_action_input; its input size is then feature_count + 5).
   bool previous_action_input() const;
+  // The actions it may take (DrqnOptions::actions; empty: all 625).
+  const std::vector<int>& actions() const;
   const std::string& file_hash() const;  // FNV-1a 64 of the file's bytes, hex
 
   void reset_state();
   // Advances the state by one feature vector and returns the Q-values of every action.
   const std::vector<float>& step(const std::vector<double>& features);
-  int greedy_action() const;  // of the last step (lowest index among ties)
+  int greedy_action() const;  // of the last step, among actions() (lowest index among ties)
 
  private:
   struct Impl;

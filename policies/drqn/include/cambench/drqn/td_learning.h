@@ -31,7 +31,8 @@ struct SequenceBatch {
 struct TdOptions {
   double gamma = 0.99;
   double huber_delta = 1.0;
-  bool double_dqn = false;  // the next action chosen by the online network, valued by the target
+  bool double_dqn = false;   // the next action chosen by the online network, valued by the target
+  std::vector<int> actions;  // the max over these action indices only; empty: all
 };
 
 struct TdResult {
