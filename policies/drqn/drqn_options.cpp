@@ -36,6 +36,7 @@ std::vector<PolicyParameter> DrqnOptions::parameters() {
       {"prev_action", T::kInteger, "0", "1: the previous action as 5 more inputs"},
       {"replay_unit", T::kString, "episodes", "what `replay` counts: episodes or transitions"},
       {"actions", T::kString, "all", "the actions allowed: all, or indices joined by + (with a no-burn one)"},
+      {"value_rescale", T::kInteger, "0", "1: R2D2's value rescaling h(Q) of the targets"},
       {"q_init", T::kString, "uniform",
        "the head's start: uniform (PyTorch's) or a number Q: weights 0, every Q-value Q (scaled reward)"},
   };
@@ -65,6 +66,7 @@ nlohmann::json drqn::hyperparameters_json(const DrqnOptions& o) {
           {"prev_action", o.previous_action_input ? 1 : 0},
           {"replay_unit", o.replay_in_transitions ? "transitions" : "episodes"},
           {"actions", action_set_text(o.actions)},
+          {"value_rescale", o.value_rescale ? 1 : 0},
           {"q_init", o.q_init ? nlohmann::json(*o.q_init) : nlohmann::json("uniform")},
           {"optimizer", "adam(beta1=0.9,beta2=0.999,eps=1e-8)"},
           {"loss", "huber"}};
@@ -108,6 +110,7 @@ DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
   o.bootstrap_at_time_limit = choice(c, "time_limit", "terminal", "bootstrap");
   o.previous_action_input = choice(c, "prev_action", "0", "1");
   o.replay_in_transitions = choice(c, "replay_unit", "episodes", "transitions");
+  o.value_rescale = choice(c, "value_rescale", "0", "1");
   o.actions = parse_action_set(c.string("actions"), "drqn: parameter 'actions'");
   if (const std::string& q = c.string("q_init"); q != "uniform") {
     try {

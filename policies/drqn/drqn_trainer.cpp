@@ -130,6 +130,7 @@ struct DrqnTrainer::Impl {
     td.huber_delta = options.huber_delta;
     td.double_dqn = options.double_dqn;
     td.actions = options.actions;
+    td.value_rescale = options.value_rescale;
     const drqn::TdResult r = drqn::td_loss_and_gradient(online, target, b, td, &grads, &workspace);
     drqn::clip_gradient_norm(options.max_grad_norm, &grads);
     adam.step(grads, &online);
@@ -200,7 +201,8 @@ class Learner final : public Policy {
       action = m_.options.factored_exploration ? feasible_random_factored(explore_, fuel, allowed)
                                                : feasible_random(explore_, fuel, allowed);
     }
-    q_taken_sum_ += q(action, 0);
+    // In the discounted return's units: with value rescaling the network's output is h(Q).
+    q_taken_sum_ += m_.options.value_rescale ? drqn::value_unrescale(q(action, 0)) : q(action, 0);
     stored_.actions.push_back(action);
     const Action a = discrete_action(action);
     record_->burns += a.dv_mps.norm() > 0.0;

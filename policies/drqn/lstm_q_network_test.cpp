@@ -114,6 +114,36 @@ TEST_P(TdGradientTest, EveryParameterMatchesFiniteDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(PlainAndDoubleDqn, TdGradientTest, ::testing::Bool());
 
+// R2D2's value rescaling: h is odd, increasing and inverted by value_unrescale; on terminal
+// transitions the rescaled loss is the plain loss on rewards h(r); the gradient matches finite
+// differences with bootstrapped targets.
+TEST_P(TdGradientTest, ValueRescalingTransformsTheTargets) {
+  for (double x : {0.0, 1e-6, 0.5, 3.0, 1e3, 1e6, 1e9}) {
+    EXPECT_NEAR(value_unrescale(value_rescale(x)), x, 1e-9 * std::max(1.0, x)) << x;
+    EXPECT_EQ(value_rescale(-x), -value_rescale(x));
+  }
+  EXPECT_NEAR(value_rescale(3.0), 1.0 + 3e-3, 1e-15);  // sqrt(4) - 1 + 1e-3 * 3
+  EXPECT_LT(value_rescale(1e3), value_rescale(1e3 + 1e-3));
+  const LstmQParameters<double> online = random_parameters(1);
+  const LstmQParameters<double> target = random_parameters(2);
+  SequenceBatch<double> terminal = random_batch(3, 6, 2, 3);
+  for (char& t : terminal.terminal) t = 1;
+  SequenceBatch<double> transformed = terminal;
+  for (double& r : transformed.rewards) r = value_rescale(r);
+  TdOptions plain, rescaled;
+  plain.double_dqn = rescaled.double_dqn = GetParam();
+  rescaled.value_rescale = true;
+  EXPECT_NEAR(td_loss(online, target, terminal, rescaled), td_loss(online, target, transformed, plain),
+              1e-12);
+  const SequenceBatch<double> batch = random_batch(3, 6, 2, 3);
+  EXPECT_NE(td_loss(online, target, batch, rescaled), td_loss(online, target, batch, plain));
+  LstmQParameters<double> grads = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
+  td_loss_and_gradient(online, target, batch, rescaled, &grads);
+  expect_gradient_matches(online, grads, [&](const LstmQParameters<double>& p) {
+    return td_loss(p, target, batch, rescaled, &online);
+  });
+}
+
 // An action set (DrqnOptions::actions): the target's max keeps to it. Listing every action is the
 // same as no set; a subset changes the loss, and its gradient still matches finite differences.
 TEST_P(TdGradientTest, TheTargetMaxKeepsToTheActionSet) {

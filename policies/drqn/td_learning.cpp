@@ -73,7 +73,9 @@ Targets td_targets(const LstmQParameters<Scalar>& online, const LstmQParameters<
         next = static_cast<double>(next_target.col(k).maxCoeff());
       }
     }
-    t.y[s] = static_cast<double>(b.rewards[s]) + options.gamma * next;
+    const double reward = static_cast<double>(b.rewards[s]);
+    t.y[s] = options.value_rescale ? value_rescale(reward + options.gamma * value_unrescale(next))
+                                   : reward + options.gamma * next;
   }
   return t;
 }
@@ -106,6 +108,18 @@ double huber_loss(const LstmQParameters<Scalar>& online, const LstmTrace<Scalar>
 }
 
 }  // namespace
+
+constexpr double kRescaleEpsilon = 1e-3;
+
+double value_rescale(double x) {
+  return std::copysign(std::sqrt(std::abs(x) + 1.0) - 1.0, x) + kRescaleEpsilon * x;
+}
+
+double value_unrescale(double y) {
+  const double e = kRescaleEpsilon;
+  const double root = (std::sqrt(1.0 + 4.0 * e * (std::abs(y) + 1.0 + e)) - 1.0) / (2.0 * e);
+  return std::copysign(root * root - 1.0, y);
+}
 
 template <typename Scalar>
 TdResult td_loss_and_gradient(const LstmQParameters<Scalar>& online, const LstmQParameters<Scalar>& target,

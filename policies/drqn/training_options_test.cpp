@@ -124,7 +124,7 @@ TEST(DrqnOptionsTest, EveryOptionTrainsDeterministicallyIsRecordedAndMatters) {
   std::string defaults;
   train("", 4, &defaults);
   for (const char* extra : {",explore=factored", ",time_limit=bootstrap", ",prev_action=1",
-                            ",replay_unit=transitions,replay=1", ",q_init=-1"}) {
+                            ",replay_unit=transitions,replay=1", ",q_init=-1", ",value_rescale=1"}) {
     std::string model_a, model_b;
     const auto a = train(extra, 4, &model_a);
     const auto b = train(extra, 4, &model_b);
@@ -175,7 +175,7 @@ TEST(DrqnOptionsTest, TheActionSetBoundsEveryChoice) {
     EXPECT_THROW(parse_action_set(bad, "a"), std::invalid_argument) << bad;
   const std::vector<int> allowed{0, 75, 600};
   std::vector<float> q(kDiscreteActionCount, 0.0F);
-  q[3] = 5.0F;  // not allowed
+  q[3] = 5.0F;    // not allowed
   q[75] = 2.0F;   // 0.1 m/s
   q[600] = 1.0F;  // 0.071 m/s
   EXPECT_EQ(feasible_argmax(q.data(), 10.0, allowed), 75);

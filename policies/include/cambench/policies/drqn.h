@@ -58,6 +58,9 @@ struct DrqnOptions {
   // The actions the agent may take (sorted indices of the 625, with a no-burn one); empty: all. The
   // network keeps its 625 outputs; acting, exploring and the TD target's max keep to these.
   std::vector<int> actions;
+  // R2D2's value rescaling: the network learns h(Q) with h(x) = sign(x)(sqrt(|x| + 1) - 1) + 1e-3 x
+  // (drqn/td_learning.h), so that a harmless burn's cost and a collision's fit one regression.
+  bool value_rescale = false;
 
   // The drqn policy's parameters besides `model`, in spec syntax (names as in `drqn(...)`).
   static std::vector<PolicyParameter> parameters();

@@ -33,7 +33,16 @@ struct TdOptions {
   double huber_delta = 1.0;
   bool double_dqn = false;   // the next action chosen by the online network, valued by the target
   std::vector<int> actions;  // the max over these action indices only; empty: all
+  // R2D2's invertible value rescaling (Kapturowski et al. 2019, after Pohlen et al. 2018): the network
+  // learns h(Q), targets h(r + gamma h^-1(Q_target)), so that returns spanning orders of magnitude
+  // (a harmless burn ~1e-2, a collision ~1e3 scaled) fit one network. Greedy choices are unchanged (h
+  // is increasing).
+  bool value_rescale = false;
 };
+
+// h(x) = sign(x) (sqrt(|x| + 1) - 1) + eps x with eps = 1e-3, and its inverse.
+double value_rescale(double x);
+double value_unrescale(double y);
 
 struct TdResult {
   double loss = 0.0;  // mean Huber loss over the valid transitions
