@@ -66,6 +66,21 @@ for entry in "${configurations[@]}"; do
   cp "run-$name/one_decision.csv" "$root/results/one-decision/$name.csv"
   mkdir -p "$root/results/one-decision/$name"
   for d in "$name"/seed-*; do cp "$d/eval.csv" "$root/results/one-decision/$name/$(basename "$d")-eval.csv"; done
+  # The last fifth of each training: the Q of the actions taken against the discounted return that
+  # followed (scaled units; for value_rescale, h^-1 of the output), and the share of episodes burning.
+  /usr/bin/python3 - "$name" "$root/results/one-decision/$name/training_tail.csv" <<'PY'
+import csv, glob, sys
+name, out = sys.argv[1], sys.argv[2]
+with open(out, "w", newline="") as f:
+    w = csv.writer(f, lineterminator="\n")
+    w.writerow(["seed", "episodes", "q_taken_mean", "discounted_return_mean", "burn_share"])
+    for path in sorted(glob.glob(name + "/seed-*/training.csv")):
+        rows = list(csv.DictReader(open(path)))
+        tail = rows[len(rows) - len(rows) // 5:]
+        mean = lambda key: sum(float(r[key]) for r in tail) / len(tail)
+        w.writerow([path.split("/")[1][5:], len(tail), f"{mean('q_taken'):.6g}",
+                    f"{mean('discounted_return'):.6g}", f"{sum(int(r['burns']) > 0 for r in tail) / len(tail):.6g}"])
+PY
   echo "## $name"
   cat "run-$name/one_decision.md"
 done

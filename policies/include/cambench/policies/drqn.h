@@ -50,7 +50,7 @@ struct DrqnOptions {
   // Replay capacity counted in transitions (the paper's "replay 1000") instead of episodes.
   bool replay_in_transitions = false;
   // The head's initial values. Unset: PyTorch's uniform initialisation, which gives every action a
-  // Q-value of about +-0.3 (scaled) that only that action's own samples move; with rewards that are
+  // random Q-value that only that action's own samples move; with rewards that are
   // never positive, an action never tried then looks better than one tried and found harmless. Set:
   // head weights 0 and every bias this value, so that an untried action starts at it (pessimism below
   // the returns' range).
