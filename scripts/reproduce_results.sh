@@ -2,7 +2,8 @@
 # Regenerates results/ from a full `cambench reproduce` (design §14; about an hour on 2 cores): runs it
 # in out/reproduce (kept: an interrupted run resumes there) and copies its small outputs — the
 # summary, pairwise and training CSVs, the grid search, figures, tables, encounter geometry and
-# provenance — into results/, replacing what was there. results/ is never edited by hand.
+# provenance — into results/, replacing what it wrote before (results/one-decision/ is
+# scripts/one_decision_task.sh's and stays). results/ is never edited by hand.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,7 +13,8 @@ cmake --build --preset release -j "${CAMBENCH_JOBS:-$(nproc)}" --target cambench
 out=${CAMBENCH_REPRODUCE_DIR:-out/reproduce}
 build/release/bench/cambench reproduce --threads "$(nproc)" --out "$out"
 
-rm -rf results
+rm -rf results/run results/sweep results/drqn-*env results/figures results/tables results/geometry.json \
+  results/reproduce.json
 mkdir -p results/run results/sweep
 cp "$out"/run/{summary.csv,pairwise.csv,provenance.json} results/run/
 for d in "$out"/drqn-*env; do
