@@ -96,6 +96,17 @@ void expect_gradient_matches(LstmQParameters<double> p, const LstmQParameters<do
 
 class TdGradientTest : public ::testing::TestWithParam<bool> {};
 
+// The TD loss's gradient with `options` against finite differences of td_loss.
+void expect_td_gradient_matches(const LstmQParameters<double>& online, const LstmQParameters<double>& target,
+                                const SequenceBatch<double>& batch, const TdOptions& options) {
+  LstmQParameters<double> grads = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
+  const TdResult result = td_loss_and_gradient(online, target, batch, options, &grads);
+  EXPECT_NEAR(result.loss, td_loss(online, target, batch, options), 1e-12);
+  expect_gradient_matches(online, grads, [&](const LstmQParameters<double>& p) {
+    return td_loss(p, target, batch, options, &online);
+  });
+}
+
 TEST_P(TdGradientTest, EveryParameterMatchesFiniteDifferences) {
   const LstmQParameters<double> online = random_parameters(1);
   const LstmQParameters<double> target = random_parameters(2);
@@ -104,12 +115,8 @@ TEST_P(TdGradientTest, EveryParameterMatchesFiniteDifferences) {
   options.double_dqn = GetParam();
   options.huber_delta = 1.5;  // both branches of the Huber loss occur with these rewards
   LstmQParameters<double> grads = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
-  const TdResult result = td_loss_and_gradient(online, target, batch, options, &grads);
-  EXPECT_EQ(result.transitions, 3 * 6 - 1);
-  EXPECT_NEAR(result.loss, td_loss(online, target, batch, options), 1e-12);
-  expect_gradient_matches(online, grads, [&](const LstmQParameters<double>& p) {
-    return td_loss(p, target, batch, options, &online);
-  });
+  EXPECT_EQ(td_loss_and_gradient(online, target, batch, options, &grads).transitions, 3 * 6 - 1);
+  expect_td_gradient_matches(online, target, batch, options);
 }
 
 INSTANTIATE_TEST_SUITE_P(PlainAndDoubleDqn, TdGradientTest, ::testing::Bool());
@@ -137,11 +144,7 @@ TEST_P(TdGradientTest, ValueRescalingTransformsTheTargets) {
               1e-12);
   const SequenceBatch<double> batch = random_batch(3, 6, 2, 3);
   EXPECT_NE(td_loss(online, target, batch, rescaled), td_loss(online, target, batch, plain));
-  LstmQParameters<double> grads = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
-  td_loss_and_gradient(online, target, batch, rescaled, &grads);
-  expect_gradient_matches(online, grads, [&](const LstmQParameters<double>& p) {
-    return td_loss(p, target, batch, rescaled, &online);
-  });
+  expect_td_gradient_matches(online, target, batch, rescaled);
 }
 
 // An action set (DrqnOptions::actions): the target's max keeps to it. Listing every action is the
@@ -164,11 +167,7 @@ TEST_P(TdGradientTest, TheTargetMaxKeepsToTheActionSet) {
   one_other.actions = {2};
   one_other.double_dqn = !all.double_dqn;
   EXPECT_EQ(td_loss(online, target, batch, one), td_loss(online, target, batch, one_other));
-  LstmQParameters<double> grads = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
-  td_loss_and_gradient(online, target, batch, subset, &grads);
-  expect_gradient_matches(online, grads, [&](const LstmQParameters<double>& p) {
-    return td_loss(p, target, batch, subset, &online);
-  });
+  expect_td_gradient_matches(online, target, batch, subset);
 }
 
 // A loss on every Q-value (the dense head path) through a long sequence.
