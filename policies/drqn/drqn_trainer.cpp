@@ -77,6 +77,7 @@ struct DrqnTrainer::Impl {
   LstmQParameters<float> target;
   LstmQParameters<float> grads;
   drqn::Adam<float> adam;
+  drqn::TdOptions td;  // the TD loss's options, made once from `options`
   drqn::TdWorkspace<float> workspace;
   drqn::EpisodeReplay replay;
   Random replay_random;
@@ -99,6 +100,11 @@ struct DrqnTrainer::Impl {
         target(online),
         grads(LstmQParameters<float>::zeros(inputs, o.hidden, kDiscreteActionCount)),
         adam(online, {o.learning_rate, 0.9, 0.999, 1e-8}),
+        td{.gamma = o.gamma,
+           .huber_delta = o.huber_delta,
+           .double_dqn = o.double_dqn,
+           .actions = o.actions,
+           .value_rescale = o.value_rescale},
         replay(o.replay_episodes, o.replay_in_transitions),
         replay_random(derive_seed(s, 0, seed_purpose::kDrqnReplay)) {}
 
@@ -125,12 +131,6 @@ struct DrqnTrainer::Impl {
     const drqn::SequenceBatch<float> b = replay.sample(options.batch, options.unroll, options.burn_in,
                                                        options.stored_state, options.hidden, replay_random);
     grads.set_zero();
-    drqn::TdOptions td;
-    td.gamma = options.gamma;
-    td.huber_delta = options.huber_delta;
-    td.double_dqn = options.double_dqn;
-    td.actions = options.actions;
-    td.value_rescale = options.value_rescale;
     const drqn::TdResult r = drqn::td_loss_and_gradient(online, target, b, td, &grads, &workspace);
     drqn::clip_gradient_norm(options.max_grad_norm, &grads);
     adam.step(grads, &online);
@@ -205,8 +205,9 @@ class Learner final : public Policy {
     q_taken_sum_ += m_.options.value_rescale ? drqn::value_unrescale(q(action, 0)) : q(action, 0);
     stored_.actions.push_back(action);
     const Action a = discrete_action(action);
-    record_->burns += a.dv_mps.norm() > 0.0;
-    record_->dv_mps += a.dv_mps.norm();
+    const double dv = a.dv_mps.norm();
+    record_->burns += dv > 0.0;
+    record_->dv_mps += dv;
     return a;
   }
 
