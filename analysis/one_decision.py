@@ -14,28 +14,50 @@ closest-agreeing rule and its P, mean return and collision rate; and prints it a
 
 Usage: one_decision.py RUN_DIR [--rule-pc P] [--out OUT.csv]
 """
+import collections
 import csv
 import os
 import re
 import sys
 
 
+Episode = collections.namedtuple("Episode", "ret burned collided")
+REQUIRED = ("policy", "scenario_id", "seed", "status", "return", "n_burns", "collision")
+
+
+def parsed(row, column, parse, where):
+    try:
+        return parse(row[column])
+    except ValueError:
+        sys.exit(f"one_decision.py: {where}: field {column}: '{row[column]}' is not a number")
+
+
 def read_episodes(path):
-    with open(path, newline="") as f:
-        rows = [r for r in csv.DictReader(f) if r["status"] == "ok"]
+    """{policy: {(scenario, seed): Episode}} of the run's ok episodes; exits naming
+    the file, line and field of the first row it cannot read (a truncated or foreign file)."""
     by_policy = {}
-    for r in rows:
-        by_policy.setdefault(r["policy"], {})[(r["scenario_id"], r["seed"])] = r
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        missing = [c for c in REQUIRED if c not in (reader.fieldnames or [])]
+        if missing:
+            sys.exit(f"one_decision.py: {path}: no column {missing[0]} (a cambench episodes.csv?)")
+        for r in reader:
+            where = f"{path}:{reader.line_num}"
+            short = [c for c in reader.fieldnames if r[c] is None]
+            if short or None in r:
+                what = f"field {short[0]}: missing (a truncated row?)" if short else "more fields than the header"
+                sys.exit(f"one_decision.py: {where}: {what}")
+            if r["status"] != "ok":
+                continue
+            episode = Episode(parsed(r, "return", float, where), parsed(r, "n_burns", int, where) > 0,
+                              parsed(r, "collision", int, where) == 1)
+            by_policy.setdefault(r["policy"], {})[(r["scenario_id"], r["seed"])] = episode
     return by_policy
 
 
 def rule_pc(policy):
     m = re.match(r"threshold\((?:.*,)?pc=([^,)]+)", policy)
     return float(m.group(1)) if m else None
-
-
-def burned(row):
-    return int(row["n_burns"]) > 0
 
 
 def main(argv):
@@ -72,38 +94,40 @@ def main(argv):
     if not keys:
         print(f"one_decision.py: {run_dir} has no episode every policy ran", file=sys.stderr)
         return 1
-    hindsight = {k: float(burn[k]["return"]) > float(coast[k]["return"]) for k in keys}
+    hindsight = {k: burn[k].ret > coast[k].ret for k in keys}
+    decisions = {p: {k: episodes[p][k].burned for k in keys} for p in episodes}
+    decisions["hindsight"] = hindsight
 
-    def agreement(policy, decisions):
-        return sum(burned(episodes[policy][k]) == decisions[k] for k in keys) / len(keys)
+    def agreement(a, b):
+        return sum(decisions[a][k] == decisions[b][k] for k in keys) / len(keys)
 
-    rule_decisions = {p: {k: burned(episodes[p][k]) for k in keys} for p in rules}
     table = []
     for policy in episodes:
         rows = [episodes[policy][k] for k in keys]
-        closest = max(rules, key=lambda p: (agreement(policy, rule_decisions[p]), -rules[p]))
+        with_rules = {p: agreement(policy, p) for p in rules}
+        closest = max(rules, key=lambda p: (with_rules[p], -rules[p]))
         table.append({
             "policy": policy,
             "n": len(keys),
-            "burn_rate": sum(burned(r) for r in rows) / len(keys),
-            "agree_rule": agreement(policy, rule_decisions[reference[0]]),
-            "agree_hindsight": agreement(policy, hindsight),
+            "burn_rate": sum(r.burned for r in rows) / len(keys),
+            "agree_rule": with_rules[reference[0]],
+            "agree_hindsight": agreement(policy, "hindsight"),
             "closest_rule_pc": rules[closest],
-            "agree_closest_rule": agreement(policy, rule_decisions[closest]),
-            "return_mean": sum(float(r["return"]) for r in rows) / len(keys),
-            "collision_rate": sum(r["collision"] == "1" for r in rows) / len(keys),
+            "agree_closest_rule": with_rules[closest],
+            "return_mean": sum(r.ret for r in rows) / len(keys),
+            "collision_rate": sum(r.collided for r in rows) / len(keys),
         })
-    best = [max(float(coast[k]["return"]), float(burn[k]["return"])) for k in keys]
+    chosen = [(burn if hindsight[k] else coast)[k] for k in keys]
     table.append({
         "policy": "hindsight (the better of noop and " + blind[0] + ")",
         "n": len(keys),
         "burn_rate": sum(hindsight.values()) / len(keys),
-        "agree_rule": sum(hindsight[k] == rule_decisions[reference[0]][k] for k in keys) / len(keys),
+        "agree_rule": agreement("hindsight", reference[0]),
         "agree_hindsight": 1.0,
         "closest_rule_pc": "",
         "agree_closest_rule": "",
-        "return_mean": sum(best) / len(keys),
-        "collision_rate": sum((burn if hindsight[k] else coast)[k]["collision"] == "1" for k in keys) / len(keys),
+        "return_mean": sum(max(coast[k].ret, burn[k].ret) for k in keys) / len(keys),
+        "collision_rate": sum(r.collided for r in chosen) / len(keys),
     })
     columns = list(table[0])
     tmp = out + ".partial"

@@ -2,7 +2,8 @@
 # ctest: the one-decision table (analysis/one_decision.py) of a small run with a tiny trained DRQN:
 # every policy's row, noop never burns and blind always does, the rule agrees with itself, the
 # hindsight row with itself, and noop's agreement with hindsight is one minus hindsight's burn rate;
-# a run without a blind burner is refused naming what it needs.
+# a run without a blind burner, a truncated row and a field that is not a number are refused naming
+# what is wrong (file, line, field), with no table written.
 set -euo pipefail
 cambench=$1
 python=$2
@@ -37,8 +38,16 @@ grep -q '^| noop | 24 | 0 |' "$work/table.md" || { cat "$work/table.md"; exit 1;
 
 "$cambench" run --bank "$work/bank.jsonl" --policy noop --policy 'threshold(pc=1e-4)' "${task[@]}" \
   --no-timings --quiet --out "$work/incomplete" > /dev/null 2>&1
-if "$python" "$here/one_decision.py" "$work/incomplete" 2> "$work/err.txt"; then
-  echo "a run without blind was accepted"; exit 1
-fi
-grep -q "needs noop, one blind(...) and threshold(pc=0.0001,...)" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+refused() {  # refused DIR MESSAGE
+  if "$python" "$here/one_decision.py" "$1" > /dev/null 2> "$work/err.txt"; then echo "$1 was accepted"; exit 1; fi
+  grep -qF "$2" "$work/err.txt" || { cat "$work/err.txt"; exit 1; }
+  [ ! -e "$1/one_decision.csv" ] || { echo "$1: a table was written"; exit 1; }
+}
+mkdir "$work/truncated" "$work/malformed"
+# The last row cut after its ninth field (dv_mps), as an interrupted write would leave it.
+sed '$s/^\(\([^,]*,\)\{8\}[^,]*\),.*/\1/' "$work/run/episodes.csv" > "$work/truncated/episodes.csv"
+refused "$work/incomplete" "needs noop, one blind(...) and threshold(pc=0.0001,...)"
+refused "$work/truncated" "truncated/episodes.csv:121: field n_burns: missing (a truncated row?)"
+sed '3s/,ok,[^,]*,/,ok,x,/' "$work/run/episodes.csv" > "$work/malformed/episodes.csv"
+refused "$work/malformed" "malformed/episodes.csv:3: field return: 'x' is not a number"
 echo "ok"
