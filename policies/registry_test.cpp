@@ -51,6 +51,13 @@ TEST(PolicyRegistryTest, PolicyParameterValuesAreChecked) {
   EXPECT_NE(error_of([&] { DrqnOptions::from_config(r.configure("drqn(tau=0)")); }).find("tau"),
             std::string::npos);
   EXPECT_EQ(DrqnOptions::from_config(r.configure("drqn(lr=1e-3,initial_state=stored)")).learning_rate, 1e-3);
+  // Integers are range-checked before they are narrowed: 2^32 + 1 must not pass as 1.
+  EXPECT_EQ(error_of([&] { DrqnOptions::from_config(r.configure("drqn(hidden=4294967297)")); }),
+            "drqn: parameter 'hidden' must be in 1..4096, got 4294967297");
+  EXPECT_EQ(error_of([&] { DrqnOptions::from_config(r.configure("drqn(replay=-4294967295)")); }),
+            "drqn: parameter 'replay' must be in 1..1000000000, got -4294967295");
+  EXPECT_NE(error_of([&] { DrqnOptions::from_config(r.configure("drqn(train_every=4294967300)")); }), "");
+  EXPECT_EQ(DrqnOptions::from_config(r.configure("drqn(hidden=4096,burn_in=100000)")).hidden, 4096);
 }
 
 TEST(PolicyRegistryTest, DuplicateAndBadRegistrationsFail) {

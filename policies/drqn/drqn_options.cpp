@@ -74,6 +74,11 @@ nlohmann::json drqn::hyperparameters_json(const DrqnOptions& o) {
 
 namespace {
 
+// The integer parameters' ranges, shared by from_config (before narrowing) and IsValid.
+constexpr int kMaxHidden = 4096;
+constexpr int kMaxSequence = 100000;   // batch, unroll, burn_in
+constexpr int kMaxCount = 1000000000;  // replay, train_every, learning_starts
+
 // A parameter of two values: false for `off`, true for `on`; anything else is an error naming both.
 bool choice(const PolicyConfig& c, const char* name, const char* off, const char* on) {
   const std::string& value = c.string(name);
@@ -84,18 +89,30 @@ bool choice(const PolicyConfig& c, const char* name, const char* off, const char
   return value == on;
 }
 
+// An integer parameter, refused unless in [low, high], checked before it is narrowed to int
+// (narrowed first, 2^32 + 1 would pass as 1).
+int bounded(const PolicyConfig& c, const char* name, int low, int high) {
+  const long long value = c.integer(name);
+  if (value < low || value > high) {
+    throw std::invalid_argument(std::string("drqn: parameter '") + name + "' must be in " +
+                                std::to_string(low) + ".." + std::to_string(high) + ", got " +
+                                std::to_string(value));
+  }
+  return static_cast<int>(value);
+}
+
 }  // namespace
 
 DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
   DrqnOptions o;
-  o.hidden = static_cast<int>(c.integer("hidden"));
+  o.hidden = bounded(c, "hidden", 1, kMaxHidden);
   o.learning_rate = c.number("lr");
-  o.batch = static_cast<int>(c.integer("batch"));
-  o.replay_episodes = static_cast<int>(c.integer("replay"));
+  o.batch = bounded(c, "batch", 0, kMaxSequence);
+  o.replay_episodes = bounded(c, "replay", 1, kMaxCount);
   o.tau = c.number("tau");
   o.gamma = c.number("gamma");
-  o.unroll = static_cast<int>(c.integer("unroll"));
-  o.burn_in = static_cast<int>(c.integer("burn_in"));
+  o.unroll = bounded(c, "unroll", 1, kMaxSequence);
+  o.burn_in = bounded(c, "burn_in", 0, kMaxSequence);
   o.stored_state = choice(c, "initial_state", "zero", "stored");
   o.double_dqn = choice(c, "double_dqn", "0", "1");
   o.huber_delta = c.number("huber");
@@ -104,8 +121,8 @@ DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
   o.epsilon_start = c.number("eps_start");
   o.epsilon_end = c.number("eps_end");
   o.epsilon_decay = c.number("eps_decay");
-  o.train_every = static_cast<int>(c.integer("train_every"));
-  o.learning_starts = static_cast<int>(c.integer("learning_starts"));
+  o.train_every = bounded(c, "train_every", 1, kMaxCount);
+  o.learning_starts = bounded(c, "learning_starts", 1, kMaxCount);
   o.factored_exploration = choice(c, "explore", "uniform", "factored");
   o.bootstrap_at_time_limit = choice(c, "time_limit", "terminal", "bootstrap");
   o.previous_action_input = choice(c, "prev_action", "0", "1");
@@ -129,14 +146,18 @@ bool DrqnOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (hidden < 1 || hidden > 4096) return fail("hidden must be in 1..4096");
+  const auto range = [](int low, int high) {
+    return " must be in " + std::to_string(low) + ".." + std::to_string(high);
+  };
+  if (hidden < 1 || hidden > kMaxHidden) return fail("hidden" + range(1, kMaxHidden));
   if (!(learning_rate > 0.0) || !std::isfinite(learning_rate)) return fail("lr must be positive");
-  if (batch < 0 || batch > 100000) return fail("batch must be in 0..100000 (0: the paper's choice)");
-  if (replay_episodes < 1) return fail("replay must be at least 1");
+  if (batch < 0 || batch > kMaxSequence)
+    return fail("batch" + range(0, kMaxSequence) + " (0: the paper's choice)");
+  if (replay_episodes < 1 || replay_episodes > kMaxCount) return fail("replay" + range(1, kMaxCount));
   if (!(tau > 0.0 && tau <= 1.0)) return fail("tau must be in (0, 1]");
   if (!(gamma >= 0.0 && gamma <= 1.0)) return fail("gamma must be in [0, 1]");
-  if (unroll < 1 || unroll > 100000) return fail("unroll must be in 1..100000");
-  if (burn_in < 0 || burn_in > 100000) return fail("burn_in must be in 0..100000");
+  if (unroll < 1 || unroll > kMaxSequence) return fail("unroll" + range(1, kMaxSequence));
+  if (burn_in < 0 || burn_in > kMaxSequence) return fail("burn_in" + range(0, kMaxSequence));
   if (!(huber_delta > 0.0) || !std::isfinite(huber_delta)) return fail("huber must be positive");
   if (!(max_grad_norm >= 0.0) || !std::isfinite(max_grad_norm)) return fail("max_grad_norm must be >= 0");
   if (!(reward_scale > 0.0) || !std::isfinite(reward_scale)) return fail("reward_scale must be positive");
@@ -144,8 +165,9 @@ bool DrqnOptions::IsValid(std::string* error) const {
     if (!(e >= 0.0 && e <= 1.0)) return fail("eps_start and eps_end must be in [0, 1]");
   }
   if (!(epsilon_decay > 0.0 && epsilon_decay <= 1.0)) return fail("eps_decay must be in (0, 1]");
-  if (train_every < 1) return fail("train_every must be at least 1");
-  if (learning_starts < 1) return fail("learning_starts must be at least 1");
+  if (train_every < 1 || train_every > kMaxCount) return fail("train_every" + range(1, kMaxCount));
+  if (learning_starts < 1 || learning_starts > kMaxCount)
+    return fail("learning_starts" + range(1, kMaxCount));
   if (q_init && !(std::abs(*q_init) <= 1e6)) return fail("q_init must be uniform or in [-1e6, 1e6]");
   return true;
 }
