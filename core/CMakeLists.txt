@@ -62,6 +62,7 @@ if(CAMBENCH_BUILD_TESTS)
       reward_test.cpp
       scenario_test.cpp
       environment_test.cpp
+      files_test.cpp
       spec_string_test.cpp
       time_test.cpp
     LIBS cambench_core_testing SUNDIALS::cvode SUNDIALS::nvecserial)

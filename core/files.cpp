@@ -1,5 +1,10 @@
 #include "cambench/core/files.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -48,6 +53,32 @@ void write_file_atomically(const fs::path& path, std::string_view text) {
     std::remove(tmp.c_str());
     throw std::runtime_error(name + ": cannot rename " + tmp + " into place");
   }
+}
+
+FolderLock::FolderLock(const fs::path& folder) {
+  fs::create_directories(folder);
+  const fs::path path = folder / ".cambench.lock";
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(path.string() + ": cannot be created (" + std::strerror(errno) + ")");
+  // An open-file-description lock: unlike a classic POSIX lock it conflicts within a process too, and
+  // closing some other descriptor of the file does not drop it.
+  struct flock whole {};
+  whole.l_type = F_WRLCK;
+  whole.l_whence = SEEK_SET;
+  if (::fcntl(fd_, F_OFD_SETLK, &whole) == 0) return;
+  const int error = errno;
+  ::close(fd_);
+  fd_ = -1;
+  if (error != EACCES && error != EAGAIN)
+    throw std::runtime_error(path.string() + ": cannot be locked (" + std::strerror(error) + ")");
+  throw std::runtime_error(
+      folder.string() +
+      " is in use by another cambench run (it holds .cambench.lock there): wait for it to "
+      "finish, or choose another folder");
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing drops the lock
 }
 
 }  // namespace cambench

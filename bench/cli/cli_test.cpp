@@ -388,6 +388,52 @@ TEST(CliTest, RunResumesAfterSigkill) {
   EXPECT_FALSE(std::filesystem::exists(partial));
 }
 
+// While `first` runs (started in the background, and seen busy once `busy_file` exists), `second` on
+// the same folder; returns the second's exit code and stderr, after both ended (the first with 0).
+Result while_running(const std::string& first, const std::string& busy_file, const std::string& second) {
+  const std::string err = temp_path("lock_err") + ".txt", script_path = temp_path("lock_script") + ".sh";
+  std::ofstream(script_path) << CAMBENCH_EXE << " " << first << " 2>/dev/null &\n"
+                             << "pid=$!\n"
+                             << "for i in $(seq 1 4000); do [ -f " << busy_file
+                             << " ] && break; sleep 0.002; done\n"
+                             << CAMBENCH_EXE << " " << second << " 2>" << err << "\n"
+                             << "code=$?\n"
+                             << "wait $pid || exit 99\n"
+                             << "exit $code\n";
+  const int status = std::system(("bash " + script_path).c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = slurp(err);
+  return r;
+}
+
+// Two runs (or trainings) on one folder at once would interleave their rows: the second is refused,
+// the first finishes whole, and the folder then resumes as finished.
+TEST(CliTest, AFolderInUseIsRefused) {
+  const std::string bank = temp_path("lock_bank") + ".jsonl";
+  ASSERT_EQ(run("generate --count 200 --seed 3 --out " + bank).exit_code, 0);
+  const std::string out = temp_path("lock_run");
+  const std::string args = "run --bank " + bank +
+                           " --policy noop --policy 'noop(wait_days=0.1)' --seeds 0:1 " +
+                           "--no-timings --quiet --threads 1 --out " + out;
+  const Result second = while_running(args, out + "/episodes.csv.partial", args);
+  ASSERT_EQ(second.exit_code, 1) << second.err;
+  EXPECT_NE(second.err.find(out + " is in use by another cambench run"), std::string::npos) << second.err;
+  const std::string episodes = slurp(out + "/episodes.csv");
+  EXPECT_EQ(std::count(episodes.begin(), episodes.end(), '\n'), 1 + 200 * 2 * 2);
+  const Result again = run(args);
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("found finished"), std::string::npos) << again.err;
+
+  const std::string model = temp_path("lock_train") + "/model.json";
+  const std::string train = "train --policy 'drqn(hidden=8,batch=4,unroll=4)' --bank " + bank +
+                            " --episodes 60 --checkpoint-every 0 --no-timings --quiet --out " + model;
+  const Result trained = while_running(train, temp_path("lock_train") + "/training.csv.partial", train);
+  ASSERT_EQ(trained.exit_code, 1) << trained.err;
+  EXPECT_NE(trained.err.find("is in use by another cambench run"), std::string::npos) << trained.err;
+  EXPECT_TRUE(std::filesystem::exists(model));
+}
+
 // The text of a model file from "state_dict" to the next field ("training", sorted after it): the
 // weights, without the provenance that names the date.
 std::string weights_of(const std::string& model) {

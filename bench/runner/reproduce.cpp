@@ -294,7 +294,7 @@ void run_reproduction(const ReproduceOptions& o) {
                  o.analysis ? 7 : 6,
                  Json::array(),
                  "drqn-" + std::to_string(plan.training_scenarios) + "env"};
-  fs::create_directories(r.root);
+  const FolderLock lock(r.root);  // its steps claim their own folders below it
   const auto started = std::chrono::steady_clock::now();
   r.step("banks", [&] { write_banks(r); });
   r.step("drqn on 1 environment",

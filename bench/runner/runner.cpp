@@ -230,6 +230,7 @@ EnvironmentOptions environment_options(const std::string& preset,
 RunReport run_benchmark(const RunOptions& o) {
   const RunPlan plan = plan_run(o);
   const fs::path dir = o.path(o.out_dir);
+  const FolderLock lock(dir);  // a second run on the folder would interleave its rows with ours
   std::vector<RowKey> expected;
   expected.reserve(plan.tasks.size());
   for (const Task& t : plan.tasks)

@@ -380,7 +380,8 @@ TrainReport run_training(const TrainOptions& o) {
     shared.eval_bank = read_bank(o.path(o.eval_bank_path).string());
     if (shared.eval_bank.empty()) throw UsageError("--eval-bank: " + o.eval_bank_path + " holds no scenario");
   }
-  // Everything is read and checked; now the folders.
+  // Everything is read and checked; now the folders, claimed (two trainings into one would race).
+  const FolderLock lock(folder_of(model));
   for (const Job& job : jobs) fs::create_directories(job.dir());
   std::vector<double> walls;
   const std::vector<std::vector<DrqnEpisodeRecord>> results = train_all(shared, jobs, &walls);

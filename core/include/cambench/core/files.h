@@ -18,4 +18,21 @@ std::string read_file(const std::filesystem::path& path);
 // leaves no PATH.tmp behind.
 void write_file_atomically(const std::filesystem::path& path, std::string_view text);
 
+// An exclusive claim on an output folder while the object lives: a lock on FOLDER/.cambench.lock (an
+// empty file, left in place). A second claim, from another process or this one, is refused at once, so
+// two runs never interleave their rows; the kernel drops the lock when its holder ends, however it ends
+// (kill -9 included), so an interrupted run can always be resumed.
+class FolderLock {
+ public:
+  // Creates FOLDER if needed. Throws std::runtime_error "FOLDER is in use by another cambench run ...",
+  // or naming the lock file when it cannot be made or locked.
+  explicit FolderLock(const std::filesystem::path& folder);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace cambench
