@@ -20,39 +20,17 @@ import os
 import re
 import sys
 
+from episodes_table import read_episodes as read_table
+
 
 Episode = collections.namedtuple("Episode", "ret burned collided")
-REQUIRED = ("policy", "scenario_id", "seed", "status", "return", "n_burns", "collision")
-
-
-def parsed(row, column, parse, where):
-    try:
-        return parse(row[column])
-    except ValueError:
-        sys.exit(f"one_decision.py: {where}: field {column}: '{row[column]}' is not a number")
 
 
 def read_episodes(path):
-    """{policy: {(scenario, seed): Episode}} of the run's ok episodes; exits naming
-    the file, line and field of the first row it cannot read (a truncated or foreign file)."""
-    by_policy = {}
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        missing = [c for c in REQUIRED if c not in (reader.fieldnames or [])]
-        if missing:
-            sys.exit(f"one_decision.py: {path}: no column {missing[0]} (a cambench episodes.csv?)")
-        for r in reader:
-            where = f"{path}:{reader.line_num}"
-            short = [c for c in reader.fieldnames if r[c] is None]
-            if short or None in r:
-                what = f"field {short[0]}: missing (a truncated row?)" if short else "more fields than the header"
-                sys.exit(f"one_decision.py: {where}: {what}")
-            if r["status"] != "ok":
-                continue
-            episode = Episode(parsed(r, "return", float, where), parsed(r, "n_burns", int, where) > 0,
-                              parsed(r, "collision", int, where) == 1)
-            by_policy.setdefault(r["policy"], {})[(r["scenario_id"], r["seed"])] = episode
-    return by_policy
+    """{policy: {(scenario, seed): Episode}} of the run's ok episodes."""
+    table = read_table(path, {"return": float, "n_burns": int, "collision": int})
+    return {policy: {k: Episode(v["return"], v["n_burns"] > 0, v["collision"] == 1) for k, v in rows.items()}
+            for policy, rows in table.items()}
 
 
 def rule_pc(policy):

@@ -92,6 +92,9 @@ if(CAMBENCH_BUILD_TESTS)
   add_test(NAME analysis_one_decision
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/one_decision_test.sh $<TARGET_FILE:cambench>
                    ${Python3_EXECUTABLE})
+  add_test(NAME analysis_drqn_ablation
+           COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/drqn_ablation_test.sh $<TARGET_FILE:cambench>
+                   ${Python3_EXECUTABLE})
   add_test(NAME analysis_plot_trajectory
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/plot_trajectory_test.sh $<TARGET_FILE:cambench>
                    ${Python3_EXECUTABLE})
