@@ -11,7 +11,9 @@ A held-out episode is harmless when noop meets every threshold in it: burning th
 For each configuration: the validation return (mean over the seeds of the last evaluation; the
 declared configuration is the best by it, the first among ties: the held-out bank chooses nothing),
 the held-out return with configurations.csv's crossed-bootstrap interval, collisions, the share of
-harmless episodes with a burn, thresholds met, mean dv, and whether it meets the issue's aim
+harmless episodes with a burn, thresholds met, mean dv, the overestimation in the last fifth of the
+trainings (the Q of the actions taken against the discounted return that followed, scaled units, as
+in training.csv), and whether it meets the issue's aim
 (collisions at most threshold's, burns in at most 25 % of harmless episodes, every threshold met in
 at least 80 % of episodes, mean dv at most 1 m/s). Controls get the same columns (their interval
 from summary.csv). Writes OUT/ablation.csv and OUT/ablation.md.
@@ -29,7 +31,8 @@ FIELDS = {"return": float, "collision": int, "n_burns": int, "thresholds_met": i
 COLUMNS = ["configuration", "change", "models", "n", "val_return_untrained", "val_return",
            "val_thresholds_met_rate", "return_mean", "return_mean_ci_low", "return_mean_ci_high",
            "return_iqm", "collision_rate", "harmless_episodes", "harmless_burn_rate",
-           "thresholds_met_rate", "dv_mean_mps", "model_return_sd", "meets_aim", "declared"]
+           "thresholds_met_rate", "dv_mean_mps", "model_return_sd", "q_taken_tail", "discounted_return_tail",
+           "meets_aim", "declared"]
 
 
 def fail(message):
@@ -64,6 +67,23 @@ def validation(directory, name):
         last.append((number(rows[-1], "return_mean", path), number(rows[-1], "thresholds_met_rate", path)))
     mean = lambda values: sum(values) / len(values)
     return mean(first), mean([r for r, _ in last]), mean([t for _, t in last])
+
+
+def overestimation(directory, name):
+    """Over the last fifth of each seed's training.csv, then over the seeds: the mean Q of the actions
+    taken and the mean discounted return that followed (scaled reward units). Every reward is a
+    penalty, so a positive Q is overestimation by itself."""
+    q, ret = [], []
+    for path in sorted(glob.glob(os.path.join(directory, name, "seed-*", "training.csv"))):
+        rows = read_csv(path)
+        tail = rows[len(rows) - len(rows) // 5:] if len(rows) >= 5 else rows
+        if not tail:
+            fail(f"{path}: no episode")
+        q.append(sum(number(r, "q_taken", path) for r in tail) / len(tail))
+        ret.append(sum(number(r, "discounted_return", path) for r in tail) / len(tail))
+    if not q:
+        fail(f"{os.path.join(directory, name)}: no seed-*/training.csv")
+    return sum(q) / len(q), sum(ret) / len(ret)
 
 
 def rates(episodes, keys, harmless):
@@ -129,6 +149,7 @@ def main(argv):
         for c in ("return_mean", "return_mean_ci_low", "return_mean_ci_high", "return_iqm", "model_return_sd"):
             row[c] = number(config, c, run + "/configurations.csv")
         row.update(rates(list(episodes.values()), sorted(keys), harmless))
+        row["q_taken_tail"], row["discounted_return_tail"] = overestimation(directory, name)
         table.append(row)
     if not table:
         fail(f"{directory}: no run-NAME folder of a configuration in configurations.txt")
@@ -144,7 +165,8 @@ def main(argv):
         if s is None:
             fail(f"{directory}/run-controls/summary.csv: no row {policy}")
         row = {"configuration": policy, "change": "control", "models": 1, "val_return_untrained": "",
-               "val_return": "", "val_thresholds_met_rate": "", "model_return_sd": "", "declared": 0}
+               "val_return": "", "val_thresholds_met_rate": "", "model_return_sd": "", "q_taken_tail": "",
+               "discounted_return_tail": "", "declared": 0}
         for c in ("return_mean", "return_mean_ci_low", "return_mean_ci_high", "return_iqm"):
             row[c] = number(s, c, "run-controls/summary.csv")
         row.update(rates([controls[policy]], [k for k in keys if k in controls[policy]], harmless))
@@ -166,15 +188,16 @@ def main(argv):
         return "" if v == "" else f"{100 * v:.1f} %"
 
     lines = ["| configuration | change | validation return (untrained) | held-out return [95% CI] | IQM | "
-             "collisions | burns, harmless | thresholds met | dv [m/s] | aim |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "collisions | burns, harmless | thresholds met | dv [m/s] | Q taken / return | aim |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in table:
         name = f"**{r['configuration']}** (declared)" if r["declared"] else f"`{r['configuration']}`"
         val = "" if r["val_return"] == "" else f"{g(r['val_return'])} ({g(r['val_return_untrained'])})"
         ret = f"{g(r['return_mean'])} [{g(r['return_mean_ci_low'])}, {g(r['return_mean_ci_high'])}]"
+        q = "" if r["q_taken_tail"] == "" else f"{r['q_taken_tail']:.2f} / {r['discounted_return_tail']:.2f}"
         lines.append(f"| {name} | {r['change']} | {val} | {ret} | {g(r['return_iqm'])} | "
                      f"{pct(r['collision_rate'])} | {pct(r['harmless_burn_rate'])} | "
-                     f"{pct(r['thresholds_met_rate'])} | {r['dv_mean_mps']:.3f} | "
+                     f"{pct(r['thresholds_met_rate'])} | {r['dv_mean_mps']:.3f} | {q} | "
                      f"{'met' if r['meets_aim'] else 'no'} |")
     text = "\n".join(lines) + "\n"
     with open(os.path.join(out, "ablation.md.partial"), "w") as f:

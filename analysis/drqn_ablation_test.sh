@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # ctest: the ablation table (analysis/drqn_ablation.py) of a small folder laid out as
 # scripts/drqn_ablation.sh lays it out (two tiny configurations of two training seeds, the controls):
-# one row per configuration and control, the declared one the best on validation, noop never burns
+# one row per configuration and control, the declared one the best on validation, the trainings' Q
+# against their returns, noop never burns
 # and meets every threshold exactly in the harmless episodes, blind burns in all of them, the aim
 # column agrees with its four conditions, and the counts match the runs; a missing controls run and
 # a truncated episodes.csv are refused naming what is wrong, with no table written.
@@ -42,6 +43,12 @@ val = {"small": (last_return(sys.argv[2]) + last_return(sys.argv[3])) / 2,
 for name in val:
     assert abs(f(rows[name], "val_return") - val[name]) < 1e-9 * (1 + abs(val[name])), (name, rows[name])
     assert rows[name]["models"] == "2" and rows[name]["n"] == "20", rows[name]
+def tail_mean(path, column):  # 4 episodes: the whole training is its "last fifth"
+    values = [float(r[column]) for r in csv.DictReader(open(path))]
+    return sum(values) / len(values)
+for column in ("q_taken", "discounted_return"):
+    want = (tail_mean("small/seed-1/training.csv", column) + tail_mean("small/seed-2/training.csv", column)) / 2
+    assert abs(f(rows["small"], column + "_tail") - want) < 1e-12, (column, rows["small"], want)
 declared = [n for n, r in rows.items() if r["declared"] == "1"]
 assert declared == [max(val, key=lambda n: (val[n], n == "small"))], (declared, val)
 noop, threshold, blind = rows["noop"], rows["threshold"], rows["blind"]
