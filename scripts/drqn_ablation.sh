@@ -16,10 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-bash scripts/setup.sh
-cmake --preset release > /dev/null
-cmake --build --preset release -j "${CAMBENCH_JOBS:-$(nproc)}" --target cambench
-cambench=$root/build/release/bench/cambench
+cambench=$(bash scripts/build_cambench.sh)
 out=${1:-out/ablation}
 episodes=${CAMBENCH_ABL_EPISODES:-200}
 seeds=${CAMBENCH_ABL_SEEDS:-1:5}

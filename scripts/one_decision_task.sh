@@ -12,10 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-bash scripts/setup.sh
-cmake --preset release > /dev/null
-cmake --build --preset release -j "${CAMBENCH_JOBS:-$(nproc)}" --target cambench
-cambench=$root/build/release/bench/cambench
+cambench=$(bash scripts/build_cambench.sh)
 out=${1:-out/one-decision}
 episodes=${CAMBENCH_OD_EPISODES:-4000}
 seeds=${CAMBENCH_OD_SEEDS:-0:2}

@@ -7,12 +7,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-bash scripts/setup.sh
-cmake --preset release > /dev/null
-cmake --build --preset release -j "${CAMBENCH_JOBS:-$(nproc)}" --target cambench
+cambench=$(bash scripts/build_cambench.sh)
 out=out/quickstart
 rm -rf "$out"
-build/release/bench/cambench reproduce --quick --threads "$(nproc)" --out "$out"
+"$cambench" reproduce --quick --threads "$(nproc)" --out "$out"
 
 echo "wrote $out: run/{episodes,summary,pairwise}.csv, figures/*.png, tables/summary.{md,tex}"
 cat "$out/tables/summary.md"

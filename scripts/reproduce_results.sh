@@ -2,16 +2,15 @@
 # Regenerates results/ from a full `cambench reproduce` (design §14; about an hour on 2 cores): runs it
 # in out/reproduce (kept: an interrupted run resumes there) and copies its small outputs — the
 # summary, pairwise and training CSVs, the grid search, figures, tables, encounter geometry and
-# provenance — into results/, replacing what it wrote before (results/one-decision/ is
-# scripts/one_decision_task.sh's and stays). results/ is never edited by hand.
+# provenance — into results/, replacing what it wrote before (results/one-decision/ and
+# results/ablation/ are scripts/one_decision_task.sh's and scripts/drqn_ablation.sh's, and stay).
+# results/ is never edited by hand.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-bash scripts/setup.sh
-cmake --preset release > /dev/null
-cmake --build --preset release -j "${CAMBENCH_JOBS:-$(nproc)}" --target cambench
+cambench=$(bash scripts/build_cambench.sh)
 out=${CAMBENCH_REPRODUCE_DIR:-out/reproduce}
-build/release/bench/cambench reproduce --threads "$(nproc)" --out "$out"
+"$cambench" reproduce --threads "$(nproc)" --out "$out"
 
 rm -rf results/run results/sweep results/drqn-*env results/figures results/tables results/geometry.json \
   results/reproduce.json
