@@ -11,12 +11,11 @@
 #   CAMBENCH_ABL_EVAL_EVERY (validation every K episodes; default: before and after training),
 #   CAMBENCH_ABL_HELDOUT (held-out scenarios, default 300: the first of reproduce's 1,000),
 #   CAMBENCH_ABL_ONLY (a configuration's name: only it, its seeds side by side, e.g. the declared one
-#   at a larger budget), CAMBENCH_ABL_RESULTS (default results/ablation)
+#   at a larger budget; needs CAMBENCH_ABL_RESULTS), CAMBENCH_ABL_RESULTS (default results/ablation)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-cambench=$(bash scripts/build_cambench.sh)
 out=${1:-out/ablation}
 episodes=${CAMBENCH_ABL_EPISODES:-200}
 seeds=${CAMBENCH_ABL_SEEDS:-1:5}
@@ -26,6 +25,11 @@ only=${CAMBENCH_ABL_ONLY:-}
 results=$root/${CAMBENCH_ABL_RESULTS:-results/ablation}
 lanes=$(nproc)
 threads=1  # per configuration: the lanes run configurations side by side
+if [ -n "$only" ] && [ -z "${CAMBENCH_ABL_RESULTS:-}" ]; then
+  echo "drqn_ablation.sh: CAMBENCH_ABL_ONLY needs CAMBENCH_ABL_RESULTS (a folder of its own: results/ablation/ holds the whole table)" >&2
+  exit 2
+fi
+cambench=$(bash scripts/build_cambench.sh)
 mkdir -p "$out"
 cd "$out"
 
