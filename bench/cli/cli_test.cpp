@@ -350,6 +350,19 @@ TEST(CliTest, RunRefusesBadInputAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// Output that cannot be written is an error with a message, whatever the command.
+TEST(CliTest, UnwritableOutputFails) {
+  // policies used to exit 0, pc and propagate 1 without a word.
+  for (const std::string command : {"policies", "pc --encounter-plane 100,50,1,1,10",
+                                    "propagate --state 7000000,0,0,0,7546,0 --duration 600"}) {
+    const Result r = run(command + " > /dev/full");
+    EXPECT_EQ(r.exit_code, 1) << command;
+    EXPECT_NE(r.err.find("error: standard output could not be written"), std::string::npos)
+        << command << r.err;
+  }
+  EXPECT_EQ(run("policies > /dev/null").exit_code, 0);
+}
+
 TEST(CliTest, PoliciesListsTheRegistry) {
   const Result r = run("policies");
   ASSERT_EQ(r.exit_code, 0) << r.err;

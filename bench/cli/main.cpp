@@ -1,5 +1,6 @@
 // cambench: the command-line entry point (design §12). Exit 0 ok, 1 failure, 2 usage.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <exception>
 #include <functional>
 #include <iostream>
@@ -16,6 +17,15 @@
 #include "train_command.h"
 
 namespace {
+
+// Output that could not be written (a full disk, /dev/full) is a failure, said once here for every
+// command: a table cut short must not pass for a whole one.
+int output_checked(const std::string& command, int code) {
+  std::cout.flush();
+  if (std::fflush(stdout) == 0 && std::cout && !std::ferror(stdout)) return code;
+  std::cerr << "cambench " << command << ": error: standard output could not be written\n";
+  return code == cambench::cli::kExitOk ? cambench::cli::kExitFailure : code;
+}
 
 int run(int argc, char** argv) {
   using namespace cambench::cli;
@@ -53,7 +63,7 @@ int run(int argc, char** argv) {
   }
   for (CLI::App* sub : app.get_subcommands()) {
     try {
-      return commands.at(sub->get_name())();
+      return output_checked(sub->get_name(), commands.at(sub->get_name())());
     } catch (const cambench::UsageError& e) {
       std::cerr << "cambench " << sub->get_name() << ": " << e.what() << "\n";
       return kExitUsage;
