@@ -104,8 +104,8 @@ int run_pc(const PcArgs& args) {
              std::string(to_string(r.status)) + "\n";
     }
   }
-  std::cout << csv << std::flush;
-  return std::cout ? kExitOk : kExitFailure;
+  std::cout << csv;
+  return kExitOk;  // main checks that the output was written
 }
 
 }  // namespace

@@ -83,8 +83,8 @@ int run_propagate(const PropagateArgs& args) {
   append(0.0, start);
   Propagator propagator(*model, 0.0, {start}, options);
   propagator.sample(grid, [&](double t, const std::vector<CartesianState>& s) { append(t, s[0]); });
-  std::cout << csv << std::flush;
-  return std::cout ? kExitOk : kExitFailure;
+  std::cout << csv;
+  return kExitOk;  // main checks that the output was written
 }
 
 }  // namespace
