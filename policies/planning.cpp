@@ -40,15 +40,16 @@ PlannerSchedule read_schedule(const PolicyConfig& c) {
   PlannerSchedule s;
   s.trigger_pc = c.number("trigger");
   s.wait_s = c.number("wait_days") * 86400.0;
-  s.candidates = static_cast<int>(c.integer("candidates"));
+  const long long candidates = c.integer("candidates");  // checked before it is narrowed to int
   s.spacing_s = c.number("spacing_days") * 86400.0;
   s.margin = c.number("margin");
   const std::string name = c.spec().name;
   if (!(s.trigger_pc >= 0.0))
     throw std::invalid_argument("policy '" + name + "': trigger must not be negative");
   if (!(s.wait_s > 0.0)) throw std::invalid_argument("policy '" + name + "': wait_days must be positive");
-  if (s.candidates < 1 || s.candidates > 50)
+  if (candidates < 1 || candidates > 50)
     throw std::invalid_argument("policy '" + name + "': candidates must be in 1..50");
+  s.candidates = static_cast<int>(candidates);
   if (!(s.spacing_s > 0.0))
     throw std::invalid_argument("policy '" + name + "': spacing_days must be positive");
   if (!(s.margin >= 0.0 && s.margin < 1.0))

@@ -40,6 +40,9 @@ TEST(PolicyRegistryTest, PolicyParameterValuesAreChecked) {
             std::string::npos);
   EXPECT_NE(error_of([&] { r.make("cem(elites=100)"); }).find("elites"), std::string::npos);
   EXPECT_NO_THROW(r.make("threshold(direction=-N,pc=1e-5)"));
+  // Checked before it is narrowed to int: 2^32 + 1 must not pass as 1.
+  for (const char* spec : {"nlopt(candidates=4294967297)", "cem(candidates=4294967297)"})
+    EXPECT_NE(error_of([&] { r.make(spec); }).find("candidates must be in 1..50"), std::string::npos) << spec;
   // drqn runs a model; its training parameters belong to `cambench train`.
   EXPECT_NE(error_of([&] { r.make("drqn"); }).find("parameter 'model' is needed"), std::string::npos);
   EXPECT_NE(error_of([&] { r.make("drqn(model=m.json,lr=1e-3)"); }).find("'lr' is for training"),
