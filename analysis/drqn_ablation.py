@@ -155,11 +155,10 @@ def main(argv):
         fail(f"{directory}: no run-NAME folder of a configuration in configurations.txt")
 
     keys = sorted(set(controls["noop"]))
-    threshold_collisions = rates([controls["threshold"]], keys, harmless)["collision_rate"]
     best = max(range(len(table)), key=lambda i: (table[i]["val_return"], -i))
     for i, row in enumerate(table):
-        row["meets_aim"] = int(meets_aim(row, threshold_collisions))
         row["declared"] = int(i == best)
+    control_rows = {}
     for policy in controls:
         s = summary.get(policy)
         if s is None:
@@ -170,8 +169,11 @@ def main(argv):
         for c in ("return_mean", "return_mean_ci_low", "return_mean_ci_high", "return_iqm"):
             row[c] = number(s, c, "run-controls/summary.csv")
         row.update(rates([controls[policy]], [k for k in keys if k in controls[policy]], harmless))
+        control_rows[policy] = row
+    table += control_rows.values()
+    threshold_collisions = control_rows["threshold"]["collision_rate"]
+    for row in table:
         row["meets_aim"] = int(meets_aim(row, threshold_collisions))
-        table.append(row)
 
     os.makedirs(out, exist_ok=True)
     path = os.path.join(out, "ablation.csv")
