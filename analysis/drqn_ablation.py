@@ -25,6 +25,7 @@ import glob
 import os
 import sys
 
+from aim import meets_aim, rates
 from episodes_table import read_episodes
 
 FIELDS = {"return": float, "collision": int, "n_burns": int, "thresholds_met": int, "dv_mps": float}
@@ -84,27 +85,6 @@ def overestimation(directory, name):
     if not q:
         fail(f"{os.path.join(directory, name)}: no seed-*/training.csv")
     return sum(q) / len(q), sum(ret) / len(ret)
-
-
-def rates(episodes, keys, harmless):
-    """Rates over the episodes (of every policy given) at keys; burns over the harmless ones."""
-    rows = [e[k] for e in episodes for k in keys]
-    calm = [e[k] for e in episodes for k in keys if k in harmless]
-    n = len(rows)
-    return {
-        "n": n,
-        "collision_rate": sum(r["collision"] for r in rows) / n,
-        "harmless_episodes": len(calm),
-        "harmless_burn_rate": sum(r["n_burns"] > 0 for r in calm) / len(calm) if calm else "",
-        "thresholds_met_rate": sum(r["thresholds_met"] for r in rows) / n,
-        "dv_mean_mps": sum(r["dv_mps"] for r in rows) / n,
-    }
-
-
-def meets_aim(row, threshold_collisions):
-    return (row["collision_rate"] <= threshold_collisions and row["harmless_burn_rate"] != "" and
-            row["harmless_burn_rate"] <= 0.25 and row["thresholds_met_rate"] >= 0.8 and
-            row["dv_mean_mps"] <= 1.0)
 
 
 def main(argv):

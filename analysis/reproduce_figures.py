@@ -2,7 +2,8 @@
 """Figures of a `cambench reproduce` folder, written to DIR/figures/:
 
 - training_curves.png  loss and return per training episode, DRQN on 1 vs many environments
-                       (the paper's Figures 4-5), with a moving average;
+                       (the paper's Figures 4-5; many: the paper's and the declared configuration,
+                       each the mean over its training seeds), with a moving average;
 - returns.png          the distribution of episode returns per policy on the held-out bank;
 - pc_vs_dv.png         final total Pc against delta-v per episode, with the Pc and fuel thresholds;
 - rates.png            collision rate and thresholds-met rate per policy with 95 % Wilson intervals;
@@ -31,10 +32,11 @@ PC_FLOOR = 1e-12      # Pc 0 drawn here on the log axis
 
 
 def short(policy):
-    """A label: `drqn(model=drqn-1env/model.json)` becomes `drqn 1env`; other specs stay."""
+    """A label: `drqn(model=drqn-1env/model.json)` becomes `drqn 1env`, and
+    `drqn(model=drqn-200env/seed-2023/model.json)` `drqn 200env seed-2023`; other specs stay."""
     if policy.startswith("drqn(model=") and policy.endswith(")"):
-        model = policy[len("drqn(model="):-1]
-        return "drqn " + os.path.basename(os.path.dirname(model)).replace("drqn-", "")
+        parts = os.path.dirname(policy[len("drqn(model="):-1]).split("/")
+        return "drqn " + " ".join(parts[-2:] if parts[-1].startswith("seed-") else parts[-1:]).replace("drqn-", "")
     return policy
 
 
@@ -60,18 +62,37 @@ def moving_average(values, window):
     return out
 
 
+def seed_mean_curves(folder):
+    """(episodes, mean loss, return) of a training folder: its training.csv, or the mean over the
+    training seeds of its seed-*/training.csv (NaN losses, before learning starts, left out)."""
+    paths = [os.path.join(folder, "training.csv")]
+    if not os.path.isfile(paths[0]):
+        paths = sorted(glob.glob(os.path.join(folder, "seed-*", "training.csv")))
+        if not paths:
+            sys.exit(f"{folder}: no training.csv and no seed-*/training.csv")
+    tables = [read_csv(p) for p in paths]
+    n = min(len(t) for t in tables)
+    mean = lambda values: (sum(v for v in values if not math.isnan(v)) / sum(not math.isnan(v) for v in values)
+                           if any(not math.isnan(v) for v in values) else math.nan)
+    episodes = [int(r["episode"]) for r in tables[0][:n]]
+    loss = [mean([float(t[k]["mean_loss"]) if t[k]["mean_loss"] else math.nan for t in tables]) for k in range(n)]
+    ret = [mean([number(t[k], "return", p) for t, p in zip(tables, paths)]) for k in range(n)]
+    return episodes, loss, ret, len(paths)
+
+
 def training_curves(root):
     dirs = sorted(glob.glob(os.path.join(root, "drqn-*env")), key=lambda d: int(d.rsplit("-", 1)[1][:-3]))
+    dirs += [d + "-declared" for d in dirs if os.path.isdir(d + "-declared")]
     fig, axes = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
     for d in dirs:
-        path = os.path.join(d, "training.csv")
-        rows = read_csv(path)
-        episodes = [int(r["episode"]) for r in rows]
-        loss = [float(r["mean_loss"]) if r["mean_loss"] else math.nan for r in rows]
-        ret = [number(r, "return", path) for r in rows]
+        episodes, loss, ret, seeds = seed_mean_curves(d)
         n_env = int(os.path.basename(d).split("-")[1][:-3])
         label = f"{n_env} environment" + ("s" if n_env != 1 else "")
-        window = max(1, len(rows) // 20)
+        if d.endswith("-declared"):
+            label += ", declared configuration"
+        if seeds > 1:
+            label += f" (mean of {seeds} training seeds)"
+        window = max(1, len(episodes) // 20)
         line, = axes[0].plot(episodes, loss, alpha=0.3)
         axes[0].plot(episodes, moving_average(loss, window), color=line.get_color(), label=label)
         axes[1].plot(episodes, ret, alpha=0.3, color=line.get_color())

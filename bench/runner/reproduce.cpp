@@ -34,6 +34,9 @@ ReproducePlan ReproducePlan::quick() {
   p.episodes = 100;
   p.sweep_episodes = 20;
   p.sweep = "tau=0.1,1;lr=1e-4,1e-3";
+  p.training_seeds = 2;
+  p.drawn_environments = 1;
+  p.study_scenarios = 40;
   return p;
 }
 
@@ -139,7 +142,7 @@ struct Reproduction {
   fs::path analysis_dir;  // the analysis scripts
   int steps = 0;
   Json record_steps = Json::array();
-  std::string many;  // the many-environment DRQN's folder
+  std::string many;  // the many-environment DRQN's folder (the paper's configuration)
 
   // Runs step `what` (numbered, timed, recorded).
   void step(const std::string& what, const std::function<void()>& run) {
@@ -161,18 +164,42 @@ struct Reproduction {
     j.build = o.build;
     return j;
   }
+  std::string declared() const { return many + "-declared"; }
+  // A configuration's model of training seed `k` (0-based) in `folder`: under seed-S/ with several.
+  std::string model(const std::string& folder, int k) const {
+    if (plan.training_seeds == 1) return folder + "/model.json";
+    return folder + "/seed-" + std::to_string(o.seed + static_cast<std::uint64_t>(k)) + "/model.json";
+  }
+  static std::string drqn(const std::string& model) { return "drqn(model=" + model + ")"; }
+  std::string drawn(int k) const { return "drqn-1env-drawn-" + std::to_string(k + 1); }
+  // The paper's comparison on the whole held-out bank: the planners, the controls and both DRQNs
+  // (the many-environment one's first training seed).
   std::vector<std::string> policies() const {
     return {"noop",
             "threshold",
             "nlopt",
             "cem",
-            "drqn(model=drqn-1env/model.json)",
-            "drqn(model=" + many + "/model.json)"};
+            "random",
+            "blind",
+            drqn("drqn-1env/model.json"),
+            drqn(model(many, 0))};
+  }
+  // The study's run on the first held-out scenarios: the controls, every single-environment DRQN and
+  // every training seed of both many-environment configurations (configurations.csv joins them).
+  std::vector<std::string> study_policies() const {
+    std::vector<std::string> p = {"noop", "threshold", "random", "blind", drqn("drqn-1env/model.json")};
+    for (int k = 0; k < plan.drawn_environments; ++k) p.push_back(drqn(drawn(k) + "/model.json"));
+    for (const std::string& folder : {many, declared()}) {
+      for (int k = 0; k < plan.training_seeds; ++k) p.push_back(drqn(model(folder, k)));
+    }
+    return p;
   }
 };
 
 // 1. Banks: the randomised generator (threats and harmless passes, design §14) for training and
-// evaluation, and one planted-hit scenario for the single-environment training. A folder that holds
+// evaluation, one planted-hit scenario for the single-environment training, the training bank's
+// first scenarios one per bank (single environments from the same distribution as the many), and the
+// held-out bank's first scenarios for the study's run. A folder that holds
 // other banks (a reproduction by another version or plan) holds trainings and a run made on them:
 // resuming there would mix the two, so it is refused.
 void write_banks(const Reproduction& r) {
@@ -190,46 +217,71 @@ void write_banks(const Reproduction& r) {
   };
   GeneratorOptions mixed;
   mixed.randomised = 1;
-  write_new_bank("train.jsonl", generate_bank(mixed, r.o.seed + 1, r.plan.training_scenarios, r.o.threads));
-  write_new_bank("heldout.jsonl", generate_bank(mixed, r.o.seed + 2, r.plan.heldout_scenarios, r.o.threads));
+  const std::vector<Scenario> training =
+      generate_bank(mixed, r.o.seed + 1, r.plan.training_scenarios, r.o.threads);
+  const std::vector<Scenario> heldout =
+      generate_bank(mixed, r.o.seed + 2, r.plan.heldout_scenarios, r.o.threads);
+  write_new_bank("train.jsonl", training);
+  write_new_bank("heldout.jsonl", heldout);
   write_new_bank("one.jsonl", generate_bank(GeneratorOptions{}, r.o.seed + 3, 1, 1));
+  for (int k = 0; k < r.plan.drawn_environments; ++k)
+    write_new_bank("drawn-" + std::to_string(k + 1) + ".jsonl", {training[static_cast<std::size_t>(k)]});
+  const auto study_end =
+      heldout.begin() + std::min<std::ptrdiff_t>(r.plan.study_scenarios, std::ssize(heldout));
+  write_new_bank("study.jsonl", std::vector<Scenario>(heldout.begin(), study_end));
 }
 
-// 2-4. A training, kept when a previous (interrupted) reproduction finished it: the model file is
-// written last, after training.csv.
-void train(const Reproduction& r, const std::string& bank, const std::string& model, int episodes,
-           const std::string& sweep) {
+// 2-5. A training (`seeds` training seeds from the master seed), kept when a previous (interrupted)
+// reproduction finished it: the model file is written last, after training.csv, and seeds.csv after
+// every seed's model.
+void train(const Reproduction& r, const std::string& policy, const std::string& bank,
+           const std::string& model, int episodes, const std::string& sweep, int seeds = 1) {
   const fs::path dir = (r.root / model).parent_path();
-  if (fs::exists(r.root / model) && fs::exists(dir / "training.csv") &&
-      (sweep.empty() || fs::exists(dir / "sweep.csv"))) {
-    step_line(r.o.progress, static_cast<int>(r.record_steps.size()) + 1, r.steps, "finished before, kept");
+  const bool finished = seeds > 1 ? fs::exists(dir / "seeds.csv")
+                                  : fs::exists(r.root / model) && fs::exists(dir / "training.csv") &&
+                                        (sweep.empty() || fs::exists(dir / "sweep.csv"));
+  if (finished) {
+    step_line(r.o.progress, static_cast<int>(r.record_steps.size()) + 1, r.steps,
+              model + ": finished before, kept");
     return;
   }
   TrainOptions to;
   static_cast<JobOptions&>(to) = r.job();
-  to.policy = "drqn";
+  to.policy = policy;
   to.bank_path = bank;
   to.episodes = episodes;
   to.seed = r.o.seed;
+  to.seeds = seeds;
   to.model_path = model;
   to.checkpoint_every = sweep.empty() ? std::max(1, episodes / 4) : 0;
   to.sweep = sweep;
   run_training(to);
 }
 
-// 5. Every policy on the held-out bank.
-void benchmark(const Reproduction& r) {
+// 6. A benchmark of `policies` on `bank`, evaluation seeds 0 .. seeds - 1 (the held-out bank: every policy).
+void benchmark(const Reproduction& r, const std::string& bank, const std::vector<std::string>& policies,
+               int seeds, const std::string& out_dir) {
   RunOptions run;
   static_cast<JobOptions&>(run) = r.job();
-  run.bank_path = "banks/heldout.jsonl";
-  run.policies = r.policies();
+  run.bank_path = bank;
+  run.policies = policies;
   run.first_seed = 0;
-  run.last_seed = static_cast<std::uint64_t>(r.plan.seeds - 1);
-  run.out_dir = "run";
+  run.last_seed = static_cast<std::uint64_t>(seeds - 1);
+  run.out_dir = out_dir;
   run_benchmark(run);
 }
 
-// 6. The encounter of the first held-out scenario where the many-environment DRQN burned against a
+// 7. The study's run: every DRQN model beside the controls on the first held-out scenarios (seed 0),
+// and noop on each drawn training environment (is it a threat?).
+void study(const Reproduction& r) {
+  benchmark(r, "banks/study.jsonl", r.study_policies(), 1, "study");
+  for (int k = 0; k < r.plan.drawn_environments; ++k) {
+    const std::string name = "drawn-" + std::to_string(k + 1);
+    benchmark(r, "banks/" + name + ".jsonl", {"noop"}, 1, "study/" + name + "-noop");
+  }
+}
+
+// 8. The encounter of the first held-out scenario where the many-environment DRQN burned against a
 // real threat (noop above the Pc threshold), seed 0.
 void write_geometry(const Reproduction& r) {
   const std::string drqn = r.policies().back();
@@ -273,7 +325,12 @@ void write_record(const Reproduction& r, double wall_s) {
                     {"episodes", r.plan.episodes},
                     {"sweep_episodes", r.plan.sweep_episodes},
                     {"sweep", r.plan.sweep},
-                    {"policies", r.policies()}};
+                    {"policies", r.policies()},
+                    {"training_seeds", r.plan.training_seeds},
+                    {"drawn_environments", r.plan.drawn_environments},
+                    {"study_scenarios", r.plan.study_scenarios},
+                    {"declared", r.plan.declared},
+                    {"study_policies", r.study_policies()}};
   record["threads"] = r.o.threads;
   record["steps"] = r.record_steps;
   record["wall_s"] = std::round(10.0 * wall_s) / 10.0;
@@ -291,24 +348,44 @@ void run_reproduction(const ReproduceOptions& o) {
                  plan,
                  fs::absolute(o.out_dir),
                  o.analysis_dir.empty() ? fs::path() : fs::absolute(o.analysis_dir),
-                 o.analysis ? 7 : 6,
+                 o.analysis ? 10 : 9,
                  Json::array(),
                  "drqn-" + std::to_string(plan.training_scenarios) + "env"};
   const FolderLock lock(r.root);  // its steps claim their own folders below it
   const auto started = std::chrono::steady_clock::now();
   r.step("banks", [&] { write_banks(r); });
-  r.step("drqn on 1 environment",
-         [&] { train(r, "banks/one.jsonl", "drqn-1env/model.json", plan.episodes, ""); });
-  r.step("drqn on " + std::to_string(plan.training_scenarios) + " environments",
-         [&] { train(r, "banks/train.jsonl", r.many + "/model.json", plan.episodes, ""); });
+  const std::string n_env = std::to_string(plan.training_scenarios) + " environments";
+  r.step("drqn on 1 environment (a planted hit)",
+         [&] { train(r, "drqn", "banks/one.jsonl", "drqn-1env/model.json", plan.episodes, ""); });
+  r.step("drqn on each of " + std::to_string(plan.drawn_environments) +
+             " environments drawn from the training bank",
+         [&] {
+           for (int k = 0; k < plan.drawn_environments; ++k) {
+             const std::string bank = "banks/drawn-" + std::to_string(k + 1) + ".jsonl";
+             train(r, "drqn", bank, r.drawn(k) + "/model.json", plan.episodes, "");
+           }
+         });
+  r.step("drqn on " + n_env + ", " + std::to_string(plan.training_seeds) + " training seeds", [&] {
+    train(r, "drqn", "banks/train.jsonl", r.many + "/model.json", plan.episodes, "", plan.training_seeds);
+  });
+  r.step(plan.declared + " on " + n_env + ", " + std::to_string(plan.training_seeds) + " training seeds",
+         [&] {
+           train(r, plan.declared, "banks/train.jsonl", r.declared() + "/model.json", plan.episodes, "",
+                 plan.training_seeds);
+         });
   r.step("hyperparameter grid " + plan.sweep,
-         [&] { train(r, "banks/train.jsonl", "sweep/model.json", plan.sweep_episodes, plan.sweep); });
-  r.step("benchmark on the held-out bank", [&] { benchmark(r); });
+         [&] { train(r, "drqn", "banks/train.jsonl", "sweep/model.json", plan.sweep_episodes, plan.sweep); });
+  r.step("benchmark on the held-out bank",
+         [&] { benchmark(r, "banks/heldout.jsonl", r.policies(), plan.seeds, "run"); });
+  r.step("study: every drqn model and the controls on " + std::to_string(plan.study_scenarios) +
+             " held-out scenarios",
+         [&] { study(r); });
   r.step("encounter geometry", [&] { write_geometry(r); });
   if (o.analysis) {
     r.step("figures and tables (analysis/)", [&] {
       run_script(o, r.analysis_dir, "reproduce_figures.py", r.root);
       run_script(o, r.analysis_dir, "reproduce_tables.py", r.root);
+      run_script(o, r.analysis_dir, "reproduce_study.py", r.root);
     });
   }
   write_record(r, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());

@@ -1,6 +1,9 @@
 // `cambench reproduce` (design §14): the paper's experiments end to end in one folder — banks, the
 // DRQN trained on 1 and on many environments, a hyperparameter grid, every policy on a held-out
-// bank, the encounter geometry of one maneuver, then the analysis scripts' figures and tables. Inside
+// bank, the encounter geometry of one maneuver, then the analysis scripts' figures and tables — and
+// the DRQN study's headline experiments (docs/drqn.md): single environments drawn from the training
+// bank, several training seeds of the paper's and of the declared configuration, and all of them
+// beside the controls on the first held-out scenarios. Inside
 // the folder every path (banks, models in the policy specs, the run) is relative to it, so that two
 // reproductions in different folders write the same CSVs; the working directory is left alone.
 #pragma once
@@ -33,6 +36,15 @@ struct ReproducePlan {
   int episodes = 200;            // per training (the paper's)
   int sweep_episodes = 100;      // per grid point
   std::string sweep = "tau=0.01,0.1,1;lr=1e-4,1e-3";
+  // The study (docs/drqn.md): models per many-environment configuration (training seeds seed ..
+  // seed + training_seeds - 1), single environments drawn from the training bank (its first ones),
+  // and the held-out scenarios (the first ones, evaluation seed 0) all its models and the controls
+  // play.
+  int training_seeds = 5;
+  int drawn_environments = 3;
+  int study_scenarios = 300;
+  // The configuration scripts/drqn_ablation.sh declared, chosen on its validation bank alone.
+  std::string declared = "drqn(tau=0.01)";
   static ReproducePlan full();
   static ReproducePlan quick();
 };
