@@ -258,7 +258,8 @@ void train(const Reproduction& r, const std::string& policy, const std::string& 
   run_training(to);
 }
 
-// 6. A benchmark of `policies` on `bank`, evaluation seeds 0 .. seeds - 1 (the held-out bank: every policy).
+// 6. A benchmark of `policies` on `bank`, evaluation seeds 0 .. seeds - 1 (the held-out bank: every
+// policy of the paper's comparison).
 void benchmark(const Reproduction& r, const std::string& bank, const std::vector<std::string>& policies,
                int seeds, const std::string& out_dir) {
   RunOptions run;
