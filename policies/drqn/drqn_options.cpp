@@ -39,37 +39,44 @@ std::vector<PolicyParameter> DrqnOptions::parameters() {
       {"value_rescale", T::kInteger, "0", "1: R2D2's value rescaling h(Q) of the targets"},
       {"q_init", T::kString, "uniform",
        "the head's start: uniform (PyTorch's) or a number Q: weights 0, every Q-value Q (scaled reward)"},
+      {"q_max", T::kString, "none",
+       "none, or a number: the TD target bootstraps from min(max Q_target, q_max) (scaled reward; 0 bounds a "
+       "penalty-only reward)"},
   };
 }
 
 nlohmann::json drqn::hyperparameters_json(const DrqnOptions& o) {
-  return {{"hidden", o.hidden},
-          {"lr", o.learning_rate},
-          {"batch", o.batch},
-          {"replay", o.replay_episodes},
-          {"tau", o.tau},
-          {"gamma", o.gamma},
-          {"unroll", o.unroll},
-          {"burn_in", o.burn_in},
-          {"initial_state", o.stored_state ? "stored" : "zero"},
-          {"double_dqn", o.double_dqn ? 1 : 0},
-          {"huber", o.huber_delta},
-          {"max_grad_norm", o.max_grad_norm},
-          {"reward_scale", o.reward_scale},
-          {"eps_start", o.epsilon_start},
-          {"eps_end", o.epsilon_end},
-          {"eps_decay", o.epsilon_decay},
-          {"train_every", o.train_every},
-          {"learning_starts", o.learning_starts},
-          {"explore", o.factored_exploration ? "factored" : "uniform"},
-          {"time_limit", o.bootstrap_at_time_limit ? "bootstrap" : "terminal"},
-          {"prev_action", o.previous_action_input ? 1 : 0},
-          {"replay_unit", o.replay_in_transitions ? "transitions" : "episodes"},
-          {"actions", action_set_text(o.actions)},
-          {"value_rescale", o.value_rescale ? 1 : 0},
-          {"q_init", o.q_init ? nlohmann::json(*o.q_init) : nlohmann::json("uniform")},
-          {"optimizer", "adam(beta1=0.9,beta2=0.999,eps=1e-8)"},
-          {"loss", "huber"}};
+  nlohmann::json j = {{"hidden", o.hidden},
+                      {"lr", o.learning_rate},
+                      {"batch", o.batch},
+                      {"replay", o.replay_episodes},
+                      {"tau", o.tau},
+                      {"gamma", o.gamma},
+                      {"unroll", o.unroll},
+                      {"burn_in", o.burn_in},
+                      {"initial_state", o.stored_state ? "stored" : "zero"},
+                      {"double_dqn", o.double_dqn ? 1 : 0},
+                      {"huber", o.huber_delta},
+                      {"max_grad_norm", o.max_grad_norm},
+                      {"reward_scale", o.reward_scale},
+                      {"eps_start", o.epsilon_start},
+                      {"eps_end", o.epsilon_end},
+                      {"eps_decay", o.epsilon_decay},
+                      {"train_every", o.train_every},
+                      {"learning_starts", o.learning_starts},
+                      {"explore", o.factored_exploration ? "factored" : "uniform"},
+                      {"time_limit", o.bootstrap_at_time_limit ? "bootstrap" : "terminal"},
+                      {"prev_action", o.previous_action_input ? 1 : 0},
+                      {"replay_unit", o.replay_in_transitions ? "transitions" : "episodes"},
+                      {"actions", action_set_text(o.actions)},
+                      {"value_rescale", o.value_rescale ? 1 : 0},
+                      {"q_init", o.q_init ? nlohmann::json(*o.q_init) : nlohmann::json("uniform")},
+                      {"optimizer", "adam(beta1=0.9,beta2=0.999,eps=1e-8)"},
+                      {"loss", "huber"}};
+  // Written only when set, so that a model trained without a bound has the bytes it had before the
+  // option existed.
+  if (o.q_max) j["q_max"] = *o.q_max;
+  return j;
 }
 
 namespace {
@@ -136,6 +143,13 @@ DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
       throw std::invalid_argument("drqn: parameter 'q_init' must be uniform or a number, got '" + q + "'");
     }
   }
+  if (const std::string& q = c.string("q_max"); q != "none") {
+    try {
+      o.q_max = parse_finite_double(q, "q_max");
+    } catch (const std::invalid_argument&) {
+      throw std::invalid_argument("drqn: parameter 'q_max' must be none or a number, got '" + q + "'");
+    }
+  }
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("drqn: " + error);
   return o;
@@ -169,6 +183,7 @@ bool DrqnOptions::IsValid(std::string* error) const {
   if (learning_starts < 1 || learning_starts > kMaxCount)
     return fail("learning_starts" + range(1, kMaxCount));
   if (q_init && !(std::abs(*q_init) <= 1e6)) return fail("q_init must be uniform or in [-1e6, 1e6]");
+  if (q_max && !(std::abs(*q_max) <= 1e6)) return fail("q_max must be none or in [-1e6, 1e6]");
   return true;
 }
 

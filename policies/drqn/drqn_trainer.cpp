@@ -104,7 +104,8 @@ struct DrqnTrainer::Impl {
            .huber_delta = o.huber_delta,
            .double_dqn = o.double_dqn,
            .actions = o.actions,
-           .value_rescale = o.value_rescale},
+           .value_rescale = o.value_rescale,
+           .q_max = o.q_max.value_or(std::numeric_limits<double>::infinity())},
         replay(o.replay_episodes, o.replay_in_transitions),
         replay_random(derive_seed(s, 0, seed_purpose::kDrqnReplay)) {}
 

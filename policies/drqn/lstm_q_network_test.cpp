@@ -170,6 +170,32 @@ TEST_P(TdGradientTest, TheTargetMaxKeepsToTheActionSet) {
   expect_td_gradient_matches(online, target, batch, subset);
 }
 
+// q_max bounds the bootstrapped value: a bound above every Q-value is no bound (the same loss, bit
+// for bit); one below every Q-value makes the targets r + gamma q_max, so that the target network no
+// longer matters; in between, the gradient still matches finite differences (with value rescaling
+// too, the bound in unrescaled units).
+TEST_P(TdGradientTest, QMaxBoundsTheBootstrappedValue) {
+  const LstmQParameters<double> online = random_parameters(1);
+  LstmQParameters<double> target = random_parameters(2);
+  target.head_bias.array() += 0.3;  // so that some of its values are above 0 and the bound at 0 binds
+  const LstmQParameters<double> other_target = random_parameters(5);
+  const SequenceBatch<double> batch = random_batch(3, 6, 2, 3);
+  for (bool rescale : {false, true}) {
+    TdOptions none;
+    none.double_dqn = GetParam();
+    none.value_rescale = rescale;
+    TdOptions high = none, low = none, zero = none;
+    high.q_max = 1e6;
+    low.q_max = -1e6;
+    zero.q_max = 0.0;
+    EXPECT_EQ(td_loss(online, target, batch, none), td_loss(online, target, batch, high));
+    EXPECT_NE(td_loss(online, target, batch, none), td_loss(online, other_target, batch, none));
+    EXPECT_NEAR(td_loss(online, target, batch, low), td_loss(online, other_target, batch, low), 1e-12);
+    EXPECT_NE(td_loss(online, target, batch, zero), td_loss(online, target, batch, none)) << rescale;
+    expect_td_gradient_matches(online, target, batch, zero);
+  }
+}
+
 // A loss on every Q-value (the dense head path) through a long sequence.
 TEST(LstmGradientTest, DenseHeadThroughTime) {
   const LstmQParameters<double> p0 = random_parameters(4);

@@ -35,8 +35,8 @@ struct Targets {
   int transitions = 0;
 };
 
-// y_t = r_t + gamma (1 - terminal_t) Q_target(h_{t+1}, a*), a* the target's (or, double DQN, the online
-// network's) greedy action at t + 1.
+// y_t = r_t + gamma (1 - terminal_t) min(Q_target(h_{t+1}, a*), q_max), a* the target's (or, double
+// DQN, the online network's) greedy action at t + 1.
 template <typename Scalar>
 Targets td_targets(const LstmQParameters<Scalar>& online, const LstmQParameters<Scalar>& target,
                    const SequenceBatch<Scalar>& b, const TdOptions& options, TdWorkspace<Scalar>* w) {
@@ -74,8 +74,10 @@ Targets td_targets(const LstmQParameters<Scalar>& online, const LstmQParameters<
       }
     }
     const double reward = static_cast<double>(b.rewards[s]);
-    t.y[s] = options.value_rescale ? value_rescale(reward + options.gamma * value_unrescale(next))
-                                   : reward + options.gamma * next;
+    // min(x, +inf) is x: without a bound the targets are the same bits as before it existed.
+    t.y[s] = options.value_rescale
+                 ? value_rescale(reward + options.gamma * std::min(value_unrescale(next), options.q_max))
+                 : reward + options.gamma * std::min(next, options.q_max);
   }
   return t;
 }

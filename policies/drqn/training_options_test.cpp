@@ -124,7 +124,8 @@ TEST(DrqnOptionsTest, EveryOptionTrainsDeterministicallyIsRecordedAndMatters) {
   std::string defaults;
   train("", 4, &defaults);
   for (const char* extra : {",explore=factored", ",time_limit=bootstrap", ",prev_action=1",
-                            ",replay_unit=transitions,replay=1", ",q_init=-1", ",value_rescale=1"}) {
+                            ",replay_unit=transitions,replay=1", ",q_init=-1", ",value_rescale=1",
+                            ",q_max=0"}) {
     std::string model_a, model_b;
     const auto a = train(extra, 4, &model_a);
     const auto b = train(extra, 4, &model_b);
@@ -142,6 +143,11 @@ TEST(DrqnOptionsTest, EveryOptionTrainsDeterministicallyIsRecordedAndMatters) {
   EXPECT_THROW(small_options(",replay_unit=days"), std::invalid_argument);
   EXPECT_THROW(small_options(",q_init=low"), std::invalid_argument);
   EXPECT_THROW(small_options(",q_init=1e9"), std::invalid_argument);
+  EXPECT_THROW(small_options(",q_max=high"), std::invalid_argument);
+  EXPECT_THROW(small_options(",q_max=1e9"), std::invalid_argument);
+  EXPECT_THROW(small_options(",q_max=nan"), std::invalid_argument);
+  // Unset, q_max is not written: such a model has the bytes it had before the option existed.
+  EXPECT_EQ(defaults.find("\"q_max\""), std::string::npos);
 }
 
 // q_init=Q: before any learning every action's Q-value is Q, whatever the input (the head's weights

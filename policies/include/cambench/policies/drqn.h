@@ -61,6 +61,11 @@ struct DrqnOptions {
   // R2D2's value rescaling: the network learns h(Q) with h(x) = sign(x)(sqrt(|x| + 1) - 1) + 1e-3 x
   // (drqn/td_learning.h), so that a harmless burn's cost and a collision's fit one regression.
   bool value_rescale = false;
+  // The most a TD target may bootstrap from (scaled reward units): the next state's value is
+  // min(max_a Q_target, q_max). Every reward of the task is a penalty, so every true Q is at most 0:
+  // q_max = 0 keeps the maximum over 625 estimates from lifting the targets above what any return can
+  // be. Unset: no bound (the paper's).
+  std::optional<double> q_max;
 
   // The drqn policy's parameters besides `model`, in spec syntax (names as in `drqn(...)`).
   static std::vector<PolicyParameter> parameters();

@@ -3,6 +3,7 @@
 // fixed, as in DQN).
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "cambench/drqn/lstm_q_network.h"
@@ -38,6 +39,8 @@ struct TdOptions {
   // (a harmless burn ~1e-2, a collision ~1e3 scaled) fit one network. Greedy choices are unchanged (h
   // is increasing).
   bool value_rescale = false;
+  // The next state's value is at most this (unrescaled units; +inf: no bound).
+  double q_max = std::numeric_limits<double>::infinity();
 };
 
 // h(x) = sign(x) (sqrt(|x| + 1) - 1) + eps x with eps = 1e-3, and its inverse.
