@@ -401,6 +401,32 @@ TEST(CliTest, RunResumesAfterSigkill) {
   EXPECT_FALSE(std::filesystem::exists(partial));
 }
 
+// A finished run whose episodes.csv lost rows afterwards (cut cleanly after a row, or inside one) is
+// completed by the next run, not taken as finished with fewer episodes: the files of the whole run.
+TEST(CliTest, AFinishedTableCutShortIsCompleted) {
+  const std::string bank = temp_path("cut_bank") + ".jsonl";
+  ASSERT_EQ(run("generate --count 30 --seed 4 --out " + bank).exit_code, 0);
+  const std::string args = "run --bank " + bank +
+                           " --policy noop --policy 'noop(wait_days=0.1)' --seeds 0:1 " +
+                           "--no-timings --quiet --threads 2 --out ";
+  const std::string whole = temp_path("cut_whole");
+  ASSERT_EQ(run(args + whole).exit_code, 0);
+  const std::string text = slurp(whole + "/episodes.csv");
+  std::size_t after_40_rows = 0;
+  for (int k = 0; k < 41; ++k) after_40_rows = text.find('\n', after_40_rows) + 1;
+  for (const std::size_t cut : {after_40_rows, text.size() / 2, std::size_t{0}}) {
+    const std::string dir = temp_path("cut_" + std::to_string(cut));
+    ASSERT_EQ(run(args + dir).exit_code, 0);
+    std::ofstream(dir + "/episodes.csv", std::ios::trunc) << text.substr(0, cut);
+    const Result again = run(args + dir);
+    ASSERT_EQ(again.exit_code, 0) << again.err;
+    EXPECT_NE(again.err.find("cut short after the run finished"), std::string::npos) << again.err;
+    for (const char* f : {"episodes.csv", "summary.csv", "pairwise.csv"})
+      EXPECT_EQ(slurp(whole + "/" + f), slurp(dir + "/" + f)) << f << ", cut at byte " << cut;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/episodes.csv.partial"));
+  }
+}
+
 // While `first` runs (started in the background, and seen busy once `busy_file` exists), `second` on
 // the same folder; returns the second's exit code and stderr, after both ended (the first with 0).
 Result while_running(const std::string& first, const std::string& busy_file, const std::string& second) {

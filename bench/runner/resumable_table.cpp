@@ -49,6 +49,14 @@ ResumableTable::ResumableTable(const fs::path& dir, const Json& fingerprint, std
   std::uintmax_t valid_bytes = 0;
   if (finished_) {
     rows_ = read_rows(episodes_, &valid_bytes);
+    // A finished table that lost rows since (cut by hand, a copy that stopped, a full disk): its
+    // valid rows are kept and the missing ones computed again, as for a killed run; taking it as
+    // finished would rewrite the summaries over fewer episodes.
+    if (rows_.size() != expected_.size() || valid_bytes != fs::file_size(episodes_)) {
+      cut_short_ = true;
+      fs::rename(episodes_, partial_);
+      finished_ = false;
+    }
   } else if (fs::exists(partial_)) {
     rows_ = read_rows(partial_, &valid_bytes);
   }

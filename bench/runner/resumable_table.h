@@ -34,8 +34,12 @@ class ResumableTable {
 
   const std::vector<EpisodeRow>& rows() const { return rows_; }  // found before, then appended
   std::size_t resumed() const { return resumed_; }
-  // The folder's episodes.csv exists: the run finished before (nothing is appended).
+  // The folder's episodes.csv exists and holds every row: the run finished before (nothing is
+  // appended).
   bool finished() const { return finished_; }
+  // The folder's episodes.csv existed but had lost rows (or ended inside one): it became the partial
+  // table again, to be completed.
+  bool cut_short() const { return cut_short_; }
 
   // Appends the next row, flushed; throws std::runtime_error when the write fails.
   void append(EpisodeRow row);
@@ -49,7 +53,8 @@ class ResumableTable {
   std::vector<RowKey> expected_;
   std::vector<EpisodeRow> rows_;
   std::size_t resumed_ = 0;
-  bool finished_ = false;  // episodes.csv exists
+  bool finished_ = false;  // episodes.csv exists, whole
+  bool cut_short_ = false;
   std::FILE* file_ = nullptr;
 };
 

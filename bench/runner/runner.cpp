@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -238,6 +239,11 @@ RunReport run_benchmark(const RunOptions& o) {
   ResumableTable table(dir, plan.fingerprint, std::move(expected));
   RunReport report;
   report.resumed = static_cast<long>(table.resumed());
+  if (table.cut_short()) {
+    std::cerr << "cambench run: " << (dir / "episodes.csv").string() << " held " << table.resumed() << " of "
+              << plan.tasks.size()
+              << " rows (cut short after the run finished?): computing the missing ones\n";
+  }
   if (!table.finished()) run_remaining(o, plan, &table);
   report.episodes = static_cast<long>(table.rows().size());
   for (const EpisodeRow& r : table.rows()) report.errors += !r.ok;
