@@ -205,11 +205,13 @@ std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::
       const bool row_ok = !matrix || (row.is_array() && static_cast<Eigen::Index>(row.size()) == v.cols);
       for (Eigen::Index c = 0; c < v.cols; ++c) {
         const Json* x = !row_ok ? nullptr : matrix ? &row[static_cast<std::size_t>(c)] : &row;
-        if (!x || !x->is_number() || !std::isfinite(x->get<double>())) {
+        // The network computes in float: a finite double past float's range would load as inf and
+        // give Q-values inf or NaN, so it is refused like a string.
+        if (!x || !x->is_number() || !(std::abs(x->get<double>()) <= std::numeric_limits<float>::max())) {
           std::string what = "row ";
           what += std::to_string(r);
-          what += matrix ? ": expected " + std::to_string(v.cols) + " finite numbers"
-                         : std::string(": expected a finite number");
+          what += matrix ? ": expected " + std::to_string(v.cols) + " finite numbers within float's range"
+                         : std::string(": expected a finite number within float's range");
           what += " (shape ";
           what += shape;
           what += ')';

@@ -68,8 +68,16 @@ TEST(DrqnModelFileTest, MalformedFilesNameTheFieldAndRow) {
   const auto row = good.find("[[", good.find("\"lstm.weight_hh_l0\""));
   std::string bad = good;
   bad.replace(row + 2, good.find(',', row) - row - 2, "\"x\"");
-  EXPECT_EQ(error_of(bad),
-            "m.json: field 'state_dict.lstm.weight_hh_l0' row 0: expected 3 finite numbers (shape [12 x 3])");
+  const std::string expected =
+      "m.json: field 'state_dict.lstm.weight_hh_l0' row 0: expected 3 finite numbers within float's range "
+      "(shape [12 x 3])";
+  EXPECT_EQ(error_of(bad), expected);
+  // A finite double that overflows float (the network's type) is refused the same way.
+  bad = good;
+  bad.replace(row + 2, good.find(',', row) - row - 2, "1e39");
+  EXPECT_EQ(error_of(bad), expected);
+  bad.replace(row + 2, 4, "3e38");  // within float's range: loads
+  EXPECT_EQ(error_of(bad), "");
   EXPECT_EQ(error_of(replaced(good, "\"count\": 2", "\"count\": 3")),
             "m.json: field 'features.count' differs from architecture.input_size");
 }
