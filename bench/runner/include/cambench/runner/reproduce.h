@@ -44,7 +44,7 @@ struct ReproducePlan {
   int drawn_environments = 3;
   int study_scenarios = 300;
   // The configuration scripts/drqn_ablation.sh declared, chosen on its validation bank alone.
-  std::string declared = "drqn(q_init=-1)";
+  std::string declared = "drqn(q_max=0,q_init=-1)";
   static ReproducePlan full();
   static ReproducePlan quick();
 };
