@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Checks a `cambench reproduce` folder (ctest): every figure is a PNG that matplotlib reads back with
 content, and every number in tables/summary.md and summary.tex equals the CSVs' to the digits shown
-(summary.csv's columns; false alarms and missed threats recounted here from episodes.csv).
+(summary.csv's columns; false alarms and missed threats recounted here from episodes.csv), and so
+does every number of the study's tables/study.md (study/summary.csv for one model,
+study/configurations.csv for a configuration's training seeds; burns in harmless episodes recounted
+here from study/episodes.csv).
 
 Usage: check_reproduction.py DIR
 """
@@ -71,7 +74,40 @@ def shown_equal(text, value):
     return abs(shown - value) <= 0.5 * 10 ** (-digits) * (1 + 1e-9)
 
 
-def check_table(path, rows, separator, policy_of):
+def read_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def expected_study_rows(root):
+    """Per study.md row (a policy, or a configuration's seed-* label), the numbers after its first
+    two cells: models, episodes, return mean and its interval, IQM, collisions %, harmless episodes
+    with a burn %, thresholds met %, mean dv."""
+    study = os.path.join(root, "study")
+    episodes = [r for r in read_rows(os.path.join(study, "episodes.csv")) if r["status"] == "ok"]
+    harmless = {(r["scenario_id"], r["seed"]) for r in episodes if r["policy"] == "noop" and r["thresholds_met"] == "1"}
+    seed = re.compile(r"/seed-[0-9]+/")
+
+    def harmless_burns(members):
+        calm = [r for r in episodes if r["policy"] in members and (r["scenario_id"], r["seed"]) in harmless]
+        return 100 * sum(int(r["n_burns"]) > 0 for r in calm) / len(calm) if calm else None
+
+    def numbers(row, models, members):
+        values = [models, float(row["n"])]
+        values += [float(row[k]) for k in ("return_mean", "return_mean_ci_low", "return_mean_ci_high", "return_iqm")]
+        values += [100 * float(row["collision_rate"]), harmless_burns(members),
+                   100 * float(row["thresholds_met_rate"]), float(row["dv_mean_mps"])]
+        return [v for v in values if v is not None]
+
+    summary = read_rows(os.path.join(study, "summary.csv"))
+    rows = {s["policy"]: numbers(s, 1, {s["policy"]}) for s in summary if not seed.search(s["policy"])}
+    for c in read_rows(os.path.join(study, "configurations.csv")):
+        members = {s["policy"] for s in summary if seed.sub("/seed-*/", s["policy"]) == c["configuration"]}
+        rows[c["configuration"]] = numbers(c, float(c["models"]), members)
+    return rows
+
+
+def check_table(path, rows, separator, policy_of, skip_cells=0):
     with open(path) as f:
         lines = [l for l in f.read().splitlines() if separator in l]
     seen = 0
@@ -80,7 +116,7 @@ def check_table(path, rows, separator, policy_of):
         policy = policy_of(cells[0])
         if policy not in rows:
             continue
-        numbers = [m for c in cells[1:] for m in NUMBER.findall(c)]
+        numbers = [m for c in cells[1 + skip_cells:] for m in NUMBER.findall(c)]
         expected = rows[policy]
         if len(numbers) != len(expected):
             fail(f"{path}: {policy}: {len(numbers)} numbers, expected {len(expected)}")
@@ -101,7 +137,9 @@ def main():
     rows = expected_rows(root)
     check_table(os.path.join(root, "tables", "summary.md"), rows, "|", lambda c: c.strip("`"))
     check_table(os.path.join(root, "tables", "summary.tex"), rows, "&", lambda c: c.replace("\\_", "_"))
-    print(f"ok: {len(FIGURES)} figures, {len(rows)} policies in both tables")
+    study_rows = expected_study_rows(root)
+    check_table(os.path.join(root, "tables", "study.md"), study_rows, "|", lambda c: c.strip("`"), skip_cells=1)
+    print(f"ok: {len(FIGURES)} figures, {len(rows)} policies in both tables, {len(study_rows)} rows in the study's")
     return 0
 
 

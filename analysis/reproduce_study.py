@@ -85,7 +85,7 @@ def main(argv):
     in_configuration = {p for p in summary if SEED.search(model_of(p))}
 
     table = []
-    for policy in CONTROLS + sorted(p for p in summary if model_of(p) and p not in in_configuration):
+    for policy in CONTROLS + [p for p in summary if model_of(p) and p not in in_configuration]:
         if policy not in summary or policy not in episodes:
             fail(f"{study}: no episodes of {policy}")
         folder = os.path.dirname(model_of(policy))

@@ -86,6 +86,12 @@ if(CAMBENCH_BUILD_TESTS)
   add_test(NAME reproduce_quick
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/reproduce_test.sh $<TARGET_FILE:cambench> ${Python3_EXECUTABLE})
   set_tests_properties(reproduce_quick PROPERTIES TIMEOUT 1800 LABELS end-to-end)
+  # results/ is what its files say: the study's table from its episodes, the kept models' episodes
+  # as recorded (by the release build: an end-to-end comparison, not for the sanitizer's build).
+  add_test(NAME results_study
+           COMMAND bash ${PROJECT_SOURCE_DIR}/bench/results_test.sh $<TARGET_FILE:cambench> ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR}/results ${PROJECT_SOURCE_DIR}/analysis)
+  set_tests_properties(results_study PROPERTIES TIMEOUT 300 LABELS end-to-end)
   add_test(NAME analysis_training_diagnostics
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/training_diagnostics_test.sh $<TARGET_FILE:cambench>
                    ${Python3_EXECUTABLE})
