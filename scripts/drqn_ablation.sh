@@ -52,6 +52,10 @@ configurations=(
   "lr-1e-3|lr=1e-3|"
   "tau-0.01|tau=0.01|"
   "deviation-clip-1||deviation_clip=1"
+  "q-init-neg1|q_init=-1|"
+  "q-max-0|q_max=0|"
+  "q-max-0-q-init-neg1|q_max=0,q_init=-1|"
+  "q-max-0-tau-0.01|q_max=0,tau=0.01|"
 )
 printf '%s\n' "${configurations[@]}" > configurations.txt
 if [ -n "$only" ]; then

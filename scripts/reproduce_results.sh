@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Regenerates results/ from a full `cambench reproduce` (design §14; about 65 minutes on 2 cores): runs
+# Regenerates results/ from a full `cambench reproduce` (design §14; about 45 minutes on 2 cores): runs
 # it in out/reproduce (kept: an interrupted run resumes there) and copies its small outputs — the
-# summary, pairwise and configuration CSVs of the benchmark and of the study, every training.csv and
-# seeds.csv, the grid search, figures, tables, encounter geometry and provenance — into results/,
-# and the declared configuration's models, gzipped, into results/models/, replacing what it wrote
-# before (results/one-decision/ and results/ablation/ are scripts/one_decision_task.sh's and
-# scripts/drqn_ablation.sh's, and stay). results/ is never edited by hand.
+# summary, pairwise and configuration CSVs of the benchmark and of the study (whose episodes too),
+# every training.csv and seeds.csv, the grid search, figures, tables, encounter geometry and
+# provenance — into results/, and the declared configuration's models, gzipped, into
+# results/models/, replacing what it wrote before (results/one-decision/ and results/ablation/ are
+# scripts/one_decision_task.sh's and scripts/drqn_ablation.sh's, and stay). results/ is never edited
+# by hand.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,7 +18,11 @@ rm -rf results/run results/study results/sweep results/drqn-*env* results/figure
   results/models results/geometry.json results/reproduce.json
 mkdir -p results/run results/study results/sweep
 cp "$out"/run/{summary.csv,pairwise.csv,provenance.json} results/run/
-cp "$out"/study/{summary.csv,pairwise.csv,configurations.csv,provenance.json} results/study/
+cp "$out"/study/{episodes.csv,summary.csv,pairwise.csv,configurations.csv,provenance.json} results/study/
+for d in "$out"/study/drawn-*-noop; do
+  mkdir -p "results/study/$(basename "$d")"
+  cp "$d"/{episodes.csv,summary.csv} "results/study/$(basename "$d")/"
+done
 for d in "$out"/drqn-*; do
   (cd "$out" && find "$(basename "$d")" \( -name training.csv -o -name seeds.csv \) -not -path '*/checkpoints/*') |
     while read -r f; do
