@@ -26,7 +26,7 @@ import os
 import sys
 
 from aim import meets_aim, rates
-from episodes_table import read_episodes
+from episodes_table import number, read_episodes, read_table
 
 FIELDS = {"return": float, "collision": int, "n_burns": int, "thresholds_met": int, "dv_mps": float}
 COLUMNS = ["configuration", "change", "models", "n", "val_return_untrained", "val_return",
@@ -36,22 +36,12 @@ COLUMNS = ["configuration", "change", "models", "n", "val_return_untrained", "va
            "meets_aim", "declared"]
 
 
+def read_csv(path):
+    return read_table(path, "has scripts/drqn_ablation.sh finished?")
+
+
 def fail(message):
     sys.exit(f"drqn_ablation.py: {message}")
-
-
-def read_csv(path):
-    if not os.path.isfile(path):
-        fail(f"{path} does not exist (has scripts/drqn_ablation.sh finished?)")
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def number(row, column, path):
-    try:
-        return float(row[column])
-    except (KeyError, TypeError, ValueError):
-        fail(f"{path}: field {column}: '{row.get(column)}' is not a number")
 
 
 def validation(directory, name):

@@ -1,6 +1,7 @@
-"""Reading a `cambench run` folder's episodes.csv for the analysis scripts, strictly: a missing
-column, a truncated row or a field that is not a number ends the script with a message naming the
-file, the line and the field, so that no table is drawn from half a file."""
+"""Reading a `cambench run` folder's episodes.csv (and the other CSVs) for the analysis scripts,
+strictly: a missing file or column, a truncated row or a field that is not a number ends the script
+with a message naming the file, the line and the field, so that no table is drawn from half a
+file."""
 import csv
 import os
 import sys
@@ -8,6 +9,23 @@ import sys
 
 def _fail(message):
     sys.exit(f"{os.path.basename(sys.argv[0])}: {message}")
+
+
+def read_table(path, unfinished_hint):
+    """The rows of a CSV file as dicts; a missing file ends the script, saying `unfinished_hint`
+    (what should have written it)."""
+    if not os.path.isfile(path):
+        _fail(f"{path} does not exist ({unfinished_hint})")
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def number(row, column, path):
+    """row[column] as a float, or the script ends naming the file and the field."""
+    try:
+        return float(row[column])
+    except (KeyError, TypeError, ValueError):
+        _fail(f"{path}: field {column}: '{row.get(column)}' is not a number")
 
 
 def read_episodes(path, fields):

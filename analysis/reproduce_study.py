@@ -20,7 +20,7 @@ import re
 import sys
 
 from aim import meets_aim, rates
-from episodes_table import read_episodes
+from episodes_table import number, read_episodes, read_table
 
 FIELDS = {"return": float, "collision": int, "n_burns": int, "thresholds_met": int, "dv_mps": float,
           "pc_total": float}
@@ -31,22 +31,12 @@ CONTROLS = ["noop", "threshold", "random", "blind"]
 SEED = re.compile(r"/seed-[0-9]+/")  # configurations.csv's seed-* part
 
 
+def read_csv(path):
+    return read_table(path, "has the reproduction's study step finished?")
+
+
 def fail(message):
     sys.exit(f"reproduce_study.py: {message}")
-
-
-def read_csv(path):
-    if not os.path.isfile(path):
-        fail(f"{path} does not exist (has the reproduction's study step finished?)")
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def number(row, column, path):
-    try:
-        return float(row[column])
-    except (KeyError, TypeError, ValueError):
-        fail(f"{path}: field {column}: '{row.get(column)}' is not a number")
 
 
 def model_of(policy):
