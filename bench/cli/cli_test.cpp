@@ -342,6 +342,15 @@ TEST(CliTest, RunRefusesBadInputAndWritesNothing) {
   r = run("run --bank " + good + " --policy noop --env f_min=x --out " + out);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("f_min"), std::string::npos) << r.err;
+  // A key given twice is refused instead of the last one winning.
+  r = run("run --bank " + good + " --policy noop --env f_min=1 --env f_min=2 --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--env: 'f_min' is given twice ('1' and '2'): give each key once"), std::string::npos)
+      << r.err;
+  r = run("generate --count 1 --seed 1 --param n_debris=2 --param n_debris=3 --out " + out + ".jsonl");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--param: 'n_debris' is given twice"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out + ".jsonl"));
   r = run("run --bank " + good + " --policy 'noop(wait=1)' --out " + out);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("unknown parameter 'wait' (valid: wait_days)"), std::string::npos) << r.err;

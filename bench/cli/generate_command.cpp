@@ -27,16 +27,7 @@ int run_generate(const GenerateArgs& args) {
   const std::uint64_t seed = parse_seed(args.seed);
   const int threads = parse_thread_count(args.threads);
   GeneratorOptions options;
-  for (const std::string& p : args.params) {
-    const auto [key, value] = split_key_value(p, "--param");
-    try {
-      options.set(key, value);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--param: ") + e.what());
-    }
-  }
-  std::string why;
-  if (!options.IsValid(&why)) throw UsageError("--param: " + why);
+  apply_overrides(key_values(args.params, "--param"), "--param", &options);
   const std::vector<Scenario> bank = generate_bank(options, seed, count, threads);
   write_bank(args.out, bank);
   std::cerr << "cambench generate: wrote " << bank.size() << " scenario(s) to " << args.out << "\n";

@@ -26,10 +26,17 @@ struct BuildInfo {
 
 // Sets each key=value on `options` (Options::set, which throws std::invalid_argument naming the key),
 // then checks them (Options::IsValid); what is wrong is a UsageError naming `option` (--env, --param).
+// A key given twice is refused rather than the last one silently winning.
 template <class Options>
 void apply_overrides(const std::vector<std::pair<std::string, std::string>>& overrides,
                      const std::string& option, Options* options) {
-  for (const auto& [key, value] : overrides) {
+  for (std::size_t k = 0; k < overrides.size(); ++k) {
+    const auto& [key, value] = overrides[k];
+    for (std::size_t j = 0; j < k; ++j) {
+      if (overrides[j].first == key)
+        throw UsageError(option + ": '" + key + "' is given twice ('" + overrides[j].second + "' and '" +
+                         value + "'): give each key once");
+    }
     try {
       options->set(key, value);
     } catch (const std::invalid_argument& e) {
