@@ -173,7 +173,7 @@ TEST_P(TdGradientTest, TheTargetMaxKeepsToTheActionSet) {
 // q_max bounds the bootstrapped value: a bound above every Q-value is no bound (the same loss, bit
 // for bit); one below every Q-value makes the targets r + gamma q_max, so that the target network no
 // longer matters; in between, the gradient still matches finite differences (with value rescaling
-// too, the bound in unrescaled units).
+// too, the bound in unrescaled units); terminal transitions are left alone.
 TEST_P(TdGradientTest, QMaxBoundsTheBootstrappedValue) {
   const LstmQParameters<double> online = random_parameters(1);
   LstmQParameters<double> target = random_parameters(2);
@@ -193,6 +193,10 @@ TEST_P(TdGradientTest, QMaxBoundsTheBootstrappedValue) {
     EXPECT_NEAR(td_loss(online, target, batch, low), td_loss(online, other_target, batch, low), 1e-12);
     EXPECT_NE(td_loss(online, target, batch, zero), td_loss(online, target, batch, none)) << rescale;
     expect_td_gradient_matches(online, target, batch, zero);
+    // A terminal transition bootstraps nothing, so no bound changes its target.
+    SequenceBatch<double> terminal = batch;
+    for (char& t : terminal.terminal) t = 1;
+    EXPECT_EQ(td_loss(online, target, terminal, low), td_loss(online, target, terminal, none)) << rescale;
   }
 }
 

@@ -74,10 +74,12 @@ Targets td_targets(const LstmQParameters<Scalar>& online, const LstmQParameters<
       }
     }
     const double reward = static_cast<double>(b.rewards[s]);
-    // min(x, +inf) is x: without a bound the targets are the same bits as before it existed.
-    t.y[s] = options.value_rescale
-                 ? value_rescale(reward + options.gamma * std::min(value_unrescale(next), options.q_max))
-                 : reward + options.gamma * std::min(next, options.q_max);
+    // The bound applies to what is bootstrapped, never to a terminal transition's 0; and min(x, +inf)
+    // is x: without a bound the targets are the same bits as before it existed.
+    double next_value = options.value_rescale ? value_unrescale(next) : next;
+    if (!b.terminal[s]) next_value = std::min(next_value, options.q_max);
+    t.y[s] = options.value_rescale ? value_rescale(reward + options.gamma * next_value)
+                                   : reward + options.gamma * next_value;
   }
   return t;
 }
