@@ -38,12 +38,15 @@ def check_figures(root):
             fail(f"{path}: {image.shape[1]} x {image.shape[0]}, std {float(image[..., :3].std()):.4f}: empty?")
 
 
+def read_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
 def expected_rows(root):
     """Per policy, the numbers its table row must show, as (value, how it was rounded)."""
-    with open(os.path.join(root, "run", "summary.csv"), newline="") as f:
-        summary = list(csv.DictReader(f))
-    with open(os.path.join(root, "run", "episodes.csv"), newline="") as f:
-        episodes = list(csv.DictReader(f))
+    summary = read_rows(os.path.join(root, "run", "summary.csv"))
+    episodes = read_rows(os.path.join(root, "run", "episodes.csv"))
     noop = {(r["scenario_id"], r["seed"]): r for r in episodes if r["policy"] == "noop"}
     rows = {}
     for s in summary:
@@ -72,11 +75,6 @@ def shown_equal(text, value):
         return abs(shown - value) <= 0.5 * 10 ** (-digits) * 10 ** int(text.split("e")[1]) * (1 + 1e-9)
     digits = len(text.split(".")[1]) if "." in text else 0
     return abs(shown - value) <= 0.5 * 10 ** (-digits) * (1 + 1e-9)
-
-
-def read_rows(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 def expected_study_rows(root):

@@ -171,7 +171,9 @@ struct Reproduction {
     return folder + "/seed-" + std::to_string(o.seed + static_cast<std::uint64_t>(k)) + "/model.json";
   }
   static std::string drqn(const std::string& model) { return "drqn(model=" + model + ")"; }
-  std::string drawn(int k) const { return "drqn-1env-drawn-" + std::to_string(k + 1); }
+  // The k-th (0-based) environment drawn from the training bank: its name, which its bank
+  // (banks/NAME.jsonl), model folder (drqn-1env-NAME/) and noop run (study/NAME-noop/) carry.
+  static std::string drawn(int k) { return "drawn-" + std::to_string(k + 1); }
   // The paper's comparison on the whole held-out bank: the planners, the controls and both DRQNs
   // (the many-environment one's first training seed).
   std::vector<std::string> policies() const {
@@ -188,7 +190,8 @@ struct Reproduction {
   // every training seed of both many-environment configurations (configurations.csv joins them).
   std::vector<std::string> study_policies() const {
     std::vector<std::string> p = {"noop", "threshold", "random", "blind", drqn("drqn-1env/model.json")};
-    for (int k = 0; k < plan.drawn_environments; ++k) p.push_back(drqn(drawn(k) + "/model.json"));
+    for (int k = 0; k < plan.drawn_environments; ++k)
+      p.push_back(drqn("drqn-1env-" + drawn(k) + "/model.json"));
     for (const std::string& folder : {many, declared()}) {
       for (int k = 0; k < plan.training_seeds; ++k) p.push_back(drqn(model(folder, k)));
     }
@@ -225,7 +228,7 @@ void write_banks(const Reproduction& r) {
   write_new_bank("heldout.jsonl", heldout);
   write_new_bank("one.jsonl", generate_bank(GeneratorOptions{}, r.o.seed + 3, 1, 1));
   for (int k = 0; k < r.plan.drawn_environments; ++k)
-    write_new_bank("drawn-" + std::to_string(k + 1) + ".jsonl", {training[static_cast<std::size_t>(k)]});
+    write_new_bank(Reproduction::drawn(k) + ".jsonl", {training[static_cast<std::size_t>(k)]});
   const auto study_end =
       heldout.begin() + std::min<std::ptrdiff_t>(r.plan.study_scenarios, std::ssize(heldout));
   write_new_bank("study.jsonl", std::vector<Scenario>(heldout.begin(), study_end));
@@ -276,10 +279,8 @@ void benchmark(const Reproduction& r, const std::string& bank, const std::vector
 // and noop on each drawn training environment (is it a threat?).
 void study(const Reproduction& r) {
   benchmark(r, "banks/study.jsonl", r.study_policies(), 1, "study");
-  for (int k = 0; k < r.plan.drawn_environments; ++k) {
-    const std::string name = "drawn-" + std::to_string(k + 1);
-    benchmark(r, "banks/" + name + ".jsonl", {"noop"}, 1, "study/" + name + "-noop");
-  }
+  for (int k = 0; k < r.plan.drawn_environments; ++k)
+    benchmark(r, "banks/" + r.drawn(k) + ".jsonl", {"noop"}, 1, "study/" + r.drawn(k) + "-noop");
 }
 
 // 8. The encounter of the first held-out scenario where the many-environment DRQN burned against a
@@ -361,10 +362,9 @@ void run_reproduction(const ReproduceOptions& o) {
   r.step("drqn on each of " + std::to_string(plan.drawn_environments) +
              " environments drawn from the training bank",
          [&] {
-           for (int k = 0; k < plan.drawn_environments; ++k) {
-             const std::string bank = "banks/drawn-" + std::to_string(k + 1) + ".jsonl";
-             train(r, "drqn", bank, r.drawn(k) + "/model.json", plan.episodes, "");
-           }
+           for (int k = 0; k < plan.drawn_environments; ++k)
+             train(r, "drqn", "banks/" + r.drawn(k) + ".jsonl", "drqn-1env-" + r.drawn(k) + "/model.json",
+                   plan.episodes, "");
          });
   r.step("drqn on " + n_env + ", " + std::to_string(plan.training_seeds) + " training seeds", [&] {
     train(r, "drqn", "banks/train.jsonl", r.many + "/model.json", plan.episodes, "", plan.training_seeds);

@@ -1,5 +1,6 @@
 // DrqnOptions: the drqn policy's parameters, their checks and their record in model files.
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "cambench/core/spec_string.h"
@@ -108,6 +109,19 @@ int bounded(const PolicyConfig& c, const char* name, int low, int high) {
   return static_cast<int>(value);
 }
 
+// A parameter that is a word (`none_word`, unset) or a finite number; anything else is an error
+// naming both forms.
+std::optional<double> number_or(const PolicyConfig& c, const char* name, const char* none_word) {
+  const std::string& value = c.string(name);
+  if (value == none_word) return std::nullopt;
+  try {
+    return parse_finite_double(value, name);
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument(std::string("drqn: parameter '") + name + "' must be " + none_word +
+                                " or a number, got '" + value + "'");
+  }
+}
+
 }  // namespace
 
 DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
@@ -136,20 +150,8 @@ DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
   o.replay_in_transitions = choice(c, "replay_unit", "episodes", "transitions");
   o.value_rescale = choice(c, "value_rescale", "0", "1");
   o.actions = parse_action_set(c.string("actions"), "drqn: parameter 'actions'");
-  if (const std::string& q = c.string("q_init"); q != "uniform") {
-    try {
-      o.q_init = parse_finite_double(q, "q_init");
-    } catch (const std::invalid_argument&) {
-      throw std::invalid_argument("drqn: parameter 'q_init' must be uniform or a number, got '" + q + "'");
-    }
-  }
-  if (const std::string& q = c.string("q_max"); q != "none") {
-    try {
-      o.q_max = parse_finite_double(q, "q_max");
-    } catch (const std::invalid_argument&) {
-      throw std::invalid_argument("drqn: parameter 'q_max' must be none or a number, got '" + q + "'");
-    }
-  }
+  o.q_init = number_or(c, "q_init", "uniform");
+  o.q_max = number_or(c, "q_max", "none");
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("drqn: " + error);
   return o;
