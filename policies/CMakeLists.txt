@@ -16,6 +16,7 @@ set_target_properties(cambench_drqn PROPERTIES POSITION_INDEPENDENT_CODE ON EXPO
 add_library(cambench_policies
   builtin.cpp
   burn_evaluator.cpp
+  conformance.cpp
   discrete_actions.cpp
   episode.cpp
   planning.cpp
@@ -38,7 +39,7 @@ target_include_directories(cambench_policies
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cambench_policies PUBLIC cambench_core cambench_drqn ${CMAKE_DL_LIBS}
-                      PRIVATE NLopt::nlopt_cxx nlohmann_json::nlohmann_json)
+                      PRIVATE cambench_scenarios NLopt::nlopt_cxx nlohmann_json::nlohmann_json)
 set_target_properties(cambench_policies PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME policies)
 
 # The example plug-in, built here for the conformance test (and out of tree by a test of the

@@ -1,18 +1,17 @@
 // The conformance suite every policy passes: each registered one with its defaults (and with
 // info=truth where it has that parameter), and the example plug-in loaded as a plug-in is loaded.
+#include "cambench/policies/conformance.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "cambench/core/environment.h"
 #include "cambench/policies/drqn_model_file.h"
-#include "cambench/policies/episode.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/policies/registry.h"
-#include "cambench/scenarios/generator.h"
 
 namespace cambench {
 namespace {
@@ -62,99 +61,78 @@ std::vector<std::string> specs() {
   return out;
 }
 
-// Short scenarios with 0, 1 and 5 debris (planted hits, so that planners act).
-std::vector<Scenario> scenarios() {
-  std::vector<Scenario> out;
-  for (const char* n : {"1", "5"}) {
-    GeneratorOptions o;
-    o.set("window_days", "0.1");
-    o.set("n_debris", n);
-    o.set("pos_sigma_m", "200");
-    out.push_back(generate_scenario(o, 17, out.size()));
-  }
-  Scenario alone = out.front();
-  alone.id = "alone";
-  alone.objects.resize(1);
-  out.push_back(alone);
+class PolicyConformanceTest : public ::testing::TestWithParam<std::string> {};
+
+// The checks themselves are the library's (cambench/policies/conformance.h), so that plug-ins and
+// Python policies pass the very same ones.
+std::string listed(const std::vector<std::string>& problems) {
+  std::string out;
+  for (const std::string& p : problems) out += "\n  " + p;
   return out;
 }
 
-struct Trace {
-  std::vector<Action> actions;
-  EpisodeOutcome outcome;
-};
-
-// A policy seen through a wrapper that fills Observation::truth with nonsense before each decision:
-// a policy that did not ask for the truth must act the same.
-class PoisonedTruth final : public Policy {
- public:
-  explicit PoisonedTruth(std::unique_ptr<Policy> inner) : inner_(std::move(inner)) {}
-  ObservationNeeds needs() const override { return inner_->needs(); }
-  void reset(const EpisodeInfo& info) override { inner_->reset(info); }
-  Action act(const Observation& observation) override {
-    Observation poisoned = observation;
-    poisoned.truth = std::vector<CartesianState>(observation.debris.size() + 1,
-                                                 CartesianState{Vec3(1, 2, 3), Vec3(4, 5, 6)});
-    return inner_->act(poisoned);
-  }
-
- private:
-  std::unique_ptr<Policy> inner_;
-};
-
-// One episode as the runner plays it (play_episode, the runner's seeds for (scenario, seed)).
-Trace drive(const std::string& spec, const Scenario& scenario, std::uint64_t seed, const std::string& preset,
-            bool poisoned_truth) {
-  Environment env(EnvironmentOptions::preset_by_name(preset));
-  std::unique_ptr<Policy> policy = registry_with_plugin().make(spec);
-  if (poisoned_truth) policy = std::make_unique<PoisonedTruth>(std::move(policy));
-  Trace trace;
-  EpisodeHooks hooks;
-  hooks.on_decision = [&](const Observation& obs, const Action& a, const Environment&) {
-    EXPECT_TRUE(a.dv_mps.allFinite() && std::isfinite(a.wait_s)) << spec;
-    EXPECT_LE(a.dv_mps.norm(), obs.fuel_left_mps + 1e-12) << spec << ": asks for more fuel than is left";
-    trace.actions.push_back(a);
-  };
-  trace.outcome =
-      *play_episode(env, *policy, scenario, EpisodeSeeds::for_scenario(scenario.id, seed), hooks).outcome;
-  return trace;
-}
-
-class PolicyConformanceTest : public ::testing::TestWithParam<std::string> {};
-
 TEST_P(PolicyConformanceTest, ValidActionsWithinTheFuelForZeroOneAndManyDebris) {
-  for (const char* preset : {"paper", "space-navigator"}) {
-    for (const Scenario& s : scenarios()) {
-      const Trace t = drive(GetParam(), s, 3, preset, false);
-      EXPECT_EQ(t.outcome.infeasible_actions, 0) << s.id;
-      EXPECT_LE(t.outcome.dv_mps, s.objects[0].fuel_mps + 1e-9);
-      EXPECT_GE(t.outcome.n_decisions, 1);
-    }
-  }
+  const auto problems =
+      conformance_problems(registry_with_plugin(), GetParam(), ConformanceCheck::kValidActions);
+  EXPECT_TRUE(problems.empty()) << GetParam() << listed(problems);
 }
 
 TEST_P(PolicyConformanceTest, DeterministicForASeed) {
-  const Scenario s = scenarios()[1];
-  const Trace a = drive(GetParam(), s, 5, "paper", false);
-  const Trace b = drive(GetParam(), s, 5, "paper", false);
-  ASSERT_EQ(a.actions.size(), b.actions.size());
-  for (std::size_t k = 0; k < a.actions.size(); ++k) {
-    EXPECT_EQ(a.actions[k].dv_mps, b.actions[k].dv_mps);
-    EXPECT_EQ(a.actions[k].wait_s, b.actions[k].wait_s);
-  }
-  EXPECT_EQ(a.outcome.reward.total, b.outcome.reward.total);
+  const auto problems =
+      conformance_problems(registry_with_plugin(), GetParam(), ConformanceCheck::kDeterministic);
+  EXPECT_TRUE(problems.empty()) << GetParam() << listed(problems);
 }
 
 TEST_P(PolicyConformanceTest, ReadsTheTruthOnlyWithInfoTruth) {
   const bool oracle = GetParam().find("info=truth") != std::string::npos;
   EXPECT_EQ(registry_with_plugin().make(GetParam())->needs().truth, oracle);
-  if (oracle) return;
-  const Scenario s = scenarios()[1];
-  const Trace plain = drive(GetParam(), s, 8, "paper", false);
-  const Trace poisoned = drive(GetParam(), s, 8, "paper", true);
-  ASSERT_EQ(plain.actions.size(), poisoned.actions.size());
-  for (std::size_t k = 0; k < plain.actions.size(); ++k)
-    EXPECT_EQ(plain.actions[k].dv_mps, poisoned.actions[k].dv_mps);
+  const auto problems =
+      conformance_problems(registry_with_plugin(), GetParam(), ConformanceCheck::kTruthOnlyWhenAsked);
+  EXPECT_TRUE(problems.empty()) << GetParam() << listed(problems);
+}
+
+// The checks find what they look for: a policy that overspends, one that draws from a clock-seeded
+// stream, one that peeks at the truth without asking.
+class Misbehaving final : public Policy {
+ public:
+  enum class Kind { kOverspends, kNondeterministic, kPeeks };
+  explicit Misbehaving(Kind kind) : kind_(kind) {}
+  void reset(const EpisodeInfo&) override {}
+  Action act(const Observation& obs) override {
+    Action a;
+    a.wait_s = 3600.0;
+    if (kind_ == Kind::kOverspends) a.dv_mps = Vec3(0.0, obs.fuel_left_mps + 1.0, 0.0);
+    if (kind_ == Kind::kNondeterministic)
+      a.dv_mps = Vec3(0.0, 1e-5 * static_cast<double>(++global_ % 1000), 0.0);
+    if (kind_ == Kind::kPeeks && obs.truth) a.dv_mps = Vec3(0.0, 0.01, 0.0);
+    return a;
+  }
+
+ private:
+  Kind kind_;
+  static inline int global_ = 0;
+};
+
+TEST(ConformanceChecksTest, FindMisbehavingPolicies) {
+  PolicyRegistry r;
+  for (auto [name, kind] : {std::pair{"overspends", Misbehaving::Kind::kOverspends},
+                            std::pair{"nondeterministic", Misbehaving::Kind::kNondeterministic},
+                            std::pair{"peeks", Misbehaving::Kind::kPeeks}}) {
+    r.add({name, "misbehaves", {}, [kind = kind](const PolicyConfig&) -> std::unique_ptr<Policy> {
+             return std::make_unique<Misbehaving>(kind);
+           }});
+  }
+  const auto overspends = conformance_problems(r, "overspends", ConformanceCheck::kValidActions);
+  ASSERT_FALSE(overspends.empty());
+  EXPECT_NE(overspends.front().find("m/s of fuel left"), std::string::npos) << overspends.front();
+  EXPECT_TRUE(conformance_problems(r, "overspends", ConformanceCheck::kDeterministic).empty());
+  EXPECT_FALSE(conformance_problems(r, "nondeterministic", ConformanceCheck::kDeterministic).empty());
+  EXPECT_FALSE(conformance_problems(r, "peeks", ConformanceCheck::kTruthOnlyWhenAsked).empty());
+  EXPECT_TRUE(conformance_problems(r, "peeks", ConformanceCheck::kValidActions).empty());
+  // A spec that does not configure is a problem reported, not an exception.
+  const auto unknown = conformance_problems(r, "nonexistent", ConformanceCheck::kValidActions);
+  ASSERT_EQ(unknown.size(), 1u);
+  EXPECT_NE(unknown.front().find("the policy failed"), std::string::npos);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPolicies, PolicyConformanceTest, ::testing::ValuesIn(specs()),

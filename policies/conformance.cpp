@@ -1,0 +1,159 @@
+#include "cambench/policies/conformance.h"
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "cambench/core/environment.h"
+#include "cambench/policies/episode.h"
+#include "cambench/scenarios/generator.h"
+
+namespace cambench {
+
+namespace {
+
+// Short scenarios with 1, 5 and 0 debris (planted hits, so that planners act).
+const std::vector<Scenario>& conformance_scenarios() {
+  static const std::vector<Scenario> bank = [] {
+    std::vector<Scenario> out;
+    for (const char* n : {"1", "5"}) {
+      GeneratorOptions o;
+      o.set("window_days", "0.1");
+      o.set("n_debris", n);
+      o.set("pos_sigma_m", "200");
+      out.push_back(generate_scenario(o, 17, static_cast<std::int64_t>(out.size())));
+    }
+    Scenario alone = out.front();
+    alone.id = "alone";
+    alone.objects.resize(1);
+    out.push_back(alone);
+    return out;
+  }();
+  return bank;
+}
+
+// A policy seen through a wrapper that fills Observation::truth with nonsense before each decision.
+class PoisonedTruth final : public Policy {
+ public:
+  explicit PoisonedTruth(std::unique_ptr<Policy> inner) : inner_(std::move(inner)) {}
+  ObservationNeeds needs() const override { return inner_->needs(); }
+  void reset(const EpisodeInfo& info) override { inner_->reset(info); }
+  Action act(const Observation& observation) override {
+    Observation poisoned = observation;
+    poisoned.truth = std::vector<CartesianState>(observation.debris.size() + 1,
+                                                 CartesianState{Vec3(1, 2, 3), Vec3(4, 5, 6)});
+    return inner_->act(poisoned);
+  }
+
+ private:
+  std::unique_ptr<Policy> inner_;
+};
+
+struct Trace {
+  std::vector<Action> actions;
+  EpisodeOutcome outcome;
+  std::vector<std::string> problems;  // actions that are not finite or ask for more than the fuel left
+};
+
+std::string where(const std::string& preset, const Scenario& s, std::uint64_t seed) {
+  return "scenario '" + s.id + "' (preset " + preset + ", seed " + std::to_string(seed) + ")";
+}
+
+// One episode as the runner plays it (play_episode, the runner's seeds for (scenario, seed)).
+Trace drive(const PolicyRegistry& registry, const std::string& spec, const Scenario& scenario,
+            std::uint64_t seed, const std::string& preset, bool poisoned_truth) {
+  Environment env(EnvironmentOptions::preset_by_name(preset));
+  std::unique_ptr<Policy> policy = registry.make(spec);
+  if (poisoned_truth) policy = std::make_unique<PoisonedTruth>(std::move(policy));
+  Trace trace;
+  EpisodeHooks hooks;
+  hooks.on_decision = [&](const Observation& obs, const Action& a, const Environment&) {
+    const std::string at = where(preset, scenario, seed) + ", decision " + std::to_string(obs.decision);
+    if (!(a.dv_mps.allFinite() && std::isfinite(a.wait_s)))
+      trace.problems.push_back(at + ": the action is not finite");
+    if (a.dv_mps.norm() > obs.fuel_left_mps + 1e-12) {
+      std::ostringstream m;
+      m << at << ": asks for " << a.dv_mps.norm() << " m/s with " << obs.fuel_left_mps << " m/s of fuel left";
+      trace.problems.push_back(m.str());
+    }
+    trace.actions.push_back(a);
+  };
+  trace.outcome =
+      *play_episode(env, *policy, scenario, EpisodeSeeds::for_scenario(scenario.id, seed), hooks).outcome;
+  return trace;
+}
+
+bool same_actions(const Trace& a, const Trace& b, bool wait_too) {
+  if (a.actions.size() != b.actions.size()) return false;
+  for (std::size_t k = 0; k < a.actions.size(); ++k) {
+    if (a.actions[k].dv_mps != b.actions[k].dv_mps) return false;
+    if (wait_too && a.actions[k].wait_s != b.actions[k].wait_s) return false;
+  }
+  return true;
+}
+
+void check(const PolicyRegistry& registry, const std::string& spec, ConformanceCheck c,
+           std::vector<std::string>* problems) {
+  const std::vector<Scenario>& bank = conformance_scenarios();
+  switch (c) {
+    case ConformanceCheck::kValidActions:
+      for (const char* preset : {"paper", "space-navigator"}) {
+        for (const Scenario& s : bank) {
+          const Trace t = drive(registry, spec, s, 3, preset, false);
+          problems->insert(problems->end(), t.problems.begin(), t.problems.end());
+          const std::string at = where(preset, s, 3);
+          if (t.outcome.infeasible_actions != 0)
+            problems->push_back(at + ": " + std::to_string(t.outcome.infeasible_actions) +
+                                " infeasible burn(s)");
+          if (t.outcome.dv_mps > s.objects[0].fuel_mps + 1e-9)
+            problems->push_back(at + ": used more than the fuel");
+          if (t.outcome.n_decisions < 1) problems->push_back(at + ": made no decision");
+        }
+      }
+      return;
+    case ConformanceCheck::kDeterministic: {
+      const Trace a = drive(registry, spec, bank[1], 5, "paper", false);
+      const Trace b = drive(registry, spec, bank[1], 5, "paper", false);
+      if (!same_actions(a, b, true) || a.outcome.reward.total != b.outcome.reward.total)
+        problems->push_back(where("paper", bank[1], 5) + ": two plays gave different actions or returns");
+      return;
+    }
+    case ConformanceCheck::kTruthOnlyWhenAsked: {
+      if (registry.make(spec)->needs().truth) return;  // an oracle, labelled as such in every output
+      const Trace plain = drive(registry, spec, bank[1], 8, "paper", false);
+      const Trace poisoned = drive(registry, spec, bank[1], 8, "paper", true);
+      if (!same_actions(plain, poisoned, false))
+        problems->push_back(
+            where("paper", bank[1], 8) +
+            ": acts differently when Observation::truth changes, without asking for the truth");
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+const char* to_string(ConformanceCheck check) {
+  switch (check) {
+    case ConformanceCheck::kValidActions:
+      return "valid-actions";
+    case ConformanceCheck::kDeterministic:
+      return "deterministic";
+    case ConformanceCheck::kTruthOnlyWhenAsked:
+      return "truth-only-when-asked";
+  }
+  return "?";
+}
+
+std::vector<std::string> conformance_problems(const PolicyRegistry& registry, const std::string& spec,
+                                              ConformanceCheck check) {
+  std::vector<std::string> problems;
+  try {
+    cambench::check(registry, spec, check, &problems);
+  } catch (const std::exception& e) {
+    problems.push_back(std::string("the policy failed: ") + e.what());
+  }
+  return problems;
+}
+
+}  // namespace cambench
