@@ -32,6 +32,10 @@ struct Task {
   std::uint64_t seed;
 };
 
+PolicyRegistry& registry_of(const RunOptions& o) {
+  return o.registry ? *o.registry : PolicyRegistry::global();
+}
+
 // Everything a run needs, loaded and checked before anything is written.
 struct RunPlan {
   std::vector<PolicyConfig> configs;
@@ -75,7 +79,7 @@ void configure_policies(const RunOptions& o, PolicyRegistry& registry, RunPlan* 
 
 // Read once: the bytes hashed into the run record are the bytes parsed.
 void load_bank(const RunOptions& o, RunPlan* plan) {
-  plan->bank_bytes = read_file(o.path(o.bank_path));
+  plan->bank_bytes = o.bank_text ? *o.bank_text : read_file(o.path(o.bank_path));
   plan->bank = parse_bank(plan->bank_bytes, o.bank_path);
   if (plan->bank.empty()) throw UsageError("--bank: " + o.bank_path + " holds no scenario");
   std::set<std::string> ids;
@@ -111,7 +115,7 @@ Json run_fingerprint(const RunOptions& o, const RunPlan& plan) {
 RunPlan plan_run(const RunOptions& o) {
   check_options(o);
   RunPlan plan;
-  configure_policies(o, PolicyRegistry::global(), &plan);
+  configure_policies(o, registry_of(o), &plan);
   plan.environment = environment_options(o.preset, o.environment);
   load_bank(o, &plan);
   for (std::size_t p = 0; p < plan.policies.size(); ++p)
@@ -133,17 +137,23 @@ void run_remaining(const RunOptions& o, const RunPlan& plan, ResumableTable* tab
   const auto work = [&](std::size_t k) {
     const Task& t = plan.tasks[k];
     Environment env(plan.environment);
-    done[k] = run_episode(env, PolicyRegistry::global(), plan.configs[t.policy], plan.bank[t.scenario],
-                          t.seed, o.timings);
+    done[k] =
+        run_episode(env, registry_of(o), plan.configs[t.policy], plan.bank[t.scenario], t.seed, o.timings);
   };
+  bool stopped = false;
   const auto consume = [&](std::size_t k) {
     table->append(std::move(*done[k]));
     done[k].reset();
     progress.update(static_cast<long>(table->rows().size()));
-    return true;
+    stopped = o.keep_going && !o.keep_going();
+    return !stopped;
   };
   parallel_for_ordered(first, plan.tasks.size(), o.threads, work, consume);
   progress.finish();
+  if (stopped) {
+    throw RunInterrupted("interrupted after " + std::to_string(table->rows().size()) + " of " +
+                         std::to_string(plan.tasks.size()) + " episodes; the same run resumes from there");
+  }
   table->finish();
 }
 
@@ -157,7 +167,7 @@ void write_reports(const RunOptions& o, const RunPlan& plan, const fs::path& dir
   Json j = provenance_record("cambench.provenance/1", o.build, o.command_line);
   j["bank_path"] = o.bank_path;
   j["run"] = plan.fingerprint;
-  j["registered_policies"] = PolicyRegistry::global().names();
+  j["registered_policies"] = registry_of(o).names();
   j["threads"] = o.threads;
   j["episodes"] = report.episodes;
   j["episodes_resumed"] = report.resumed;

@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,13 +22,29 @@ namespace cambench {
 
 // JobOptions::timings: the decision latencies, the only columns that differ between runs.
 struct RunOptions : JobOptions {
-  std::string bank_path;
+  std::string bank_path;  // recorded as written
+  // When set, the bank's text (bank_path then only names it in messages and records): a bank made in
+  // memory (Python's cambench.run) is hashed and parsed like a file.
+  std::optional<std::string> bank_text;
   std::vector<std::string> policies;  // spec strings
   std::vector<std::string> plugins;   // shared libraries registering more policies (--plugin)
   std::uint64_t first_seed = 0;       // seeds first..last, both included
   std::uint64_t last_seed = 0;
   std::string out_dir;
   BootstrapOptions bootstrap;
+  // Where the policies' specs are looked up (plug-ins are loaded into it); null: the global registry.
+  // Python's cambench.run passes one holding its Python policies as well.
+  PolicyRegistry* registry = nullptr;
+  // Asked on the calling thread after each row is written; false stops the run there (the rows so far
+  // stay, and the same run resumes after them) and run_benchmark throws RunInterrupted. Python's
+  // cambench.run checks for Ctrl-C here.
+  std::function<bool()> keep_going;
+};
+
+// Thrown by run_benchmark when RunOptions::keep_going said stop.
+class RunInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct RunReport {
