@@ -22,10 +22,12 @@ add_library(cambench_runner STATIC
 target_include_directories(cambench_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/runner)
 target_link_libraries(cambench_runner PUBLIC cambench_policies cambench_scenarios PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+set_target_properties(cambench_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# The command line: one subcommand a file (cli/), each built on the libraries' public headers.
-add_executable(cambench
-  cli/main.cpp
+# The command line: one subcommand a file (cli/), each built on the libraries' public headers; a
+# library, so that the Python module runs the same commands (python/).
+add_library(cambench_cli STATIC
+  cli/cli_main.cpp
   cli/cli_common.cpp
   cli/generate_command.cpp
   cli/import_command.cpp
@@ -34,10 +36,19 @@ add_executable(cambench
   cli/run_command.cpp
   cli/reproduce_command.cpp
   cli/train_command.cpp)
-target_include_directories(cambench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(cambench PRIVATE cambench_core cambench_scenarios cambench_runner CLI11::CLI11)
+set_target_properties(cambench_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(cambench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli
+                                        PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(cambench_cli PUBLIC cambench_core cambench_scenarios cambench_runner CLI11::CLI11)
 # reproduce runs the analysis scripts of this source tree unless told another folder.
-target_compile_definitions(cambench PRIVATE CAMBENCH_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis")
+target_compile_definitions(cambench_cli PRIVATE CAMBENCH_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis")
+if(CAMBENCH_PYTHON_PATH)
+  # run --python-policy hands the run to `python3 -m cambench` with this build's module.
+  target_compile_definitions(cambench_cli PRIVATE CAMBENCH_PYTHON_PATH="${CAMBENCH_PYTHON_PATH}"
+                                                  CAMBENCH_PYTHON_EXECUTABLE="${Python3_EXECUTABLE}")
+endif()
+add_executable(cambench cli/main.cpp)
+target_link_libraries(cambench PRIVATE cambench_cli)
 
 if(CAMBENCH_BUILD_TESTS)
   cambench_add_test(cambench_cli_test

@@ -1,7 +1,13 @@
 #include "run_command.h"
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "cambench/core/environment.h"
@@ -11,6 +17,7 @@
 #include "cambench/policies/registry.h"
 #include "cambench/runner/runner.h"
 #include "cli_common.h"
+#include "cli_main.h"
 
 namespace cambench::cli {
 namespace {
@@ -20,11 +27,37 @@ struct RunArgs {
   std::vector<std::string> policies;
   std::string seeds = "0:0";
   std::vector<std::string> plugins;
+  std::vector<std::string> python_policies;
   std::string out;
   EpisodeArgs episode;
 };
 
+// The cambench binary does not embed Python: a run with Python policies becomes `python3 -m cambench`
+// with the same arguments, the module of this build first on the path. Returns only on failure.
+[[noreturn]] void hand_over_to_python() {
+#ifdef CAMBENCH_PYTHON_PATH
+  std::string path = CAMBENCH_PYTHON_PATH;
+  if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += std::string(":") + old;
+  ::setenv("PYTHONPATH", path.c_str(), 1);
+  std::vector<std::string> args{CAMBENCH_PYTHON_EXECUTABLE, "-m", "cambench"};
+  for (const std::string& a : process_arguments()) args.push_back(a);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::execv(argv[0], argv.data());
+  throw std::runtime_error(std::string("--python-policy: cannot start ") + CAMBENCH_PYTHON_EXECUTABLE + ": " +
+                           std::strerror(errno));
+#else
+  throw UsageError(
+      "--python-policy: this cambench was built without its Python module (install pybind11-dev and "
+      "python3-dev, then configure again)");
+#endif
+}
+
 int run_run(const RunArgs& args, const std::string& command_line) {
+  if (args.policies.empty() && args.python_policies.empty())
+    throw UsageError("--policy: at least one policy is needed (--policy or --python-policy)");
+  if (!args.python_policies.empty() && !python_policy_loader()) hand_over_to_python();
   RunOptions o;
   static_cast<JobOptions&>(o) = job_options(args.episode, command_line);
   o.bank_path = args.bank;
@@ -32,6 +65,7 @@ int run_run(const RunArgs& args, const std::string& command_line) {
   o.plugins = args.plugins;
   std::tie(o.first_seed, o.last_seed) = parse_seed_range(args.seeds, "--seeds");
   o.out_dir = args.out;
+  if (!args.python_policies.empty()) python_policy_loader()(args.python_policies, &o);
   const RunReport report = run_benchmark(o);
   std::cerr << "cambench run: " << report.episodes << " episode(s) in " << args.out << "/episodes.csv";
   if (report.resumed > 0) std::cerr << " (" << report.resumed << " found finished)";
@@ -66,8 +100,10 @@ std::function<int()> add_run_command(CLI::App& app, const std::string& command_l
   CLI::App* cmd = app.add_subcommand(
       "run", "Run policies on a bank over seeds: episodes.csv, summary.csv, pairwise.csv, provenance.json");
   cmd->add_option("--bank", args->bank, "Scenario bank (JSON Lines)")->required();
-  cmd->add_option("--policy", args->policies, "Policy spec, e.g. noop or noop(wait_days=0.05) (repeatable)")
-      ->required();
+  cmd->add_option("--policy", args->policies, "Policy spec, e.g. noop or noop(wait_days=0.05) (repeatable)");
+  cmd->add_option("--python-policy", args->python_policies,
+                  "A Python policy class, module:Class or module:Class(key=value,...), run beside the others "
+                  "(repeatable; docs/python.md)");
   cmd->add_option("--seeds", args->seeds, "Seeds A:B, both included (default 0:0)");
   add_episode_options(cmd, &args->episode, "Worker threads (the files are the same for any count)",
                       "Leave the decision-latency columns empty, so that the files are byte-reproducible");
