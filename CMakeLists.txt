@@ -15,6 +15,7 @@ option(CAMBENCH_NATIVE "Optimise for the building machine (-march=native)" ON)
 set(CAMBENCH_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 option(CAMBENCH_BUILD_TESTS "Build the test suite" ON)
 option(CAMBENCH_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+option(CAMBENCH_BUILD_PYTHON "Build the Python module (python/) when pybind11 and Python's headers are found" ON)
 
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _cambench_build_type)
@@ -39,6 +40,20 @@ find_package(NLopt REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# The Python module (python/, docs/python.md): built when pybind11 (pybind11-dev) and Python's headers
+# (python3-dev) are found. Not with the sanitizers: an instrumented extension needs the sanitizer's
+# runtime preloaded into the interpreter.
+if(CAMBENCH_BUILD_PYTHON AND NOT CAMBENCH_SANITIZE)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(pybind11_FOUND AND Python3_Development.Module_FOUND)
+    # The importable package: build/<preset>/python/cambench.
+    set(CAMBENCH_PYTHON_PATH "${CMAKE_BINARY_DIR}/python")
+  else()
+    message(STATUS "cambench: the Python module is not built (install pybind11-dev and python3-dev)")
+  endif()
+endif()
 
 if(CAMBENCH_BUILD_TESTS)
   enable_testing()
@@ -65,6 +80,9 @@ add_subdirectory(core)
 add_subdirectory(scenarios)
 add_subdirectory(policies)
 add_subdirectory(bench)
+if(CAMBENCH_PYTHON_PATH)
+  add_subdirectory(python)
+endif()
 
 # The installed package, for plug-in authors: find_package(cambench) gives cambench::core,
 # cambench::scenarios, cambench::drqn and cambench::policies (static libraries, position-independent,

@@ -1,0 +1,39 @@
+# The Python package `cambench` (docs/python.md): the extension module _native, built on the same
+# libraries as the command line, and the pure-Python layer around it, copied beside it so that
+# build/<preset>/python is importable (PYTHONPATH) as it stands.
+pybind11_add_module(cambench_python_native MODULE NO_EXTRAS native/module.cpp native/environments.cpp
+                    native/policies.cpp native/banks.cpp)
+set_target_properties(cambench_python_native PROPERTIES OUTPUT_NAME _native
+                      LIBRARY_OUTPUT_DIRECTORY ${CAMBENCH_PYTHON_PATH}/cambench)
+target_include_directories(cambench_python_native PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/native)
+target_link_libraries(cambench_python_native PRIVATE cambench_cli cambench_runner cambench_policies
+                      cambench_scenarios cambench_core)
+
+set(CAMBENCH_PYTHON_SOURCES __init__.py __main__.py spaces.py envs.py policies.py run.py)
+set(_copied)
+foreach(f IN LISTS CAMBENCH_PYTHON_SOURCES)
+  add_custom_command(OUTPUT ${CAMBENCH_PYTHON_PATH}/cambench/${f}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/cambench/${f}
+                             ${CAMBENCH_PYTHON_PATH}/cambench/${f}
+                     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cambench/${f})
+  list(APPEND _copied ${CAMBENCH_PYTHON_PATH}/cambench/${f})
+endforeach()
+add_custom_target(cambench_python ALL DEPENDS ${_copied} cambench_python_native)
+
+if(CAMBENCH_BUILD_TESTS)
+  # The package's tests (unittest), each file a ctest entry, with this build's package first on the path.
+  foreach(t IN ITEMS test_banks test_env test_vector_env test_policies test_bad_input)
+    add_test(NAME python_${t} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${t}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    set_tests_properties(python_${t} PROPERTIES
+      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CAMBENCH_PYTHON_PATH};CAMBENCH_EXE=$<TARGET_FILE:cambench>;CAMBENCH_DATA_DIR=${CAMBENCH_DATA_DIR}"
+      TIMEOUT 600)
+  endforeach()
+  # The PyTorch examples (python/examples/), run as a user runs them; skipped without python3-torch.
+  add_test(NAME python_examples COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/examples_test.py)
+  set_tests_properties(python_examples PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
+    ENVIRONMENT "PYTHONPATH=${CAMBENCH_PYTHON_PATH}")
+  # The costs of issue 16 at smoke sizes: the script runs and its figures are numbers.
+  add_test(NAME python_env_bench_smoke COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python_env_bench.py --quick)
+  set_tests_properties(python_env_bench_smoke PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONPATH=${CAMBENCH_PYTHON_PATH}")
+endif()

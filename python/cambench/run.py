@@ -1,0 +1,96 @@
+"""cambench.run: `cambench run` from Python, with built-in spec strings and Python policies side by side."""
+
+import os
+
+import numpy as np
+
+from . import _native
+from .policies import add_policy, load_class
+
+
+def _seed_range(seeds):
+    if isinstance(seeds, range):
+        if len(seeds) == 0 or seeds.step != 1:
+            raise ValueError("seeds: a non-empty range with step 1 is expected")
+        return seeds.start, seeds.stop - 1
+    if isinstance(seeds, tuple) and len(seeds) == 2:
+        first, last = seeds
+    else:
+        first = last = seeds
+    for s in (first, last):
+        if isinstance(s, bool) or not isinstance(s, (int, np.integer)) or not 0 <= s < 2**64:
+            raise ValueError(f"seeds: whole numbers >= 0 are expected, got {seeds!r}")
+    if last < first:
+        raise ValueError("seeds: the last seed is before the first")
+    return int(first), int(last)
+
+
+def run(bank, policies, out, seeds=0, preset="paper", env=None, threads=1, timings=True, progress=False,
+        plugins=()):
+    """Runs policies on a bank over seeds into the folder `out`, as `cambench run` does: the same
+    episodes.csv, summary.csv, pairwise.csv and provenance.json, the same pairing (every policy sees
+    the same noise on a (scenario, seed)), and an interrupted run resumes with the same call.
+
+    bank: a bank file's path or a cambench.Bank. policies: spec strings ("noop", "threshold(pc=1e-3)"),
+    Python policies (classes, factories or instances; cambench.policies) and Python classes by name
+    with their parameters ("mymodule:MyPolicy(k=1)", as --python-policy). seeds: an int, (first,
+    last) both included, or a range. env: {key: value} as --env. Returns {"episodes", "resumed",
+    "errors"}. Ctrl-C stops the run after the episode that is finishing (KeyboardInterrupt); the rows
+    so far are kept and the same call resumes."""
+    if isinstance(policies, (str, bytes)) or not hasattr(policies, "__iter__"):
+        raise TypeError("policies: a list of spec strings and Python policies is expected")
+    policies = list(policies)
+    if not policies:
+        raise ValueError("policies: at least one policy is needed")
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or not 1 <= threads <= 256:
+        raise ValueError("threads must be an int in 1..256")
+    first, last = _seed_range(seeds)
+    registry = _native.Registry()
+    for p in plugins:
+        registry.load_plugin(os.fspath(p))
+    specs = []
+    for p in policies:
+        if isinstance(p, str) and ":" in p.partition("(")[0]:  # module:Class(...), as --python-policy
+            specs.append(_python_spec(registry, p))
+        else:
+            specs.append(p if isinstance(p, str) else add_policy(registry, p))
+    if isinstance(bank, _native.Bank):
+        bank_path, bank_text = f"<{bank.name}>", bank.text()
+    elif isinstance(bank, str) or hasattr(bank, "__fspath__"):
+        bank_path, bank_text = os.fspath(bank), None
+    else:
+        raise TypeError("bank: a path or a cambench.Bank is expected")
+    if not isinstance(out, str) and not hasattr(out, "__fspath__"):
+        raise TypeError("out: a folder path is expected")
+    overrides = _overrides(env or {})
+    command = (f"cambench.run(bank={bank_path!r}, policies={specs!r}, seeds={first}:{last}, preset={preset!r}, "
+               f"env={dict(overrides)!r}, threads={threads})")
+    return _native._run(bank_path, bank_text, specs, first, last, os.fspath(out), preset, overrides, int(threads),
+                        bool(timings), bool(progress), [os.fspath(p) for p in plugins], registry, command)
+
+
+def _python_spec(registry, text):
+    head, paren, rest = text.partition("(")
+    return add_policy(registry, load_class(head.strip())) + (paren + rest if paren else "")
+
+
+def _overrides(env):
+    """{key: value} -> [(key, text)], as env={...} of CamEnv takes them."""
+    out = []
+    for key, value in dict(env).items():
+        if not isinstance(key, str):
+            raise TypeError(f"env keys are strings, got {key!r}")
+        if isinstance(value, bool):
+            text = "on" if value else "off"
+        elif isinstance(value, (int, np.integer)):
+            text = str(int(value))
+        elif isinstance(value, (float, np.floating)):
+            text = repr(float(value))
+        elif isinstance(value, str):
+            text = value
+        elif value is None:
+            text = "none"
+        else:
+            raise TypeError(f"'{key}': a str, number or bool is expected, got {type(value).__name__}")
+        out.append((key, text))
+    return out

@@ -1,0 +1,537 @@
+// The environment for Python: one episode at a time (_Env, wrapped by cambench.CamEnv) and n of them
+// stepped together on C++ threads (_VectorEnv, wrapped by cambench.VectorEnv). Observations are the
+// learning features of design §9 with the predictions they are made from; see docs/python.md for
+// what ends an episode.
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "bindings.h"
+#include "cambench/core/random.h"
+#include "cambench/policies/episode.h"
+#include "cambench/policies/policy.h"
+
+namespace cambench::python {
+
+namespace {
+
+constexpr ObservationNeeds kFeatures{true, true, false};
+
+// One environment with the bank it draws from, its observation kept with predictions and features.
+class Episode {
+ public:
+  Episode(Bank bank, const EnvironmentOptions& options) : bank_(std::move(bank)), env_(options) {
+    if (bank_.scenarios->empty()) throw py::value_error(bank_.name + ": the bank holds no scenario");
+  }
+
+  // Without the GIL.
+  void reset(std::size_t scenario, std::uint64_t noise_seed) {
+    started_ = false;
+    scenario_ = scenario;
+    env_.reset((*bank_.scenarios)[scenario], noise_seed);
+    observe();
+    started_ = true;
+  }
+  StepResult step(const Action& action) {
+    const double before = env_.observation().time_s;
+    last_ = env_.step(action);
+    observe();
+    step_s_ = observation_.time_s - before;
+    return last_;
+  }
+
+  bool started() const { return started_; }
+  bool done() const { return env_.done(); }
+  std::size_t scenario() const { return scenario_; }
+  double step_s() const { return step_s_; }
+  const StepResult& last() const { return last_; }
+  const Observation& observation() const { return observation_; }
+  const Environment& environment() const { return env_; }
+  const Bank& bank() const { return bank_; }
+
+  double predicted_pc_max() const {
+    double m = 0.0;
+    for (const PredictedConjunction& c : observation_.predictions) m = std::max(m, c.found ? c.pc : 0.0);
+    return m;
+  }
+
+ private:
+  void observe() {
+    Observation scratch;
+    observation_ = observation_for(kFeatures, env_, &scratch);
+  }
+
+  Bank bank_;
+  Environment env_;
+  Observation observation_;
+  StepResult last_;
+  double step_s_ = 0.0;
+  std::size_t scenario_ = 0;
+  bool started_ = false;
+};
+
+py::dict outcome_dict(const EpisodeOutcome& out) {
+  const auto v = [&](RewardComponent c) { return out.values[static_cast<std::size_t>(c)]; };
+  py::dict d;
+  d["return"] = out.reward.total;
+  d["pc_total"] = out.pc_total;
+  d["collision"] = out.collision;
+  d["min_miss_m"] =
+      std::isnan(out.min_miss_m) ? py::object(py::none()) : py::object(py::float_(out.min_miss_m));
+  d["dv_mps"] = out.dv_mps;
+  d["n_burns"] = out.n_burns;
+  d["n_decisions"] = out.n_decisions;
+  d["infeasible_actions"] = out.infeasible_actions;
+  d["da_m"] = v(RewardComponent::kA);
+  d["de"] = v(RewardComponent::kE);
+  d["di_rad"] = v(RewardComponent::kI);
+  d["draan_rad"] = v(RewardComponent::kRaan);
+  d["dargp_rad"] = v(RewardComponent::kArgp);
+  d["thresholds_met"] = out.reward.thresholds_met;
+  py::dict components;
+  for (int k = 0; k < kRewardComponentCount; ++k)
+    components[py::str(std::string(component_name(static_cast<RewardComponent>(k))))] =
+        out.reward.components[k];
+  d["reward_components"] = components;
+  d["n_conjunctions"] = out.conjunctions.size();
+  return d;
+}
+
+py::dict step_info(const Episode& e) {
+  const Observation& o = e.observation();
+  py::dict d;
+  d["scenario_id"] = (*e.bank().scenarios)[e.scenario()].id;
+  d["time_s"] = o.time_s;
+  d["decision"] = o.decision;
+  d["step_s"] = e.step_s();
+  d["burned"] = e.last().burned;
+  d["infeasible"] = e.last().infeasible;
+  d["fuel_left_mps"] = o.fuel_left_mps;
+  std::vector<double> pc;
+  for (const PredictedConjunction& c : o.predictions) pc.push_back(c.found ? c.pc : 0.0);
+  d["predicted_pc"] = to_array(pc);
+  d["predicted_pc_max"] = e.predicted_pc_max();
+  if (e.done()) d["outcome"] = outcome_dict(e.environment().outcome());
+  return d;
+}
+
+// Runs work(k) for k in [0, count) on the calling thread and threads - 1 workers kept between calls
+// (starting threads for every step would cost more than a short step). Items are claimed in any
+// order; each writes only its own slot, so results do not depend on the thread count.
+class StepPool {
+ public:
+  explicit StepPool(int threads) {
+    for (int k = 1; k < threads; ++k) workers_.emplace_back([this] { serve(); });
+  }
+  ~StepPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : workers_) t.join();
+  }
+  StepPool(const StepPool&) = delete;
+  StepPool& operator=(const StepPool&) = delete;
+
+  void run(std::size_t count, const std::function<void(std::size_t)>& work) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      work_ = &work;
+      count_ = count;
+      next_ = 0;
+      error_ = nullptr;
+      busy_ = static_cast<int>(workers_.size());
+      ++generation_;
+    }
+    wake_.notify_all();
+    claim();
+    std::unique_lock<std::mutex> lock(mutex_);
+    finished_.wait(lock, [this] { return busy_ == 0; });
+    work_ = nullptr;
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void claim() {
+    for (std::size_t k; (k = next_.fetch_add(1)) < count_;) {
+      try {
+        (*work_)(k);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!error_) error_ = std::current_exception();
+      }
+    }
+  }
+  void serve() {
+    std::uint64_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+      }
+      claim();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        --busy_;
+      }
+      finished_.notify_one();
+    }
+  }
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_, finished_;
+  const std::function<void(std::size_t)>* work_ = nullptr;
+  std::size_t count_ = 0;
+  std::atomic<std::size_t> next_{0};
+  int busy_ = 0;
+  std::uint64_t generation_ = 0;
+  bool stop_ = false;
+  std::exception_ptr error_;
+};
+
+// The seed purposes of a vector environment's streams (scenario and noise draws of sub-environment i).
+constexpr std::uint64_t kVectorEnvStream = 0x7665637465726e76ULL;
+
+class VectorEpisodes {
+ public:
+  VectorEpisodes(Bank bank, const EnvironmentOptions& options, int n, int threads, bool index_actions)
+      : index_actions_(index_actions), pool_(threads) {
+    for (int k = 0; k < n; ++k) {
+      episodes_.push_back(std::make_unique<Episode>(bank, options));
+      streams_.emplace_back(0);
+    }
+    pending_reset_.assign(n, 0);
+  }
+
+  std::size_t size() const { return episodes_.size(); }
+  int feature_count() const { return episodes_.front()->environment().feature_count(); }
+
+  py::tuple reset(std::uint64_t seed) {
+    for (std::size_t k = 0; k < size(); ++k) streams_[k] = Random(derive_seed(seed, k, kVectorEnvStream));
+    {
+      py::gil_scoped_release unlocked;
+      pool_.run(size(), [&](std::size_t k) { start(k); });
+    }
+    started_ = true;
+    std::fill(pending_reset_.begin(), pending_reset_.end(), 0);
+    return py::make_tuple(observations(), infos(std::vector<char>(size(), 0), std::vector<char>(size(), 1)));
+  }
+
+  // Gymnasium's next-step autoreset: a sub-environment that ended at the previous step is reset now
+  // (its action ignored), and returns its first observation with reward 0, not terminated.
+  py::tuple step(const py::handle& actions) {
+    if (!started_) throw py::value_error("step() before reset(): call reset() first");
+    const std::vector<Action> a = parse_actions(actions);
+    std::vector<double> rewards(size(), 0.0);
+    std::vector<char> terminated(size(), 0), reset_now(pending_reset_);
+    {
+      py::gil_scoped_release unlocked;
+      pool_.run(size(), [&](std::size_t k) {
+        if (reset_now[k]) {
+          start(k);
+          return;
+        }
+        rewards[k] = episodes_[k]->step(a[k]).reward;
+        terminated[k] = episodes_[k]->done();
+      });
+    }
+    pending_reset_ = terminated;
+    py::array_t<double> r(static_cast<py::ssize_t>(size()), rewards.data());
+    py::array_t<bool> term(static_cast<py::ssize_t>(size())), trunc(static_cast<py::ssize_t>(size()));
+    for (std::size_t k = 0; k < size(); ++k) {
+      term.mutable_data()[k] = terminated[k] != 0;
+      trunc.mutable_data()[k] = false;
+    }
+    return py::make_tuple(observations(), r, term, trunc, infos(terminated, reset_now));
+  }
+
+ private:
+  void start(std::size_t k) {
+    Random& rng = streams_[k];
+    const std::size_t n = episodes_[k]->bank().scenarios->size();
+    const std::size_t scenario =
+        std::min(n - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)));
+    episodes_[k]->reset(scenario, rng.next_u64());
+  }
+
+  std::vector<Action> parse_actions(const py::handle& actions) const {
+    const py::array arr = py::array::ensure(actions);
+    if (!arr) throw py::type_error("actions: an array is expected");
+    const auto n = static_cast<py::ssize_t>(size());
+    std::vector<Action> out(size());
+    if (index_actions_) {
+      const char kind = arr.dtype().kind();
+      if (kind != 'i' && kind != 'u')
+        throw py::type_error("actions: integer indices are expected (one per environment)");
+      if (arr.ndim() != 1 || arr.shape(0) != n)
+        throw py::value_error("actions: shape (" + std::to_string(n) + ",) is expected");
+      const auto idx = py::array_t<long long, py::array::forcecast>::ensure(arr);
+      for (py::ssize_t k = 0; k < n; ++k) {
+        const long long i = idx.at(k);
+        if (i < 0 || i >= kDiscreteActionCount)
+          throw py::value_error("actions[" + std::to_string(k) + "]: " + std::to_string(i) +
+                                " is outside [0, 625)");
+        out[k] = discrete_action(static_cast<int>(i));
+      }
+      return out;
+    }
+    const auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(arr);
+    if (!v || v.ndim() != 2 || v.shape(0) != n || v.shape(1) != 4)
+      throw py::value_error("actions: shape (" + std::to_string(n) +
+                            ", 4) is expected (dv_R, dv_T, dv_N, wait)");
+    for (py::ssize_t k = 0; k < n; ++k) {
+      for (int j = 0; j < 4; ++j)
+        if (!std::isfinite(v.at(k, j)))
+          throw py::value_error("actions[" + std::to_string(k) + "] is not finite");
+      out[k].dv_mps = Vec3(v.at(k, 0), v.at(k, 1), v.at(k, 2));
+      out[k].wait_s = v.at(k, 3);
+    }
+    return out;
+  }
+
+  py::array_t<double> observations() const {
+    const auto f = static_cast<py::ssize_t>(feature_count());
+    py::array_t<double> obs({static_cast<py::ssize_t>(size()), f});
+    double* p = obs.mutable_data();
+    for (std::size_t k = 0; k < size(); ++k) {
+      const std::vector<double>& x = episodes_[k]->observation().features;
+      std::copy(x.begin(), x.end(), p + k * static_cast<std::size_t>(f));
+    }
+    return obs;
+  }
+
+  // Gymnasium's vector info: arrays over the sub-environments, and for what only some have (an
+  // episode's outcome), a boolean mask under the same key with a leading underscore.
+  py::dict infos(const std::vector<char>& ended, const std::vector<char>& reset_now) const {
+    const auto n = static_cast<py::ssize_t>(size());
+    py::array_t<double> time(n), fuel(n), pc(n), ret(n), pc_total(n), dv(n);
+    py::array_t<bool> burned(n), collision(n), met(n), has_outcome(n), was_reset(n);
+    py::array_t<long long> scenario(n);
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const Episode& e = *episodes_[k];
+      time.mutable_data()[k] = e.observation().time_s;
+      fuel.mutable_data()[k] = e.observation().fuel_left_mps;
+      pc.mutable_data()[k] = e.predicted_pc_max();
+      burned.mutable_data()[k] = !reset_now[k] && e.last().burned;
+      scenario.mutable_data()[k] = static_cast<long long>(e.scenario());
+      was_reset.mutable_data()[k] = reset_now[k] != 0;
+      has_outcome.mutable_data()[k] = ended[k] != 0;
+      const bool end = ended[k] != 0;
+      ret.mutable_data()[k] = end ? e.environment().outcome().reward.total : 0.0;
+      pc_total.mutable_data()[k] = end ? e.environment().outcome().pc_total : 0.0;
+      dv.mutable_data()[k] = end ? e.environment().outcome().dv_mps : 0.0;
+      collision.mutable_data()[k] = end && e.environment().outcome().collision;
+      met.mutable_data()[k] = end && e.environment().outcome().reward.thresholds_met;
+    }
+    py::dict d;
+    d["time_s"] = time;
+    d["fuel_left_mps"] = fuel;
+    d["predicted_pc_max"] = pc;
+    d["burned"] = burned;
+    d["scenario_index"] = scenario;
+    d["reset"] = was_reset;
+    d["outcome_return"] = ret;
+    d["outcome_pc_total"] = pc_total;
+    d["outcome_dv_mps"] = dv;
+    d["outcome_collision"] = collision;
+    d["outcome_thresholds_met"] = met;
+    for (const char* key : {"outcome_return", "outcome_pc_total", "outcome_dv_mps", "outcome_collision",
+                            "outcome_thresholds_met"})
+      d[py::str(std::string("_") + key)] = has_outcome;
+    return d;
+  }
+
+  bool index_actions_;
+  std::vector<std::unique_ptr<Episode>> episodes_;
+  std::vector<Random> streams_;
+  std::vector<char> pending_reset_;
+  bool started_ = false;
+  StepPool pool_;
+};
+
+}  // namespace
+
+void bind_observations(py::module_& m) {
+  py::class_<PredictedConjunction>(m, "PredictedConjunction",
+                                   "The closest approach ahead of one debris, predicted from the observation")
+      .def_readonly("debris", &PredictedConjunction::debris)
+      .def_readonly("found", &PredictedConjunction::found)
+      .def_readonly("tca_s", &PredictedConjunction::tca_s)
+      .def_readonly("miss_m", &PredictedConjunction::miss_m)
+      .def_readonly("pc", &PredictedConjunction::pc)
+      .def_readonly("hbr_m", &PredictedConjunction::hbr_m)
+      .def_property_readonly(
+          "pc_status", [](const PredictedConjunction& c) { return std::string(to_string(c.pc_status)); })
+      .def_property_readonly(
+          "miss_rtn_m",
+          [](const PredictedConjunction& c) {
+            return to_array(std::vector<double>(c.miss_rtn_m.data(), c.miss_rtn_m.data() + 3));
+          })
+      .def_property_readonly("relative_velocity_rtn_mps", [](const PredictedConjunction& c) {
+        const Vec3& v = c.relative_velocity_rtn_mps;
+        return to_array(std::vector<double>(v.data(), v.data() + 3));
+      });
+
+  py::class_<Observation>(m, "Observation", "What a policy sees at a decision (a copy; read-only)")
+      .def_readonly("time_s", &Observation::time_s)
+      .def_readonly("end_s", &Observation::end_s)
+      .def_readonly("decision", &Observation::decision)
+      .def_readonly("fuel_left_mps", &Observation::fuel_left_mps)
+      .def_readonly("fuel_budget_mps", &Observation::fuel_budget_mps)
+      .def_property_readonly("n_debris", [](const Observation& o) { return o.debris.size(); })
+      .def_property_readonly("protected_state",
+                             [](const Observation& o) { return to_array(o.protected_object.state); })
+      .def_property_readonly("protected_covariance",
+                             [](const Observation& o) {
+                               py::array_t<double> a({6, 6});
+                               for (int i = 0; i < 6; ++i)
+                                 for (int j = 0; j < 6; ++j)
+                                   a.mutable_at(i, j) = o.protected_object.covariance(i, j);
+                               return a;
+                             })
+      .def_property_readonly("protected_radius_m",
+                             [](const Observation& o) { return o.protected_object.radius_m; })
+      .def_property_readonly(
+          "debris_states",
+          [](const Observation& o) {
+            py::array_t<double> a({static_cast<py::ssize_t>(o.debris.size()), py::ssize_t{6}});
+            for (std::size_t k = 0; k < o.debris.size(); ++k)
+              for (int j = 0; j < 3; ++j) {
+                a.mutable_at(k, j) = o.debris[k].state.position_m[j];
+                a.mutable_at(k, j + 3) = o.debris[k].state.velocity_mps[j];
+              }
+            return a;
+          })
+      .def_property_readonly("debris_covariances",
+                             [](const Observation& o) {
+                               py::array_t<double> a({static_cast<py::ssize_t>(o.debris.size()),
+                                                      py::ssize_t{6}, py::ssize_t{6}});
+                               for (std::size_t k = 0; k < o.debris.size(); ++k)
+                                 for (int i = 0; i < 6; ++i)
+                                   for (int j = 0; j < 6; ++j)
+                                     a.mutable_at(k, i, j) = o.debris[k].covariance(i, j);
+                               return a;
+                             })
+      .def_property_readonly("debris_radius_m",
+                             [](const Observation& o) {
+                               std::vector<double> r;
+                               for (const ObservedObject& d : o.debris) r.push_back(d.radius_m);
+                               return to_array(r);
+                             })
+      .def_property_readonly("hbr_m", [](const Observation& o) { return to_array(o.hbr_m); })
+      .def_property_readonly(
+          "known_values",
+          [](const Observation& o) {
+            py::dict d;
+            for (int k = 1; k < kRewardComponentCount; ++k)
+              d[py::str(std::string(component_name(static_cast<RewardComponent>(k))))] = o.known_values[k];
+            return d;
+          },
+          "the element deviations and fuel used so far (reward components except pc)")
+      .def_readonly("predictions", &Observation::predictions, "filled when the policy needs predictions")
+      .def_property_readonly(
+          "features", [](const Observation& o) { return to_array(o.features); },
+          "filled when the policy needs features (design §9)")
+      .def_property_readonly("truth", [](const Observation& o) -> py::object {
+        if (!o.truth) return py::none();
+        py::array_t<double> a({static_cast<py::ssize_t>(o.truth->size()), py::ssize_t{6}});
+        for (std::size_t k = 0; k < o.truth->size(); ++k)
+          for (int j = 0; j < 3; ++j) {
+            a.mutable_at(k, j) = (*o.truth)[k].position_m[j];
+            a.mutable_at(k, j + 3) = (*o.truth)[k].velocity_mps[j];
+          }
+        return a;
+      });
+}
+
+void bind_environments(py::module_& m) {
+  py::class_<Episode>(m, "_Env", "One environment (cambench.CamEnv wraps it)")
+      .def(py::init([](Bank bank, const std::string& preset, const py::dict& env) {
+             return std::make_unique<Episode>(std::move(bank), environment_from(preset, env));
+           }),
+           py::arg("bank"), py::arg("preset"), py::arg("env"))
+      .def_property_readonly("feature_count",
+                             [](const Episode& e) { return e.environment().feature_count(); })
+      .def_property_readonly("options",
+                             [](const Episode& e) { return e.environment().options().key_values(); })
+      .def_property_readonly("started", &Episode::started)
+      .def_property_readonly("done", &Episode::done)
+      .def_property_readonly("scenario_index", &Episode::scenario)
+      .def(
+          "reset",
+          [](Episode& e, std::size_t scenario, std::uint64_t noise_seed) {
+            if (scenario >= e.bank().scenarios->size()) throw py::index_error("scenario index out of range");
+            {
+              py::gil_scoped_release unlocked;
+              e.reset(scenario, noise_seed);
+            }
+            return py::make_tuple(to_array(e.observation().features), step_info(e));
+          },
+          py::arg("scenario"), py::arg("noise_seed"))
+      .def(
+          "step",
+          [](Episode& e, const py::handle& action, bool index_actions) {
+            if (!e.started()) throw py::value_error("step() before reset(): call reset() first");
+            if (e.done())
+              throw py::value_error("step() after the episode ended (terminated): call reset() first");
+            const Action a = action_from(action, index_actions, !index_actions);
+            StepResult r;
+            {
+              py::gil_scoped_release unlocked;
+              r = e.step(a);
+            }
+            return py::make_tuple(to_array(e.observation().features), r.reward, r.done, false, step_info(e));
+          },
+          py::arg("action"), py::arg("index_actions"))
+      .def(
+          "_time_steps",
+          [](const Episode& e, std::size_t scenario, std::uint64_t noise_seed,
+             const std::vector<int>& actions) {
+            // The steps CamEnv.step makes, made in C++ by a twin environment (for bench/python).
+            Episode twin(e.bank(), e.environment().options());
+            std::vector<Action> a;
+            for (int k : actions) a.push_back(discrete_action(k));
+            py::gil_scoped_release unlocked;
+            twin.reset(scenario, noise_seed);
+            const auto start = std::chrono::steady_clock::now();
+            std::size_t k = 0;
+            for (; k < a.size() && !twin.done(); ++k) twin.step(a[k]);
+            const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            return std::make_pair(s, k);
+          },
+          py::arg("scenario"), py::arg("noise_seed"), py::arg("actions"))
+      .def(
+          "observation", [](const Episode& e) { return e.observation(); },
+          "the current observation with predictions and features (a copy)")
+      .def("outcome", [](const Episode& e) {
+        if (!e.started() || !e.done()) throw py::value_error("outcome() before the episode ended");
+        return outcome_dict(e.environment().outcome());
+      });
+
+  py::class_<VectorEpisodes>(m, "_VectorEnv", "n environments stepped on C++ threads (cambench.VectorEnv)")
+      .def(py::init([](Bank bank, const std::string& preset, const py::dict& env, int n, int threads,
+                       bool index_actions) {
+             if (n < 1 || n > 4096) throw py::value_error("n must be in 1..4096");
+             if (threads < 1 || threads > 256) throw py::value_error("threads must be in 1..256");
+             return std::make_unique<VectorEpisodes>(std::move(bank), environment_from(preset, env), n,
+                                                     threads, index_actions);
+           }),
+           py::arg("bank"), py::arg("preset"), py::arg("env"), py::arg("n"), py::arg("threads"),
+           py::arg("index_actions"))
+      .def_property_readonly("feature_count", &VectorEpisodes::feature_count)
+      .def("__len__", &VectorEpisodes::size)
+      .def("reset", &VectorEpisodes::reset, py::arg("seed"))
+      .def("step", &VectorEpisodes::step, py::arg("actions"));
+}
+
+}  // namespace cambench::python
