@@ -42,9 +42,8 @@ find_package(Threads REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 # The Python module (python/, docs/python.md): built when pybind11 (pybind11-dev) and Python's headers
-# (python3-dev) are found. Not with the sanitizers: an instrumented extension needs the sanitizer's
-# runtime preloaded into the interpreter.
-if(CAMBENCH_BUILD_PYTHON AND NOT CAMBENCH_SANITIZE)
+# (python3-dev) are found.
+if(CAMBENCH_BUILD_PYTHON)
   find_package(Python3 COMPONENTS Interpreter Development.Module)
   find_package(pybind11 2.10 CONFIG QUIET)
   if(pybind11_FOUND AND Python3_Development.Module_FOUND)

@@ -87,7 +87,7 @@ if(CAMBENCH_BUILD_TESTS)
   # The plug-in tutorial shows the example plug-in's files; they must be the files.
   add_test(NAME docs_embedded_files
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/check_embedded_files.py ${PROJECT_SOURCE_DIR}
-                   ${PROJECT_SOURCE_DIR}/docs/plugins.md ${PROJECT_SOURCE_DIR}/docs/drqn.md)
+                   ${PROJECT_SOURCE_DIR}/docs/plugins.md ${PROJECT_SOURCE_DIR}/docs/drqn.md ${PROJECT_SOURCE_DIR}/docs/python.md)
   # The user guide's examples, run as written.
   add_test(NAME docs_guide_examples
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/run_examples.py $<TARGET_FILE:cambench>

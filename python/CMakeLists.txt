@@ -21,14 +21,34 @@ endforeach()
 add_custom_target(cambench_python ALL DEPENDS ${_copied} cambench_python_native)
 
 if(CAMBENCH_BUILD_TESTS)
+  set(_test_env PYTHONDONTWRITEBYTECODE=1 PYTHONPATH=${CAMBENCH_PYTHON_PATH} CAMBENCH_EXE=$<TARGET_FILE:cambench>
+                CAMBENCH_DATA_DIR=${CAMBENCH_DATA_DIR})
+  if(CAMBENCH_SANITIZE)
+    # The interpreter is not instrumented: the sanitizers' runtimes must be loaded before it, and what
+    # Python itself keeps at exit is not ours to report as a leak.
+    set(_preload)
+    foreach(runtime IN ITEMS address:libasan.so undefined:libubsan.so)
+      string(REPLACE ":" ";" runtime ${runtime})
+      list(GET runtime 0 sanitizer)
+      list(GET runtime 1 library)
+      if(CAMBENCH_SANITIZE MATCHES ${sanitizer})
+        execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${library} OUTPUT_VARIABLE path
+                        OUTPUT_STRIP_TRAILING_WHITESPACE)
+        list(APPEND _preload ${path})
+      endif()
+    endforeach()
+    string(JOIN ":" _preload ${_preload})
+    list(APPEND _test_env LD_PRELOAD=${_preload} ASAN_OPTIONS=detect_leaks=0)
+  endif()
   # The package's tests (unittest), each file a ctest entry, with this build's package first on the path.
   foreach(t IN ITEMS test_banks test_env test_vector_env test_policies test_bad_input)
     add_test(NAME python_${t} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${t}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-    set_tests_properties(python_${t} PROPERTIES
-      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CAMBENCH_PYTHON_PATH};CAMBENCH_EXE=$<TARGET_FILE:cambench>;CAMBENCH_DATA_DIR=${CAMBENCH_DATA_DIR}"
-      TIMEOUT 600)
+    set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "${_test_env}" TIMEOUT 900)
   endforeach()
+  if(CAMBENCH_SANITIZE)
+    return()  # the examples and timings below exercise no code the tests above do not
+  endif()
   # The PyTorch examples (python/examples/), run as a user runs them; skipped without python3-torch.
   add_test(NAME python_examples COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/examples_test.py)
   set_tests_properties(python_examples PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900

@@ -157,6 +157,10 @@ class CamEnv(_EnvBase):
             raise ValueError("no episode yet: call reset()")
         return self.bank[self._env.scenario_index]
 
+    @property
+    def unwrapped(self):
+        return self
+
     def render(self):
         return None
 

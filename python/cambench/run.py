@@ -62,35 +62,13 @@ def run(bank, policies, out, seeds=0, preset="paper", env=None, threads=1, timin
         raise TypeError("bank: a path or a cambench.Bank is expected")
     if not isinstance(out, str) and not hasattr(out, "__fspath__"):
         raise TypeError("out: a folder path is expected")
-    overrides = _overrides(env or {})
+    env = dict(env or {})
     command = (f"cambench.run(bank={bank_path!r}, policies={specs!r}, seeds={first}:{last}, preset={preset!r}, "
-               f"env={dict(overrides)!r}, threads={threads})")
-    return _native._run(bank_path, bank_text, specs, first, last, os.fspath(out), preset, overrides, int(threads),
+               f"env={env!r}, threads={threads})")
+    return _native._run(bank_path, bank_text, specs, first, last, os.fspath(out), preset, env, int(threads),
                         bool(timings), bool(progress), [os.fspath(p) for p in plugins], registry, command)
 
 
 def _python_spec(registry, text):
     head, paren, rest = text.partition("(")
     return add_policy(registry, load_class(head.strip())) + (paren + rest if paren else "")
-
-
-def _overrides(env):
-    """{key: value} -> [(key, text)], as env={...} of CamEnv takes them."""
-    out = []
-    for key, value in dict(env).items():
-        if not isinstance(key, str):
-            raise TypeError(f"env keys are strings, got {key!r}")
-        if isinstance(value, bool):
-            text = "on" if value else "off"
-        elif isinstance(value, (int, np.integer)):
-            text = str(int(value))
-        elif isinstance(value, (float, np.floating)):
-            text = repr(float(value))
-        elif isinstance(value, str):
-            text = value
-        elif value is None:
-            text = "none"
-        else:
-            raise TypeError(f"'{key}': a str, number or bool is expected, got {type(value).__name__}")
-        out.append((key, text))
-    return out

@@ -28,10 +28,10 @@ std::size_t index_of(const Bank& bank, const py::handle& key) {
       if (s[k].id == id) return k;
     throw py::key_error("no scenario '" + id + "' in " + bank.name);
   }
-  if (py::isinstance<py::bool_>(key) || !PyIndex_Check(key.ptr()))
-    throw py::type_error("a bank is indexed by a position (int) or a scenario id (str)");
+  const std::optional<long long> index = integer_of(key);
+  if (!index) throw py::type_error("a bank is indexed by a position (int) or a scenario id (str)");
   const auto n = static_cast<long long>(s.size());
-  long long k = py::reinterpret_steal<py::int_>(PyNumber_Index(key.ptr())).cast<long long>();
+  long long k = *index;
   if (k < 0) k += n;
   if (k < 0 || k >= n)
     throw py::index_error("scenario index out of range (the bank holds " + std::to_string(n) + ")");
@@ -155,7 +155,7 @@ void bind_banks(py::module_& m) {
   m.def(
       "generate",
       [](long long count, long long seed, int threads, const py::kwargs& params) {
-        if (count < 0 || count > 10'000'000) throw py::value_error("count must be in 0..10000000");
+        if (count < 1 || count > 10'000'000) throw py::value_error("count must be in 1..10000000");
         if (seed < 0) throw py::value_error("seed must be >= 0");
         if (threads < 1 || threads > 256) throw py::value_error("threads must be in 1..256");
         GeneratorOptions o;

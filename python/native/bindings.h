@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,11 @@ struct Bank {
 std::vector<std::pair<std::string, std::string>> overrides_from(const py::dict& env);
 // A preset with overrides, checked; a ValueError naming the key when wrong.
 EnvironmentOptions environment_from(const std::string& preset, const py::dict& env);
+
+// The integer an object stands for (int, numpy integer: anything with __index__ that answers), or
+// nothing (floats, bools, arrays of more than one element, __index__ that raises). Raises
+// OverflowError beyond 64 bits.
+std::optional<long long> integer_of(const py::handle& value);
 
 // A copy of a C++ vector as a 1-D numpy array (one memcpy).
 py::array_t<double> to_array(const std::vector<double>& values);

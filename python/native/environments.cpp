@@ -23,6 +23,22 @@ namespace {
 
 constexpr ObservationNeeds kFeatures{true, true, false};
 
+// Held while a method works on an environment with the GIL released: a second Python thread calling
+// into the same environment meanwhile gets an error rather than a data race.
+class Exclusive {
+ public:
+  explicit Exclusive(std::atomic<bool>& busy) : busy_(busy) {
+    if (busy_.exchange(true))
+      throw std::runtime_error("the environment is in use by another thread (give each thread its own)");
+  }
+  ~Exclusive() { busy_ = false; }
+  Exclusive(const Exclusive&) = delete;
+  Exclusive& operator=(const Exclusive&) = delete;
+
+ private:
+  std::atomic<bool>& busy_;
+};
+
 // One environment with the bank it draws from, its observation kept with predictions and features.
 class Episode {
  public:
@@ -48,6 +64,7 @@ class Episode {
 
   bool started() const { return started_; }
   bool done() const { return env_.done(); }
+  std::atomic<bool> busy{false};
   std::size_t scenario() const { return scenario_; }
   double step_s() const { return step_s_; }
   const StepResult& last() const { return last_; }
@@ -217,6 +234,7 @@ class VectorEpisodes {
   int feature_count() const { return episodes_.front()->environment().feature_count(); }
 
   py::tuple reset(std::uint64_t seed) {
+    const Exclusive exclusive(busy_);
     for (std::size_t k = 0; k < size(); ++k) streams_[k] = Random(derive_seed(seed, k, kVectorEnvStream));
     {
       py::gil_scoped_release unlocked;
@@ -230,6 +248,7 @@ class VectorEpisodes {
   // Gymnasium's next-step autoreset: a sub-environment that ended at the previous step is reset now
   // (its action ignored), and returns its first observation with reward 0, not terminated.
   py::tuple step(const py::handle& actions) {
+    const Exclusive exclusive(busy_);
     if (!started_) throw py::value_error("step() before reset(): call reset() first");
     const std::vector<Action> a = parse_actions(actions);
     std::vector<double> rewards(size(), 0.0);
@@ -356,6 +375,7 @@ class VectorEpisodes {
   std::vector<Random> streams_;
   std::vector<char> pending_reset_;
   bool started_ = false;
+  std::atomic<bool> busy_{false};
   StepPool pool_;
 };
 
@@ -471,6 +491,7 @@ void bind_environments(py::module_& m) {
           "reset",
           [](Episode& e, std::size_t scenario, std::uint64_t noise_seed) {
             if (scenario >= e.bank().scenarios->size()) throw py::index_error("scenario index out of range");
+            const Exclusive exclusive(e.busy);
             {
               py::gil_scoped_release unlocked;
               e.reset(scenario, noise_seed);
@@ -481,6 +502,7 @@ void bind_environments(py::module_& m) {
       .def(
           "step",
           [](Episode& e, const py::handle& action, bool index_actions) {
+            const Exclusive exclusive(e.busy);
             if (!e.started()) throw py::value_error("step() before reset(): call reset() first");
             if (e.done())
               throw py::value_error("step() after the episode ended (terminated): call reset() first");

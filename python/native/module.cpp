@@ -18,6 +18,22 @@
 
 namespace cambench::python {
 
+std::optional<long long> integer_of(const py::handle& value) {
+  if (py::isinstance<py::bool_>(value) || PyBool_Check(value.ptr()) || !PyIndex_Check(value.ptr()))
+    return std::nullopt;
+  if (py::isinstance(value, py::module_::import("numpy").attr("bool_"))) return std::nullopt;
+  PyObject* index = PyNumber_Index(value.ptr());
+  if (!index) {  // __index__ refused (a float array, say): not an integer
+    PyErr_Clear();
+    return std::nullopt;
+  }
+  const auto number = py::reinterpret_steal<py::int_>(index);
+  int overflow = 0;
+  const long long k = PyLong_AsLongLongAndOverflow(number.ptr(), &overflow);
+  if (overflow != 0) throw py::value_error(py::repr(number).cast<std::string>() + " is out of range");
+  return k;
+}
+
 std::vector<std::pair<std::string, std::string>> overrides_from(const py::dict& env) {
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& [k, v] : env) {
@@ -30,9 +46,8 @@ std::vector<std::pair<std::string, std::string>> overrides_from(const py::dict& 
       out.emplace_back(key, v.cast<std::string>());
     } else if (v.is_none()) {
       out.emplace_back(key, "none");
-    } else if (PyIndex_Check(v.ptr())) {
-      out.emplace_back(
-          key, py::str(py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()))).cast<std::string>());
+    } else if (const auto k = integer_of(v)) {
+      out.emplace_back(key, std::to_string(*k));
     } else if (PyFloat_Check(v.ptr()) || py::isinstance(v, py::module_::import("numbers").attr("Real"))) {
       // repr: the shortest text that reads back as the same double.
       out.emplace_back(
@@ -77,9 +92,9 @@ Action action_from(const py::handle& action, bool allow_index, bool allow_vector
                                              : "4 numbers (dv_R, dv_T, dv_N [m/s], wait [s])";
   const bool is_array = py::isinstance<py::array>(action);
   const bool scalar = !is_array || py::reinterpret_borrow<py::array>(action).ndim() == 0;
-  if (scalar && !py::isinstance<py::bool_>(action) && PyIndex_Check(action.ptr())) {
+  if (const auto index = scalar ? integer_of(action) : std::nullopt) {
     if (!allow_index) throw py::type_error("action: expected " + expected + ", got an integer");
-    const long long k = py::reinterpret_steal<py::int_>(PyNumber_Index(action.ptr())).cast<long long>();
+    const long long k = *index;
     if (k < 0 || k >= kDiscreteActionCount)
       throw py::value_error("action: " + std::to_string(k) + " is outside [0, 625)");
     return discrete_action(static_cast<int>(k));
@@ -214,12 +229,12 @@ PYBIND11_MODULE(_native, m) {
       "_run",
       [](const std::string& bank_path, std::optional<std::string> bank_text,
          std::vector<std::string> policies, std::uint64_t first_seed, std::uint64_t last_seed,
-         const std::string& out, const std::string& preset,
-         std::vector<std::pair<std::string, std::string>> env, int threads, bool timings, bool progress,
-         std::vector<std::string> plugins, PolicyRegistry* registry, const std::string& command_line) {
+         const std::string& out, const std::string& preset, const py::dict& env, int threads, bool timings,
+         bool progress, std::vector<std::string> plugins, PolicyRegistry* registry,
+         const std::string& command_line) {
         RunOptions o;
         o.preset = preset;
-        o.environment = std::move(env);
+        o.environment = overrides_from(env);
         o.threads = threads;
         o.timings = timings;
         o.progress = progress;

@@ -25,7 +25,11 @@ class BadInputTest(unittest.TestCase):
             ([0, 0, 0, 0], TypeError, "expected an int"),
             (625, ValueError, "outside \\[0, 625\\)"),
             (-1, ValueError, "outside"),
-            (2**70, Exception, ""),
+            (2**70, ValueError, "out of range"),
+            (np.array(1.5), TypeError, "expected an int"),
+            (np.float64(2.0), TypeError, "expected an int"),
+            (np.bool_(True), TypeError, "expected an int"),
+            (np.array([3]), TypeError, "expected an int"),
         ]:
             with self.assertRaisesRegex(error, words, msg=repr(action)):
                 env.step(action)
@@ -98,6 +102,12 @@ class BadInputTest(unittest.TestCase):
             f.write(b"\x00\xff garbage\n")
         with self.assertRaisesRegex(cambench.BankError, path + ":1"):
             cambench.CamEnv(path)
+        self.assertEqual(self.bank[np.int64(1)].id, self.bank.ids[1])
+        for key in (np.array(1.5), 1.0, True, None):
+            with self.assertRaises(TypeError, msg=repr(key)):
+                self.bank[key]
+        with self.assertRaises(TypeError):
+            cambench.CamEnv(self.bank, env={"base_step_s": np.array(2.5)})
         text = self.bank.text()
         with self.assertRaises(cambench.BankError):
             cambench.parse_bank(text[: len(text) // 2])  # cut inside a line
@@ -119,6 +129,33 @@ class BadInputTest(unittest.TestCase):
             vec.step([0, 700])
         with self.assertRaises(ValueError):
             vec.reset(options={"scenario": 0})
+
+    def test_two_threads_on_one_environment(self):
+        """A second Python thread stepping the same environment gets an error, never a data race."""
+        import threading
+
+        env = cambench.CamEnv(self.bank)
+        env.reset(seed=0)
+        problems = []
+
+        def hammer():
+            for _ in range(200):
+                try:
+                    if env.step(0)[2]:
+                        env.reset()
+                except RuntimeError as e:
+                    if "in use by another thread" not in str(e):
+                        problems.append(e)
+                except ValueError as e:  # the other thread ended the episode between our check and step
+                    if "after the episode ended" not in str(e):
+                        problems.append(e)
+
+        threads = [threading.Thread(target=hammer) for _ in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        self.assertEqual(problems, [])
 
     def test_run_arguments(self):
         out = os.path.join(folder(), "run")

@@ -3,6 +3,8 @@ byte for byte, conformance, error rows, thread counts, interruption and resumpti
 
 import os
 import signal
+import subprocess
+import sys
 import unittest
 
 import cambench
@@ -130,6 +132,43 @@ class PythonPolicyTest(unittest.TestCase):
                   check=False)
         self.assertEqual(bad.returncode, 2)
         self.assertIn("No module named 'no_such_module'", bad.stderr)
+
+    def test_the_documented_example_runs_from_its_file(self):
+        """docs/python.md's Cautious (python/examples/cautious.py): conforms, and the command line loads
+        it from its file with parameters; it burns on the bank's threats."""
+        example = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples", "cautious.py")
+        path = os.path.join(folder(), "bank.jsonl")
+        self.bank.save(path)
+        out = os.path.join(folder(), "run")
+        cli("run", "--bank", path, "--python-policy", example + ":Cautious(pc=1e-6)", "--seeds", "0:1", "--no-timings",
+            "--quiet", "--out", out)
+        t = by_policy(os.path.join(out, "episodes.csv"))
+        self.assertEqual(list(t), ["cautious(pc=1e-6)"])
+        self.assertTrue(all(r[2] == "ok" for r in t["cautious(pc=1e-6)"]))
+        self.assertTrue(any(int(r[8]) == 1 for r in t["cautious(pc=1e-6)"]))
+        cls = cambench.policies.load_class(example + ":Cautious")
+        self.assertEqual(sum(map(len, cambench.check_policy(cls).values())), 0)
+        work = folder()
+        package = os.path.dirname(os.path.dirname(os.path.abspath(cambench.__file__)))
+        done = subprocess.run([sys.executable, example, "2"], cwd=work, capture_output=True, text=True,
+                              env=dict(os.environ, PYTHONPATH=package))
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertTrue(os.path.exists(os.path.join(work, "cautious-run", "summary.csv")))
+
+    def test_a_changed_module_is_another_run(self):
+        """The module file's hash is in the run's fingerprint: the same folder refuses a changed policy
+        instead of mixing its rows with the old one's."""
+        d = folder()
+        module = os.path.join(d, "mine.py")
+        with open(module, "w") as f:
+            f.write("from cambench.policies import Noop\n\nclass Mine(Noop):\n    name = 'mine'\n")
+        out = os.path.join(d, "run")
+        cambench.run(self.bank, [module + ":Mine"], out=out, seeds=0, timings=False)
+        self.assertEqual(cambench.run(self.bank, [module + ":Mine"], out=out, seeds=0, timings=False)["resumed"], 4)
+        with open(module, "a") as f:
+            f.write("# changed\n")
+        with self.assertRaisesRegex(ValueError, "another configuration \\(policy_details differ\\)"):
+            cambench.run(self.bank, [module + ":Mine"], out=out, seeds=0, timings=False)
 
     def test_python_policies_pass_the_conformance_checks(self):
         for policy in (Noop, Threshold, Counter()):
