@@ -356,6 +356,17 @@ TEST(CliTest, RunRefusesBadInputAndWritesNothing) {
   EXPECT_NE(r.err.find("unknown parameter 'wait' (valid: wait_days)"), std::string::npos) << r.err;
   r = run("run --bank " + good + " --policy noop --seeds 3:1 --out " + out);
   EXPECT_EQ(r.exit_code, 2);
+  // Values a policy refuses are found before the run, not as a folder of status=error rows (issue 19).
+  for (const char* spec : {"threshold(pc=-1)", "threshold(dv=-0.1)", "threshold(direction=X)",
+                           "nlopt(algorithm=NOPE)", "cem(samples=0)"}) {
+    r = run("run --bank " + good + " --policy noop --policy '" + spec + "' --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << spec;
+    EXPECT_NE(r.err.find("cambench run: --policy: "), std::string::npos) << spec << ": " << r.err;
+  }
+  // A file that cannot be read is a failure (exit 1) naming it, as an unreadable bank is.
+  r = run("run --bank " + good + " --policy 'drqn(model=/nonexistent/model.json)' --out " + out);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("/nonexistent/model.json: cannot be read"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
@@ -525,6 +536,12 @@ TEST(CliTest, TrainRunAndQValues) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(slurp(out + "/provenance.json").find("greedy: epsilon 0"), std::string::npos);
   EXPECT_EQ(first_row_field(slurp(out + "/episodes.csv"), "status"), "ok");
+  // A model trained on other features is refused before the run (issue 19).
+  r = run("run --bank " + bank + " --policy 'drqn(model=" + a + "/model.json)' --env feature_slots=2 --out " +
+          out + "-other");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("was trained on other features"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "-other"));
 
   const std::string features = temp_path("features") + ".csv";
   {

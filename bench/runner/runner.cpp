@@ -70,10 +70,31 @@ void configure_policies(const RunOptions& o, PolicyRegistry& registry, RunPlan* 
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--policy: ") + e.what());
     }
+
     const std::string canonical = plan->configs.back().spec().to_string();
     if (std::find(plan->policies.begin(), plan->policies.end(), canonical) != plan->policies.end())
       throw UsageError("--policy: '" + canonical + "' is given twice");
     plan->policies.push_back(canonical);
+  }
+}
+
+// Every policy built and started once on the bank's first scenario before anything is written: a
+// value the policy refuses (threshold(pc=-1)), a model file that does not load or was trained on
+// other features, is a usage error rather than a folder of error rows. A scenario the environment
+// cannot start is left to the run, which reports it in its row.
+void check_policies_start(const RunPlan& plan, const PolicyRegistry& registry) {
+  Environment env(plan.environment);
+  try {
+    env.reset(plan.bank.front(), 0);
+  } catch (const std::exception&) {
+    return;
+  }
+  for (std::size_t k = 0; k < plan.configs.size(); ++k) {
+    try {
+      registry.make(plan.configs[k])->reset(episode_info(env, 0));
+    } catch (const std::exception& e) {
+      throw UsageError("--policy: " + plan.policies[k] + ": " + e.what());
+    }
   }
 }
 
@@ -118,6 +139,7 @@ RunPlan plan_run(const RunOptions& o) {
   configure_policies(o, registry_of(o), &plan);
   plan.environment = environment_options(o.preset, o.environment);
   load_bank(o, &plan);
+  check_policies_start(plan, registry_of(o));
   for (std::size_t p = 0; p < plan.policies.size(); ++p)
     for (std::size_t s = 0; s < plan.bank.size(); ++s)
       for (std::uint64_t seed = o.first_seed;; ++seed) {

@@ -232,8 +232,17 @@ class PythonPolicyTest(unittest.TestCase):
             self.run_folder([Noop, Noop()])
         with self.assertRaisesRegex(ValueError, "unknown parameter 'zz'"):
             self.run_folder(["cambench.policies:Threshold(zz=1)"])
-        out = self.run_folder([BadNeeds], seeds=0)
-        self.assertIn("needs: unknown 'future'", rows(os.path.join(out, "episodes.csv"))[1][-1])
+        with self.assertRaisesRegex(ValueError, "needs: unknown 'future'"):
+            self.run_folder([BadNeeds], seeds=0)
+
+        class FailsToStart(Noop):
+            name = "fails-to-start"
+
+            def reset(self, info):
+                raise RuntimeError("no model for " + info.preset)
+
+        with self.assertRaisesRegex(ValueError, "fails-to-start: python policy 'fails-to-start': RuntimeError: no model"):
+            self.run_folder([FailsToStart], seeds=0)
 
 
 if __name__ == "__main__":
