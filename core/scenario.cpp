@@ -37,6 +37,15 @@ std::optional<ScenarioProblem> object_problem(const ScenarioObject& o, const std
 
 std::optional<ScenarioProblem> scenario_problem(const Scenario& s) {
   if (s.id.empty()) return ScenarioProblem{"id", "empty"};
+  // An id is a field of every CSV row and a part of messages: printable text of bounded length (UTF-8
+  // is fine), never a control character that would cut or split a row.
+  if (s.id.size() > kMaxScenarioIdBytes)
+    return ScenarioProblem{"id", "longer than " + std::to_string(kMaxScenarioIdBytes) + " bytes"};
+  for (const char c : s.id) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f)
+      return ScenarioProblem{"id", "holds a control character (byte " + std::to_string(byte) + ")"};
+  }
   if (!std::isfinite(s.epoch_mjd2000)) return ScenarioProblem{"epoch_mjd2000", "not finite"};
   if (!(s.duration_s > 0.0) || !std::isfinite(s.duration_s))
     return ScenarioProblem{"window.end_s", "must be after window.start_s"};

@@ -49,6 +49,11 @@ TEST(ScenarioValidationTest, EachProblemIsNamedByItsField) {
     return problem_of(s);
   };
   EXPECT_EQ(with([](Scenario& s) { s.id.clear(); }), "id: empty");
+  EXPECT_EQ(with([](Scenario& s) { s.id = std::string("a\0b", 3); }),
+            "id: holds a control character (byte 0)");
+  EXPECT_EQ(with([](Scenario& s) { s.id = "a\rb"; }), "id: holds a control character (byte 13)");
+  EXPECT_EQ(with([](Scenario& s) { s.id = std::string(257, 'x'); }), "id: longer than 256 bytes");
+  EXPECT_EQ(with([](Scenario& s) { s.id = std::string(256, 'x'); }), "");
   EXPECT_EQ(with([](Scenario& s) { s.duration_s = 0.0; }), "window.end_s: must be after window.start_s");
   EXPECT_EQ(with([&](Scenario& s) { s.duration_s = nan; }), "window.end_s: must be after window.start_s");
   EXPECT_NE(with([](Scenario& s) { s.constants = "egm2008"; }).find("constants: unknown"), std::string::npos);

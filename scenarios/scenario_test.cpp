@@ -132,10 +132,18 @@ TEST(ScenarioTest, BadLinesNameLineAndField) {
        "bank.jsonl:7: objects[0].elements: disagree with the state"},
       {replaced("\"kind\":\"generated\"", "\"kind\":\"tle\""), "bank.jsonl:7: source.kind: 'tle' is not"},
       {replaced("\"id\":\"gen-7-000003\",", ""), "bank.jsonl:7: id: missing"},
+      // Ids that would cut or split a CSV row (issue 19).
+      {replaced("\"id\":\"gen-7-000003\"", "\"id\":\"gen\\u0000x\""),
+       "bank.jsonl:7: id: holds a control character (byte 0)"},
+      {replaced("\"id\":\"gen-7-000003\"", "\"id\":\"gen\\nx\""),
+       "bank.jsonl:7: id: holds a control character (byte 10)"},
+      {replaced("\"id\":\"gen-7-000003\"", "\"id\":\"" + std::string(300, 'x') + "\""),
+       "bank.jsonl:7: id: longer than 256 bytes"},
   };
   for (const auto& [line, expected] : cases) {
     EXPECT_NE(message(line).find(expected), std::string::npos) << message(line);
   }
+  EXPECT_EQ(message(replaced("\"id\":\"gen-7-000003\"", "\"id\":\"d\u00e9bris, 7\"")), "no error");
   // A state below the surface, and one that does not close: named by the state's path.
   Scenario low = generated_example();
   low.objects[1].state = elements_to_state({6.5e6, 0.05, 0.3, 0, 0, 0}, low.mu_m3ps2);

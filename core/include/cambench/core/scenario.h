@@ -59,7 +59,10 @@ struct ScenarioProblem {
   std::string what;
 };
 
-// The one check of a scenario, shared by the bank reader, the importers and Environment::reset: an id,
+inline constexpr std::size_t kMaxScenarioIdBytes = 256;
+
+// The one check of a scenario, shared by the bank reader, the importers and Environment::reset: an id
+// (1 to kMaxScenarioIdBytes bytes, no control characters),
 // a positive window, known constants, a positive mu, a force model that parses, a positive
 // hard-body radius if any, a protected object first, and for every object a finite state on a closed
 // orbit (with its perigee above the surface when surface_impacts), a positive radius, fuel >= 0, a
