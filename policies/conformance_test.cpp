@@ -152,12 +152,39 @@ TEST(PluginTest, BadPluginsAreRefusedWithTheirReason) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/plugin.so: cannot be loaded"), std::string::npos);
   }
   // A shared library that is not a plug-in.
-  try {
-    load_plugin("libm.so.6", r);
-    FAIL();
-  } catch (const PluginError& e) {
-    EXPECT_NE(std::string(e.what()).find("not a cambench plug-in"), std::string::npos) << e.what();
+  const std::string libm = "/lib/x86_64-linux-gnu/libm.so.6";
+  if (std::filesystem::exists(libm)) {
+    try {
+      load_plugin(libm, r);
+      FAIL();
+    } catch (const PluginError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a cambench plug-in"), std::string::npos) << e.what();
+    }
   }
+  const auto refusal = [&r](const std::string& path) {
+    try {
+      load_plugin(path, r);
+    } catch (const PluginError& e) {
+      return std::string(e.what());
+    }
+    return std::string("loaded");
+  };
+  // Always by path: a bare name is a file in the working directory, never a search of the system's
+  // library path (issue 19).
+  EXPECT_EQ(refusal("libm.so.6"), "libm.so.6: cannot be loaded: no such file");
+  EXPECT_EQ(refusal("/tmp"), "/tmp: cannot be loaded: not a regular file");
+  // A truncated library is refused before dlopen, which would die of SIGBUS on it; so is a text file.
+  namespace fs = std::filesystem;
+  const fs::path cut =
+      fs::temp_directory_path() / ("cambench_truncated_" + std::to_string(::getpid()) + ".so");
+  fs::copy_file(CAMBENCH_EXAMPLE_PLUGIN, cut, fs::copy_options::overwrite_existing);
+  fs::resize_file(cut, fs::file_size(cut) / 2);
+  EXPECT_NE(refusal(cut.string()).find("cannot be loaded: truncated (its contents end at byte"),
+            std::string::npos)
+      << refusal(cut.string());
+  std::ofstream(cut, std::ios::trunc) << "not a library\n";
+  EXPECT_EQ(refusal(cut.string()), cut.string() + ": cannot be loaded: not a 64-bit ELF shared library");
+  fs::remove(cut);
   // The same plug-in twice: its policy name is taken.
   load_plugin(CAMBENCH_EXAMPLE_PLUGIN, r);
   EXPECT_TRUE(r.find("radial-kick"));
