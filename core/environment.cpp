@@ -107,6 +107,11 @@ StepResult Environment::step(const Action& action) {
   if (s.done) throw std::logic_error("step() after the episode ended (call reset)");
   if (!action.dv_mps.allFinite() || !std::isfinite(action.wait_s))
     throw std::invalid_argument("action is not finite");
+  // A positive wait shorter than this would let a policy make decisions without end (issue 19).
+  if (action.wait_s > 0.0 && action.wait_s < kMinWaitS)
+    throw std::invalid_argument(
+        "action: a wait of " + std::to_string(action.wait_s) +
+        " s; a positive wait is at least 1 s (0: one base step, < 0: no further decision)");
   StepResult result;
   const double t = s.truth->time_s();
   const double dv = action.dv_mps.norm();

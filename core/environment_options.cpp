@@ -1,4 +1,5 @@
 // EnvironmentOptions: the presets, every `--env` key with its parser and printer, and the checks.
+#include <cmath>
 #include <functional>
 #include <stdexcept>
 
@@ -195,9 +196,13 @@ bool EnvironmentOptions::IsValid(std::string* error) const {
   if (!(f_min >= 0.0 && f_min <= 1.0)) return fail("f_min must be in [0, 1]");
   if (!(own_position_sigma_m >= 0.0) || !(own_velocity_sigma_mps >= 0.0))
     return fail("own_position_sigma_m and own_velocity_sigma_mps must not be negative");
-  if (!(base_step_s > 0.0)) return fail("base_step_s must be positive");
-  if (!(screening_distance_m > 0.0)) return fail("screening_distance_m must be positive");
-  if (!(end_margin_s >= 0.0)) return fail("end_margin_s must not be negative");
+  // Ranges that keep an episode finite (issue 19): a base step of at least 1 s, a margin of at most
+  // ten days past the window, a screening sphere within the Moon's distance.
+  if (!(base_step_s >= 1.0 && base_step_s <= 86400.0)) return fail("base_step_s must be in [1, 86400] s");
+  if (!(screening_distance_m > 0.0 && screening_distance_m <= 4e8))
+    return fail("screening_distance_m must be in (0, 4e8] m");
+  if (!(end_margin_s >= 0.0 && end_margin_s <= 864000.0))
+    return fail("end_margin_s must be in [0, 864000] s");
   if (feature_slots < 1 || feature_slots > 64) return fail("feature_slots must be in [1, 64]");
   if (!(deviation_clip >= 1.0 && deviation_clip <= 1e6)) return fail("deviation_clip must be in [1, 1e6]");
   if (!(burn_cost >= 0.0 && burn_cost <= 1e6)) return fail("burn_cost must be in [0, 1e6]");
@@ -205,7 +210,7 @@ bool EnvironmentOptions::IsValid(std::string* error) const {
   if (first_decision_lead_s && !(*first_decision_lead_s >= 0.0 && *first_decision_lead_s <= 1e9))
     return fail("first_decision_lead_s must be 'start' or in [0, 1e9] s");
   for (std::size_t k = 0; k < thresholds.values.size(); ++k) {
-    if (!(thresholds.values[k] > 0.0))
+    if (!(thresholds.values[k] > 0.0) || !std::isfinite(thresholds.values[k]))
       return fail("threshold_" + std::string(component_name(static_cast<RewardComponent>(k))) +
                   " must be positive");
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "cambench/core/constants.h"
 #include "cambench/core/frames.h"
@@ -289,6 +290,29 @@ TEST(EnvironmentTest, WaitsAndBaseStep) {
   env.step(wait(-1.0));
   EXPECT_TRUE(env.done());
   EXPECT_THROW(env.step(wait(1.0)), std::logic_error);
+  // A positive wait shorter than 1 s would let a policy decide without end (issue 19).
+  env.reset(planted_scenario(864.0, {{400.0, 1000.0}}), 1);
+  EXPECT_THROW(env.step(wait(1e-9 * 86400.0)), std::invalid_argument);
+  env.step(wait(kMinWaitS));
+  EXPECT_DOUBLE_EQ(env.observation().time_s, 1.0);
+}
+
+// Every option has a range that keeps an episode finite, checked before anything starts (issue 19).
+TEST(EnvironmentTest, OptionsOutsideTheirRangesAreRefused) {
+  for (const auto& [key, value, words] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"end_margin_s", "1e30", "end_margin_s must be in [0, 864000] s"},
+           {"base_step_s", "1e-9", "base_step_s must be in [1, 86400] s"},
+           {"base_step_s", "1e7", "base_step_s must be in [1, 86400] s"},
+           {"screening_distance_m", "1e30", "screening_distance_m must be in (0, 4e8] m"},
+           {"rtol", "1e-20", "rtol: rtol must be in [1e-15, 1e-2)"},
+           {"prediction_rtol", "1e-16", "prediction_rtol: rtol must be in [1e-15, 1e-2)"},
+       }) {
+    EnvironmentOptions o = EnvironmentOptions::preset_by_name("paper");
+    o.set(key, value);
+    std::string why;
+    EXPECT_FALSE(o.IsValid(&why)) << key << "=" << value;
+    EXPECT_NE(why.find(words), std::string::npos) << why;
+  }
 }
 
 // max_decisions=N: the N-th decision coasts to the end whatever its wait; the one-decision task.

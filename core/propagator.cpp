@@ -67,7 +67,9 @@ bool PropagatorOptions::IsValid(std::string* error) const {
     if (error) *error = why;
     return false;
   };
-  if (!(rtol > 0.0 && rtol < 1e-2)) return fail("rtol must be in (0, 1e-2), got " + format_double(rtol));
+  // Below about 1e-15 CVODE refuses every step (CV_TOO_MUCH_ACC: beyond double precision).
+  if (!(rtol >= 1e-15 && rtol < 1e-2))
+    return fail("rtol must be in [1e-15, 1e-2), got " + format_double(rtol));
   if (!(atol_position_m > 0.0) || !std::isfinite(atol_position_m))
     return fail("atol_position_m must be positive");
   if (!(atol_velocity_mps > 0.0) || !std::isfinite(atol_velocity_mps)) {
@@ -340,7 +342,8 @@ struct Propagator::Impl {
       sunrealtype t_reached = t;
       last_error.clear();
       const int flag = CVode(cvode.get(), t_out, y.get(), &t_reached, CV_NORMAL);
-      if (flag == CV_ILL_INPUT && last_error.find("cvRcheck2") != std::string::npos && t != restarted_at_root) {
+      if (flag == CV_ILL_INPUT && last_error.find("cvRcheck2") != std::string::npos &&
+          t != restarted_at_root) {
         restarted_at_root = t;
         // CVODE 6.4.1 will not go on from a root whose switching function it finds zero again a hair
         // later ("root found at and very near t"; seen with four objects in one state, a minimum 1.3 s

@@ -49,6 +49,9 @@ std::optional<ScenarioProblem> scenario_problem(const Scenario& s) {
   if (!std::isfinite(s.epoch_mjd2000)) return ScenarioProblem{"epoch_mjd2000", "not finite"};
   if (!(s.duration_s > 0.0) || !std::isfinite(s.duration_s))
     return ScenarioProblem{"window.end_s", "must be after window.start_s"};
+  if (s.duration_s > kMaxScenarioDurationS)
+    return ScenarioProblem{
+        "window.end_s", "the window is longer than a year (" + std::to_string(kMaxScenarioDurationS) + " s)"};
   Constants constants;
   try {
     constants = constants_by_name(s.constants);

@@ -56,6 +56,9 @@ TEST(ScenarioValidationTest, EachProblemIsNamedByItsField) {
   EXPECT_EQ(with([](Scenario& s) { s.id = std::string(256, 'x'); }), "");
   EXPECT_EQ(with([](Scenario& s) { s.duration_s = 0.0; }), "window.end_s: must be after window.start_s");
   EXPECT_EQ(with([&](Scenario& s) { s.duration_s = nan; }), "window.end_s: must be after window.start_s");
+  EXPECT_NE(
+      with([](Scenario& s) { s.duration_s = 1e300; }).find("window.end_s: the window is longer than a year"),
+      std::string::npos);
   EXPECT_NE(with([](Scenario& s) { s.constants = "egm2008"; }).find("constants: unknown"), std::string::npos);
   EXPECT_EQ(with([](Scenario& s) { s.mu_m3ps2 = -1.0; }), "mu_m3ps2: must be positive");
   EXPECT_NE(with([](Scenario& s) { s.force_model = "j7"; }).find("force_model: "), std::string::npos);

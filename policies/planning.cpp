@@ -46,7 +46,8 @@ PlannerSchedule read_schedule(const PolicyConfig& c) {
   const std::string name = c.spec().name;
   if (!(s.trigger_pc >= 0.0))
     throw std::invalid_argument("policy '" + name + "': trigger must not be negative");
-  if (!(s.wait_s > 0.0)) throw std::invalid_argument("policy '" + name + "': wait_days must be positive");
+  if (!(s.wait_s >= kMinWaitS))
+    throw std::invalid_argument("policy '" + name + "': wait_days must be at least 1 s (1.2e-5 days)");
   if (candidates < 1 || candidates > 50)
     throw std::invalid_argument("policy '" + name + "': candidates must be in 1..50");
   s.candidates = static_cast<int>(candidates);

@@ -343,6 +343,11 @@ TEST(CliTest, RunRefusesBadInputAndWritesNothing) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("f_min"), std::string::npos) << r.err;
   // A key given twice is refused instead of the last one winning.
+  for (const char* env : {"end_margin_s=1e30", "rtol=1e-20", "base_step_s=1e-6"}) {
+    r = run("run --bank " + good + " --policy noop --env " + env + " --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << env;
+    EXPECT_NE(r.err.find("must be in"), std::string::npos) << env << ": " << r.err;
+  }
   r = run("run --bank " + good + " --policy noop --env f_min=1 --env f_min=2 --out " + out);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--env: 'f_min' is given twice ('1' and '2'): give each key once"), std::string::npos)
@@ -357,8 +362,9 @@ TEST(CliTest, RunRefusesBadInputAndWritesNothing) {
   r = run("run --bank " + good + " --policy noop --seeds 3:1 --out " + out);
   EXPECT_EQ(r.exit_code, 2);
   // Values a policy refuses are found before the run, not as a folder of status=error rows (issue 19).
-  for (const char* spec : {"threshold(pc=-1)", "threshold(dv=-0.1)", "threshold(direction=X)",
-                           "nlopt(algorithm=NOPE)", "cem(samples=0)"}) {
+  for (const char* spec :
+       {"threshold(pc=-1)", "threshold(dv=-0.1)", "threshold(direction=X)", "nlopt(algorithm=NOPE)",
+        "cem(samples=0)", "noop(wait_days=1e-9)", "threshold(wait_days=1e-12)", "nlopt(wait_days=1e-9)"}) {
     r = run("run --bank " + good + " --policy noop --policy '" + spec + "' --out " + out);
     EXPECT_EQ(r.exit_code, 2) << spec;
     EXPECT_NE(r.err.find("cambench run: --policy: "), std::string::npos) << spec << ": " << r.err;

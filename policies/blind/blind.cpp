@@ -22,7 +22,8 @@ class BlindPolicy final : public Policy {
   }
   Action act(const Observation& obs) override {
     Action a;
-    if (obs.time_s < at_s_) {  // wait for the burn's time (the window may end first)
+    // Wait for the burn's time (the window may end first); within the shortest wait of it, burn now.
+    if (at_s_ - obs.time_s >= kMinWaitS) {
       a.wait_s = at_s_ - obs.time_s;
       return a;
     }
@@ -52,7 +53,8 @@ PolicyInfo blind_policy_info() {
            {"at_hours", T::kNumber, "0", "when to burn, after the start of the window"}},
           [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
             const double dv = c.number("dv"), at_hours = c.number("at_hours");
-            if (!(dv > 0.0 && dv <= 1000.0)) throw std::invalid_argument("policy 'blind': dv must be in (0, 1000]");
+            if (!(dv > 0.0 && dv <= 1000.0))
+              throw std::invalid_argument("policy 'blind': dv must be in (0, 1000]");
             if (!(at_hours >= 0.0 && at_hours <= 1e5))
               throw std::invalid_argument("policy 'blind': at_hours must be in [0, 100000]");
             return std::make_unique<BlindPolicy>(dv, direction_rtn(c.string("direction"), "blind"),

@@ -1,5 +1,7 @@
 // noop: never maneuvers. The reference point of every comparison: its outcome is the scenario's own
 // risk.
+#include <stdexcept>
+
 #include "builtin.h"
 
 namespace cambench {
@@ -28,7 +30,10 @@ PolicyInfo noop_policy_info() {
           {{"wait_days", PolicyParameter::Type::kNumber, "0.01",
             "time between decisions (0: one base step; < 0: a single decision)"}},
           [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
-            return std::make_unique<NoopPolicy>(c.number("wait_days") * 86400.0);
+            const double wait = c.number("wait_days") * 86400.0;
+            if (wait > 0.0 && wait < kMinWaitS)
+              throw std::invalid_argument("policy 'noop': wait_days must be 0, negative or at least 1 s");
+            return std::make_unique<NoopPolicy>(wait);
           }};
 }
 

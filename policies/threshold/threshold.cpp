@@ -75,10 +75,12 @@ PolicyInfo threshold_policy_info() {
               throw std::invalid_argument("policy 'threshold': pc must be in [0, 1]");
             if (!(dv > 0.0)) throw std::invalid_argument("policy 'threshold': dv must be positive");
             if (!(lead > 0.0)) throw std::invalid_argument("policy 'threshold': lead_hours must be positive");
-            if (!(wait > 0.0)) throw std::invalid_argument("policy 'threshold': wait_days must be positive");
+            if (!(wait >= kMinWaitS))
+              throw std::invalid_argument("policy 'threshold': wait_days must be at least 1 s (1.2e-5 days)");
             if (max_burns < 0 || max_burns > 1000)
               throw std::invalid_argument("policy 'threshold': max_burns must be in 0..1000");
-            return std::make_unique<ThresholdPolicy>(pc, dv, direction_rtn(c.string("direction"), "threshold"), lead,
+            return std::make_unique<ThresholdPolicy>(pc, dv,
+                                                     direction_rtn(c.string("direction"), "threshold"), lead,
                                                      static_cast<int>(max_burns), wait, parse_info(c));
           }};
 }

@@ -19,10 +19,13 @@
 
 namespace cambench {
 
+// The shortest positive wait an action may ask for (Environment::step refuses a shorter one).
+inline constexpr double kMinWaitS = 1.0;
+
 // What to do at a decision: a burn now, then how long until the next decision.
 struct Action {
   Vec3 dv_mps = Vec3::Zero();  // in the environment's dv frame (RTN of the protected object by default)
-  // > 0: wait this long; 0: one base step; < 0: no further decisions (coast to the end).
+  // >= kMinWaitS: wait this long; 0: one base step; < 0: no further decisions (coast to the end).
   double wait_s = 0.0;
 };
 

@@ -60,13 +60,15 @@ struct ScenarioProblem {
 };
 
 inline constexpr std::size_t kMaxScenarioIdBytes = 256;
+// An episode's window at most: a year (a run of such windows still ends; a CAM window is days).
+inline constexpr double kMaxScenarioDurationS = 366.0 * 86400.0;
 
 // The one check of a scenario, shared by the bank reader, the importers and Environment::reset: an id
 // (1 to kMaxScenarioIdBytes bytes, no control characters),
-// a positive window, known constants, a positive mu, a force model that parses, a positive
-// hard-body radius if any, a protected object first, and for every object a finite state on a closed
-// orbit (with its perigee above the surface when surface_impacts), a positive radius, fuel >= 0, a
-// finite covariance and nominal TCA. The first problem found, or none.
+// a positive window of at most a year (kMaxScenarioDurationS), known constants, a positive mu, a force model
+// that parses, a positive hard-body radius if any, a protected object first, and for every object a finite
+// state on a closed orbit (with its perigee above the surface when surface_impacts), a positive radius, fuel
+// >= 0, a finite covariance and nominal TCA. The first problem found, or none.
 std::optional<ScenarioProblem> scenario_problem(const Scenario& scenario);
 
 // Thrown by validate: "scenario 'ID': FIELD: what".
