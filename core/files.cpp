@@ -13,12 +13,17 @@ namespace cambench {
 
 namespace fs = std::filesystem;
 
-std::optional<std::string> read_text_file(const fs::path& path) {
+std::optional<std::string> read_text_file(const fs::path& path, std::uintmax_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  std::string text;
+  std::string chunk(std::size_t{1} << 16, '\0');
+  while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes)
+      throw std::runtime_error(path.string() + ": larger than " + std::to_string(max_bytes) + " bytes");
+  }
+  return text;
 }
 
 std::string read_file(const fs::path& path) {

@@ -458,7 +458,13 @@ Encounter encounter_from_cdm(const Cdm& cdm, double hbr_m) {
 Cdm parse_cdm(std::string_view text, const std::string& source) { return Parser(text, source).parse(); }
 
 Cdm read_cdm_file(const std::string& path) {
-  const std::optional<std::string> text = read_text_file(path);
+  // A CDM or a scenario file is kilobytes: anything past 16 MiB is not one (or a device).
+  std::optional<std::string> text;
+  try {
+    text = read_text_file(path, std::uintmax_t{16} << 20);
+  } catch (const std::runtime_error& e) {
+    throw CdmError(e.what());
+  }
   if (!text) throw CdmError(path + ": cannot open the file");
   return parse_cdm(*text, path);
 }

@@ -109,7 +109,13 @@ SpaceNavigatorFile parse_space_navigator(std::string_view text, const std::strin
 }
 
 SpaceNavigatorFile read_space_navigator_file(const std::string& path) {
-  const std::optional<std::string> text = read_text_file(path);
+  // A CDM or a scenario file is kilobytes: anything past 16 MiB is not one (or a device).
+  std::optional<std::string> text;
+  try {
+    text = read_text_file(path, std::uintmax_t{16} << 20);
+  } catch (const std::runtime_error& e) {
+    throw SpaceNavigatorError(e.what());
+  }
   if (!text) throw SpaceNavigatorError(path + ": cannot open the file");
   return parse_space_navigator(*text, path);
 }

@@ -343,6 +343,16 @@ TEST(CliTest, RunRefusesBadInputAndWritesNothing) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("f_min"), std::string::npos) << r.err;
   // A key given twice is refused instead of the last one winning.
+  // What cannot fit in memory is refused before it starts (issue 19).
+  r = run("run --bank " + good + " --policy noop --seeds 0:99999999999 --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("more than 10000000 episodes"), std::string::npos) << r.err;
+  r = run("generate --count 99999999999 --seed 1 --out " + out + ".jsonl");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--count: must be in 1..1000000"), std::string::npos) << r.err;
+  r = run("pc --cdm /dev/zero");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("/dev/zero: larger than 16777216 bytes"), std::string::npos) << r.err;
   for (const char* env : {"end_margin_s=1e30", "rtol=1e-20", "base_step_s=1e-6"}) {
     r = run("run --bank " + good + " --policy noop --env " + env + " --out " + out);
     EXPECT_EQ(r.exit_code, 2) << env;

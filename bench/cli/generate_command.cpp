@@ -23,7 +23,9 @@ struct GenerateArgs {
 
 int run_generate(const GenerateArgs& args) {
   const long long count = parse_whole_number(args.count, "--count");
-  if (count < 1) throw UsageError("--count: must be at least 1");
+  // The bank is made in memory before it is written: a million scenarios is about 1.5 GB.
+  if (count < 1 || count > kMaxGeneratedScenarios)
+    throw UsageError("--count: must be in 1.." + std::to_string(kMaxGeneratedScenarios));
   const std::uint64_t seed = parse_seed(args.seed);
   const int threads = parse_thread_count(args.threads);
   GeneratorOptions options;

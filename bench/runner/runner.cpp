@@ -139,6 +139,12 @@ RunPlan plan_run(const RunOptions& o) {
   configure_policies(o, registry_of(o), &plan);
   plan.environment = environment_options(o.preset, o.environment);
   load_bank(o, &plan);
+  // Every row is held in memory until the reports are written (about 1 KB each).
+  const long double episodes = static_cast<long double>(plan.policies.size()) * plan.bank.size() *
+                               (static_cast<long double>(o.last_seed - o.first_seed) + 1.0L);
+  if (episodes > kMaxRunEpisodes)
+    throw UsageError("--seeds: the run would hold more than " + std::to_string(kMaxRunEpisodes) +
+                     " episodes (policies x scenarios x seeds): split it over several --out folders");
   check_policies_start(plan, registry_of(o));
   for (std::size_t p = 0; p < plan.policies.size(); ++p)
     for (std::size_t s = 0; s < plan.bank.size(); ++s)

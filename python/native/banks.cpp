@@ -155,7 +155,8 @@ void bind_banks(py::module_& m) {
   m.def(
       "generate",
       [](long long count, long long seed, int threads, const py::kwargs& params) {
-        if (count < 1 || count > 10'000'000) throw py::value_error("count must be in 1..10000000");
+        if (count < 1 || count > kMaxGeneratedScenarios)
+          throw py::value_error("count must be in 1.." + std::to_string(kMaxGeneratedScenarios));
         if (seed < 0) throw py::value_error("seed must be >= 0");
         if (threads < 1 || threads > 256) throw py::value_error("threads must be in 1..256");
         GeneratorOptions o;

@@ -2,6 +2,7 @@
 // file when they fail, and writes that a reader never sees half done.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -9,8 +10,14 @@
 
 namespace cambench {
 
-// The file's bytes, or nothing when it cannot be opened.
-std::optional<std::string> read_text_file(const std::filesystem::path& path);
+// The largest file read whole by default (a bank of a million scenarios is about 1.5 GB).
+inline constexpr std::uintmax_t kMaxTextFileBytes = std::uintmax_t{4} << 30;
+
+// The file's bytes, or nothing when it cannot be opened. Throws std::runtime_error naming the file
+// when it holds more than max_bytes (a device such as /dev/zero would otherwise grow memory without
+// end).
+std::optional<std::string> read_text_file(const std::filesystem::path& path,
+                                          std::uintmax_t max_bytes = kMaxTextFileBytes);
 // The file's bytes; throws std::runtime_error "PATH: cannot be read".
 std::string read_file(const std::filesystem::path& path);
 // Writes PATH.tmp and renames it over PATH; a device or pipe (/dev/stdout, a FIFO) is written in place,

@@ -47,6 +47,8 @@ struct GeneratorOptions {
 };
 
 inline constexpr const char* kGeneratorName = "cambench.retrograde/2";
+// The most scenarios one call makes (they are held in memory: about 1.5 KB each).
+inline constexpr std::int64_t kMaxGeneratedScenarios = 1'000'000;
 
 // Version 2 integrates the objects of 256 consecutive scenarios in shared CVODE states (version 1:
 // each object alone); the random draws are those of version 1 and the states agree to centimetres.

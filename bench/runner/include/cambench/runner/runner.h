@@ -47,6 +47,9 @@ class RunInterrupted : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The most episodes one run holds (its rows are kept in memory for the reports).
+inline constexpr long kMaxRunEpisodes = 10'000'000;
+
 struct RunReport {
   long episodes = 0;  // in the table
   long resumed = 0;   // found finished in the output folder
