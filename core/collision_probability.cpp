@@ -267,9 +267,25 @@ PcResult pc_chan(const EncounterPlane& plane) {
   if (!to_principal(plane, &q, &failure)) return failure;
   // Scaled to unit variance, the disk becomes an ellipse of area pi R^2 / (sigma_u sigma_v); Chan uses
   // the circle of that area, radius^2 = u. Then Pc = sum_m Pois(m; v/2) P(Pois(u/2) >= m + 1).
+  // Outside its validity the equal-area circle misstates Pc: by 3 % at R = 0.3 sigma_min, 10-30 % at
+  // R = sigma_min, and to any extent for R >> sigma_min (1 instead of 0.003 for an aspect ratio of 1e10).
+  // It is exact for an isotropic covariance. Refused there rather than reported as ok (issue 19).
+  const bool isotropic = q.sigma_u <= q.sigma_v * (1.0 + 1e-9);
+  if (!isotropic && q.hbr > kChanMaxHbrOverSigma * q.sigma_v) {
+    return invalid("outside its validity (R = " + format_double(q.hbr / q.sigma_v) +
+                   " sigma_min; Chan's series holds for R <= " + format_double(kChanMaxHbrOverSigma) +
+                   " sigma_min or an isotropic covariance): use circle");
+  }
   const double u = q.hbr * q.hbr / (q.sigma_u * q.sigma_v);
   const double v = (q.u0 / q.sigma_u) * (q.u0 / q.sigma_u) + (q.v0 / q.sigma_v) * (q.v0 / q.sigma_v);
   const double lambda = 0.5 * v, mu = 0.5 * u;
+  // Bounded work: the tail sums cost O(m) each once mu > m, and the series runs to m ~ lambda.
+  if (mu > 1e4) return invalid("R is more than 141 sigma (the series would not end): use circle");
+  // In the scaled plane the disk lies beyond sqrt(v) - sqrt(u) sigma of the centre: past 38.6 sigma
+  // Pc is below the smallest double.
+  if (!std::isfinite(v) ||
+      (std::sqrt(v) > std::sqrt(u) && 0.5 * std::pow(std::sqrt(v) - std::sqrt(u), 2) > 745.0))
+    return ok_result(0.0, q);
   double sum = 0.0;
   for (int m = 0; m < 100000; ++m) {
     const double weight = lambda == 0.0 ? (m == 0 ? 1.0 : 0.0)

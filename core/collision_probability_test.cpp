@@ -177,6 +177,27 @@ TEST(CollisionProbabilityTest, ChanApproximatesTheCircle) {
   }
 }
 
+// Outside its validity Chan's series says so instead of answering "ok" (issue 19); where Pc is below
+// the smallest double it is 0, at once; the work stays bounded.
+TEST(CollisionProbabilityTest, ChanRefusesWhereItDoesNotHold) {
+  for (const EncounterPlane& plane :
+       {EncounterPlane::from_sigmas(1274, 0, 822, 8e-8, 10),   // circle: 0.0029
+        EncounterPlane::from_sigmas(100, 50, 1, 1e-9, 10),     // ran for minutes
+        EncounterPlane::from_sigmas(300, 0, 300, 100, 31)}) {  // R > 0.3 sigma_min
+    const PcResult r = pc_chan(plane);
+    EXPECT_EQ(r.status, PcStatus::kInvalid);
+    EXPECT_TRUE(std::isnan(r.pc));
+    EXPECT_NE(r.message.find("outside its validity"), std::string::npos) << r.message;
+  }
+  EXPECT_EQ(pc_chan(EncounterPlane::from_sigmas(300, 0, 300, 100, 29)).status, PcStatus::kOk);
+  const PcResult far = pc_chan(EncounterPlane::from_sigmas(1e308, 0, 25, 50, 5));  // was -nan, "ok"
+  EXPECT_EQ(far.status, PcStatus::kOk);
+  EXPECT_EQ(far.pc, 0.0);
+  // Isotropic: exact for any R, up to 141 sigma.
+  EXPECT_NEAR(pc_chan(EncounterPlane::from_sigmas(0, 0, 1, 1, 3)).pc, -std::expm1(-4.5), 1e-12);
+  EXPECT_EQ(pc_chan(EncounterPlane::from_sigmas(0, 0, 1, 1, 1000)).status, PcStatus::kInvalid);
+}
+
 TEST(CollisionProbabilityTest, MonteCarloIntervalHoldsTheCircle) {
   std::vector<EncounterPlane> planes;
   for (const ChanCase& c : kChanCases) {

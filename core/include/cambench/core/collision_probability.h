@@ -50,6 +50,10 @@ enum class PcStatus {
 };
 std::string_view to_string(PcStatus status);  // "ok", "covariance-repaired", "invalid"
 
+// Chan's series is used only where it holds: R at most this many sigma_min (or an isotropic
+// covariance); outside, pc_chan reports invalid.
+inline constexpr double kChanMaxHbrOverSigma = 0.3;
+
 struct PcResult {
   double pc = std::numeric_limits<double>::quiet_NaN();
   PcStatus status = PcStatus::kInvalid;
