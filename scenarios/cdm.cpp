@@ -325,6 +325,8 @@ class Parser {
     std::string unit;
     if (!split_unit(&rest, &unit)) fail(line_number, "COMMENT HBR", "unit without '['");
     const Entry e{std::string(rest), unit, line_number};
+    // Two radii in one CDM: which one is meant cannot be told, so neither silently wins (issue 19).
+    if (comment_hbr_) fail(line_number, "COMMENT HBR", "given a second time");
     comment_hbr_ = number(e, "COMMENT HBR", {"m"});
     if (!(*comment_hbr_ > 0.0)) fail(line_number, "COMMENT HBR", "must be positive");
   }

@@ -156,6 +156,13 @@ TEST(CdmTest, BadTextIsRejected) {
   } catch (const CdmError& e) {
     EXPECT_NE(std::string(e.what()).find("version '3.0'"), std::string::npos) << e.what();
   }
+  try {  // two radii: neither silently wins (issue 19)
+    parse_cdm(header + "COMMENT HBR = 10 [m]\nCOMMENT HBR = 20 [m]\n", "t.cdm");
+    FAIL();
+  } catch (const CdmError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.cdm:7: COMMENT HBR: given a second time"), std::string::npos)
+        << e.what();
+  }
   EXPECT_THROW(parse_cdm(header + "X = 1 [km]\n", "t"), CdmError);  // object keyword in the header
   EXPECT_THROW(parse_cdm(header + "this line has no equals sign\n", "t"), CdmError);
 }

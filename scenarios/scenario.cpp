@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "cambench/core/files.h"
 #include "cambench/core/kepler.h"
@@ -235,11 +236,27 @@ ScenarioSource decode_source(const Json& j, const Reader& r) {
 Scenario scenario_from_json_line(std::string_view line, const std::string& file, int line_number) {
   const Reader r(file, line_number);
   Json j;
+  // A key given twice in one object would silently lose one of its values: refused, naming it.
+  std::vector<std::set<std::string>> keys_by_depth;
+  std::string duplicate;
+  const Json::parser_callback_t check_keys = [&](int depth, Json::parse_event_t event, Json& parsed) {
+    const auto level = static_cast<std::size_t>(depth);
+    if (event == Json::parse_event_t::object_start) {
+      if (keys_by_depth.size() <= level + 1) keys_by_depth.resize(level + 2);
+      keys_by_depth[level + 1].clear();
+    } else if (event == Json::parse_event_t::key && duplicate.empty()) {
+      if (keys_by_depth.size() <= level) keys_by_depth.resize(level + 1);
+      const std::string key = parsed.get<std::string>();
+      if (!keys_by_depth[level].insert(key).second) duplicate = key;
+    }
+    return true;
+  };
   try {
-    j = Json::parse(line);
+    j = Json::parse(line, check_keys);
   } catch (const Json::parse_error& e) {
     r.fail("line", std::string("not valid JSON (") + e.what() + ")");
   }
+  if (!duplicate.empty()) r.fail(duplicate, "given twice in one object");
   if (!j.is_object()) r.fail("line", "expected a JSON object");
   const std::string schema = r.text(j, "", "schema");
   if (schema != kScenarioSchema) r.fail("schema", "'" + schema + "' is not " + std::string(kScenarioSchema));

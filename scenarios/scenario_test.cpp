@@ -139,6 +139,11 @@ TEST(ScenarioTest, BadLinesNameLineAndField) {
        "bank.jsonl:7: id: holds a control character (byte 10)"},
       {replaced("\"id\":\"gen-7-000003\"", "\"id\":\"" + std::string(300, 'x') + "\""),
        "bank.jsonl:7: id: longer than 256 bytes"},
+      // A key given twice would lose one of its values silently (issue 19), at any depth.
+      {replaced("\"id\":\"gen-7-000003\"", "\"id\":\"gen-7-000003\",\"id\":\"other\""),
+       "bank.jsonl:7: id: given twice in one object"},
+      {replaced("\"a_m\":7100000.0", "\"a_m\":7100000.0,\"a_m\":7100000.0"),
+       "bank.jsonl:7: a_m: given twice in one object"},
   };
   for (const auto& [line, expected] : cases) {
     EXPECT_NE(message(line).find(expected), std::string::npos) << message(line);
