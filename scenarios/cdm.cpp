@@ -457,7 +457,27 @@ Encounter encounter_from_cdm(const Cdm& cdm, double hbr_m) {
       covariance_rtn_to_inertial(b.covariance_rtn.topLeftCorner<3, 3>(), b.state), hbr_m);
 }
 
-Cdm parse_cdm(std::string_view text, const std::string& source) { return Parser(text, source).parse(); }
+Cdm parse_cdm(std::string_view text, const std::string& source) {
+  // A file cut inside its last number reads as another number (4.50e-05 cut to 4.50). Published CDMs
+  // may end without a line break, but then with the number's unit or with a value that is not a
+  // number (a date): a last line holding a bare number and no line break is refused.
+  const std::size_t last_break = text.find_last_of('\n');
+  const std::string_view last =
+      detail::trim_line(last_break == std::string_view::npos ? text : text.substr(last_break + 1));
+  const std::size_t equals = last.find('=');
+  if (equals != std::string_view::npos && last.rfind("COMMENT", 0) != 0) {
+    const std::string_view value = detail::trim_line(last.substr(equals + 1));
+    const bool bare_number =
+        !value.empty() && value.find_first_not_of("0123456789.eE+-") == std::string_view::npos;
+    if (bare_number) {
+      const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+      const std::string key(detail::trim_line(last.substr(0, equals)));
+      throw CdmError(source + ":" + std::to_string(line) + ": " + key +
+                     ": the file ends inside this number (no unit, no line break after it): cut short?");
+    }
+  }
+  return Parser(text, source).parse();
+}
 
 Cdm read_cdm_file(const std::string& path) {
   // A CDM or a scenario file is kilobytes: anything past 16 MiB is not one (or a device).

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cambench/core/collision_probability.h"
+#include "cambench/core/files.h"
 
 namespace cambench {
 namespace {
@@ -155,6 +156,19 @@ TEST(CdmTest, BadTextIsRejected) {
     FAIL();
   } catch (const CdmError& e) {
     EXPECT_NE(std::string(e.what()).find("version '3.0'"), std::string::npos) << e.what();
+  }
+  {  // a CDM cut inside its last number reads as another number: refused (issue 19)
+    const std::string whole =
+        read_text_file(data_dir() / "ccsds-examples" / "CDMExample1.txt").value();  // ends "... [m**2/s**2]"
+    EXPECT_NO_THROW(parse_cdm(whole, "whole.cdm"));
+    const std::string cut = whole.substr(0, whole.rfind("E-05"));
+    try {
+      parse_cdm(cut, "cut.cdm");
+      FAIL();
+    } catch (const CdmError& e) {
+      EXPECT_NE(std::string(e.what()).find("CNDOT_NDOT: the file ends inside this number"), std::string::npos)
+          << e.what();
+    }
   }
   try {  // two radii: neither silently wins (issue 19)
     parse_cdm(header + "COMMENT HBR = 10 [m]\nCOMMENT HBR = 20 [m]\n", "t.cdm");
