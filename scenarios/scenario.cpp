@@ -281,6 +281,8 @@ std::vector<Scenario> read_bank(const std::string& path) {
 }
 
 std::vector<Scenario> parse_bank(std::string_view text, const std::string& path) {
+  if (detail::starts_with_byte_order_mark(text))
+    throw BankError(path + ":1: " + std::string(detail::kByteOrderMarkMessage));
   std::vector<Scenario> bank;
   int line_number = 0;
   for (const std::string_view line : split(text, '\n')) {

@@ -239,8 +239,32 @@ TEST(CliTest, ImportSpaceNavigatorFiles) {
   EXPECT_NE(cdm_line.find("\"end_s\":86400.0"), std::string::npos);
   const Result no_hbr =
       run("import --format cdm " + cdm_dir + "ccsds-examples/CDMExample1.txt --out " + out3);
-  EXPECT_EQ(no_hbr.exit_code, 1);
-  EXPECT_NE(no_hbr.err.find("no hard-body radius"), std::string::npos) << no_hbr.err;
+  EXPECT_EQ(no_hbr.exit_code, 2);  // as in `pc` (issue 19)
+  EXPECT_NE(no_hbr.err.find("no hard-body radius (no HBR key, no COMMENT HBR line): give --hbr"),
+            std::string::npos)
+      << no_hbr.err;
+  // A bank `run` would refuse is not written: the same id from two files (issue 19).
+  std::remove(out3.c_str());
+  const Result twice =
+      run("import --format space-navigator " + dir + "collision.env " + dir + "collision.env --out " + out3);
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.err.find("scenario id 'collision' comes from two files"), std::string::npos) << twice.err;
+  EXPECT_FALSE(std::ifstream(out3).good());
+  // A UTF-8 byte-order mark is refused alike by the three readers.
+  const std::string bom = ::testing::TempDir() + "cambench_bom";
+  for (const auto& [source, command] : std::vector<std::pair<std::string, std::string>>{
+           {dir + "collision.env", "import --format space-navigator " + bom + " --out " + out3},
+           {cdm_dir + "ccsds-examples/AlfanoTestCase01.cdm", "pc --cdm " + bom},
+           {out, "run --policy noop --out " + out3 + "-run --bank " + bom}}) {
+    {
+      std::ofstream f(bom, std::ios::binary);
+      f << "\xEF\xBB\xBF" << std::ifstream(source, std::ios::binary).rdbuf();
+    }
+    const Result b = run(command);
+    EXPECT_NE(b.exit_code, 0) << command;
+    EXPECT_NE(b.err.find(bom + ":1: the file starts with a UTF-8 byte-order mark"), std::string::npos)
+        << b.err;
+  }
   EXPECT_EQ(run("import --format cdm " + cdm_dir + "ccsds-examples/CDMExample1.txt --hbr 5 --out " + out3)
                 .exit_code,
             0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,9 +48,22 @@ int run_import(const ImportArgs& args) {
     if (!(*cdm_options.hbr_m > 0.0)) throw UsageError("--hbr: must be positive");
   }
   std::vector<Scenario> bank;
+  std::map<std::string, std::string> file_of_id;
   for (const std::string& file : args.files) {
-    bank.push_back(args.format == "cdm" ? scenario_from_cdm(read_cdm_file(file), cdm_options)
-                                        : scenario_from_space_navigator(read_space_navigator_file(file)));
+    if (args.format == "cdm") {
+      const Cdm cdm = read_cdm_file(file);
+      // As `pc` says it: a radius to give is a usage error (exit 2), in both commands.
+      if (!cdm.hbr_m(cdm_options.hbr_m))
+        throw UsageError(file + ": no hard-body radius (no HBR key, no COMMENT HBR line): give --hbr");
+      bank.push_back(scenario_from_cdm(cdm, cdm_options));
+    } else {
+      bank.push_back(scenario_from_space_navigator(read_space_navigator_file(file)));
+    }
+    // A bank `run` would refuse is not written (issue 19).
+    const auto [at, fresh] = file_of_id.emplace(bank.back().id, file);
+    if (!fresh)
+      throw UsageError("scenario id '" + bank.back().id + "' comes from two files (" + at->second + " and " +
+                       file + "): a bank's ids are unique");
   }
   write_bank(args.out, bank);
   std::cerr << "cambench import: wrote " << bank.size() << " scenario(s) to " << args.out << "\n";
