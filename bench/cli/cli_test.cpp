@@ -596,6 +596,17 @@ TEST(CliTest, TrainRunAndQValues) {
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);
   EXPECT_EQ(r.out.rfind("row,greedy_action,q0,q1,", 0), 0u);
   EXPECT_NE(r.out.find(",q624\n"), std::string::npos);
+  {  // a first line with a number among bad fields is no header; an input without rows is an error
+    const std::string odd = temp_path("features_odd") + ".csv";
+    std::ofstream(odd) << "0.5,x\n";
+    r = run("q-values --model " + a + "/model.json --input " + odd);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find(":1: field 2"), std::string::npos) << r.err;
+    std::ofstream(odd) << "names,only\n\n";
+    r = run("q-values --model " + a + "/model.json --input " + odd);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("no feature rows"), std::string::npos) << r.err;
+  }
   std::ofstream(features, std::ios::app) << "1,2,3\n";
   r = run("q-values --model " + a + "/model.json --input " + features);
   EXPECT_EQ(r.exit_code, 2);

@@ -80,8 +80,8 @@ std::string float_text(float v) {
   return buffer;
 }
 
-// Feature rows: comma-separated numbers, one row per decision; a first line that is not all numbers
-// is a header and skipped; blank lines are skipped.
+// Feature rows: comma-separated numbers, one row per decision; a first line of names only is a header
+// and skipped; blank lines are skipped; an input without rows is an error.
 int run_q_values(const std::string& model_path, const std::string& input_path) {
   DrqnModel model = DrqnModel::load(model_path);
   std::ifstream in(input_path, std::ios::binary);
@@ -109,7 +109,8 @@ int run_q_values(const std::string& model_path, const std::string& input_path) {
         if (error.empty()) error = e.what();
       }
     }
-    if (!numbers && line_number == 1 && row == 0) continue;  // a header
+    // A header: a first line of names only. One with numbers among its fields is a row with an error.
+    if (!numbers && features.empty() && line_number == 1) continue;
     const std::string where = input_path + ":" + std::to_string(line_number) + ": ";
     if (!numbers) throw UsageError(where + error);
     if (static_cast<int>(features.size()) != model.input_size()) {
@@ -122,6 +123,8 @@ int run_q_values(const std::string& model_path, const std::string& input_path) {
     out += "\n";
     ++row;
   }
+  if (row == 0)
+    throw UsageError(input_path + ": no feature rows (comma-separated numbers, one row per decision)");
   std::cout << out;
   return kExitOk;
 }
