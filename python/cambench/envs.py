@@ -34,10 +34,22 @@ def as_bank(bank):
     raise TypeError(f"bank: a cambench.Bank, a path or a list of Scenarios is expected, got {type(bank).__name__}")
 
 
+def is_integer(value):
+    """An int or a numpy integer, not a bool."""
+    return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
+
+
+def whole_number(value, name, low=0, high=2**64 - 1):
+    """value as an int in [low, high], or a ValueError naming it."""
+    if not is_integer(value) or not low <= value <= high:
+        raise ValueError(f"{name} must be an int in [{low}, {high}], got {value!r}")
+    return int(value)
+
+
 def _np_random(seed):
     """gymnasium.utils.seeding.np_random: a PCG64 generator from SeedSequence(seed), and the seed used."""
-    if seed is not None and not (isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0):
-        raise ValueError(f"seed must be None or an int >= 0, got {seed!r}")
+    if seed is not None:
+        seed = whole_number(seed, "seed", high=2**128 - 1)
     sequence = np.random.SeedSequence(seed)
     return np.random.Generator(np.random.PCG64(sequence)), sequence.entropy
 
@@ -125,16 +137,17 @@ class CamEnv(_EnvBase):
             raise ValueError("reset options: give noise_seed or benchmark_seed, not both")
         if "scenario" in options:
             index = self.bank.index(options["scenario"]) if isinstance(options["scenario"], str) else options["scenario"]
-            if isinstance(index, bool) or not isinstance(index, (int, np.integer)):
+            if not is_integer(index):
                 raise TypeError("reset options: scenario is a position (int) or an id (str)")
             if not 0 <= index < len(self.bank):
                 raise IndexError(f"reset options: scenario {index} is outside the bank (0..{len(self.bank) - 1})")
         else:
             index = int(self.np_random.integers(len(self.bank)))
         if "benchmark_seed" in options:
-            noise = _native.episode_seeds(self.bank[int(index)].id, _whole(options["benchmark_seed"], "benchmark_seed"))[0]
+            seed = whole_number(options["benchmark_seed"], "reset options: benchmark_seed")
+            noise = _native.episode_seeds(self.bank[int(index)].id, seed)[0]
         elif "noise_seed" in options:
-            noise = _whole(options["noise_seed"], "noise_seed")
+            noise = whole_number(options["noise_seed"], "reset options: noise_seed")
         else:
             noise = int(self.np_random.integers(0, 2**63))
         return self._env.reset(int(index), noise)
@@ -175,12 +188,6 @@ class CamEnv(_EnvBase):
         return f"<cambench.CamEnv {self.bank.name}, preset {self.preset}>"
 
 
-def _whole(value, name):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value < 2**64:
-        raise ValueError(f"reset options: {name} must be an int in [0, 2**64), got {value!r}")
-    return int(value)
-
-
 class VectorEnv:
     """n CamEnvs stepped together on `threads` C++ threads, with batched arrays.
 
@@ -194,7 +201,7 @@ class VectorEnv:
     metadata = {"autoreset_mode": "next_step", "render_modes": []}
 
     def __init__(self, n, bank, preset="paper", env=None, actions="discrete", threads=1):
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
+        if not is_integer(n):
             raise TypeError("n: an int is expected")
         self.bank = as_bank(bank)
         if len(self.bank) == 0:
@@ -221,9 +228,7 @@ class VectorEnv:
             raise ValueError("VectorEnv.reset takes no options (scenarios are drawn); use CamEnv to pick one")
         if seed is None:
             seed = int(np.random.SeedSequence().entropy) % 2**64
-        elif isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2**64:
-            raise ValueError(f"seed must be None or an int in [0, 2**64), got {seed!r}")
-        return self._vec.reset(int(seed))
+        return self._vec.reset(whole_number(seed, "seed"))
 
     def step(self, actions):
         """(observations, rewards, terminated, truncated, infos), each over the n environments."""

@@ -2,9 +2,8 @@
 
 import os
 
-import numpy as np
-
 from . import _native
+from .envs import whole_number
 from .policies import add_policy, load_class
 
 
@@ -17,12 +16,10 @@ def _seed_range(seeds):
         first, last = seeds
     else:
         first = last = seeds
-    for s in (first, last):
-        if isinstance(s, bool) or not isinstance(s, (int, np.integer)) or not 0 <= s < 2**64:
-            raise ValueError(f"seeds: whole numbers >= 0 are expected, got {seeds!r}")
+    first, last = whole_number(first, "seeds: the first seed"), whole_number(last, "seeds: the last seed")
     if last < first:
         raise ValueError("seeds: the last seed is before the first")
-    return int(first), int(last)
+    return first, last
 
 
 def run(bank, policies, out, seeds=0, preset="paper", env=None, threads=1, timings=True, progress=False,
@@ -42,8 +39,7 @@ def run(bank, policies, out, seeds=0, preset="paper", env=None, threads=1, timin
     policies = list(policies)
     if not policies:
         raise ValueError("policies: at least one policy is needed")
-    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or not 1 <= threads <= 256:
-        raise ValueError("threads must be an int in 1..256")
+    threads = whole_number(threads, "threads", 1, 256)
     first, last = _seed_range(seeds)
     registry = _native.Registry()
     for p in plugins:
