@@ -70,7 +70,6 @@ void configure_policies(const RunOptions& o, PolicyRegistry& registry, RunPlan* 
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--policy: ") + e.what());
     }
-
     const std::string canonical = plan->configs.back().spec().to_string();
     if (std::find(plan->policies.begin(), plan->policies.end(), canonical) != plan->policies.end())
       throw UsageError("--policy: '" + canonical + "' is given twice");

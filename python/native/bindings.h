@@ -38,7 +38,12 @@ std::optional<long long> integer_of(const py::handle& value);
 
 // A copy of a C++ vector as a 1-D numpy array (one memcpy).
 py::array_t<double> to_array(const std::vector<double>& values);
+py::array_t<double> to_array(const Vec3& vector);           // (3,)
 py::array_t<double> to_array(const CartesianState& state);  // (6,): position then velocity
+// (n, 6): one state a row, position then velocity.
+py::array_t<double> to_array(const std::vector<CartesianState>& states);
+// (n, 6, 6): the matrices, row-major as numpy keeps them.
+py::array_t<double> to_array(const std::vector<Mat6>& matrices);
 
 // An action from Python: an integer index of the paper's grid, or 4 numbers (dv_R, dv_T, dv_N in the
 // environment's dv frame [m/s], wait [s]). Raises TypeError/ValueError naming what was expected.

@@ -79,10 +79,8 @@ class Episode {
   }
 
  private:
-  void observe() {
-    Observation scratch;
-    observation_ = observation_for(kFeatures, env_, &scratch);
-  }
+  // Features are always asked for, so observation_for fills observation_ itself.
+  void observe() { observation_for(kFeatures, env_, &observation_); }
 
   Bank bank_;
   Environment env_;
@@ -392,14 +390,10 @@ void bind_observations(py::module_& m) {
       .def_readonly("hbr_m", &PredictedConjunction::hbr_m)
       .def_property_readonly(
           "pc_status", [](const PredictedConjunction& c) { return std::string(to_string(c.pc_status)); })
-      .def_property_readonly(
-          "miss_rtn_m",
-          [](const PredictedConjunction& c) {
-            return to_array(std::vector<double>(c.miss_rtn_m.data(), c.miss_rtn_m.data() + 3));
-          })
+      .def_property_readonly("miss_rtn_m",
+                             [](const PredictedConjunction& c) { return to_array(c.miss_rtn_m); })
       .def_property_readonly("relative_velocity_rtn_mps", [](const PredictedConjunction& c) {
-        const Vec3& v = c.relative_velocity_rtn_mps;
-        return to_array(std::vector<double>(v.data(), v.data() + 3));
+        return to_array(c.relative_velocity_rtn_mps);
       });
 
   py::class_<Observation>(m, "Observation", "What a policy sees at a decision (a copy; read-only)")
@@ -414,33 +408,23 @@ void bind_observations(py::module_& m) {
       .def_property_readonly("protected_covariance",
                              [](const Observation& o) {
                                py::array_t<double> a({6, 6});
-                               for (int i = 0; i < 6; ++i)
-                                 for (int j = 0; j < 6; ++j)
-                                   a.mutable_at(i, j) = o.protected_object.covariance(i, j);
+                               Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(a.mutable_data()) =
+                                   o.protected_object.covariance;
                                return a;
                              })
       .def_property_readonly("protected_radius_m",
                              [](const Observation& o) { return o.protected_object.radius_m; })
-      .def_property_readonly(
-          "debris_states",
-          [](const Observation& o) {
-            py::array_t<double> a({static_cast<py::ssize_t>(o.debris.size()), py::ssize_t{6}});
-            for (std::size_t k = 0; k < o.debris.size(); ++k)
-              for (int j = 0; j < 3; ++j) {
-                a.mutable_at(k, j) = o.debris[k].state.position_m[j];
-                a.mutable_at(k, j + 3) = o.debris[k].state.velocity_mps[j];
-              }
-            return a;
-          })
+      .def_property_readonly("debris_states",
+                             [](const Observation& o) {
+                               std::vector<CartesianState> states;
+                               for (const ObservedObject& d : o.debris) states.push_back(d.state);
+                               return to_array(states);
+                             })
       .def_property_readonly("debris_covariances",
                              [](const Observation& o) {
-                               py::array_t<double> a({static_cast<py::ssize_t>(o.debris.size()),
-                                                      py::ssize_t{6}, py::ssize_t{6}});
-                               for (std::size_t k = 0; k < o.debris.size(); ++k)
-                                 for (int i = 0; i < 6; ++i)
-                                   for (int j = 0; j < 6; ++j)
-                                     a.mutable_at(k, i, j) = o.debris[k].covariance(i, j);
-                               return a;
+                               std::vector<Mat6> covariances;
+                               for (const ObservedObject& d : o.debris) covariances.push_back(d.covariance);
+                               return to_array(covariances);
                              })
       .def_property_readonly("debris_radius_m",
                              [](const Observation& o) {
@@ -464,13 +448,7 @@ void bind_observations(py::module_& m) {
           "filled when the policy needs features (design §9)")
       .def_property_readonly("truth", [](const Observation& o) -> py::object {
         if (!o.truth) return py::none();
-        py::array_t<double> a({static_cast<py::ssize_t>(o.truth->size()), py::ssize_t{6}});
-        for (std::size_t k = 0; k < o.truth->size(); ++k)
-          for (int j = 0; j < 3; ++j) {
-            a.mutable_at(k, j) = (*o.truth)[k].position_m[j];
-            a.mutable_at(k, j + 3) = (*o.truth)[k].velocity_mps[j];
-          }
-        return a;
+        return to_array(*o.truth);
       });
 }
 

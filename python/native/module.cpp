@@ -75,13 +75,28 @@ py::array_t<double> to_array(const std::vector<double>& values) {
   return py::array_t<double>(static_cast<py::ssize_t>(values.size()), values.data());
 }
 
+py::array_t<double> to_array(const Vec3& vector) { return py::array_t<double>(3, vector.data()); }
+
 py::array_t<double> to_array(const CartesianState& state) {
   py::array_t<double> a(6);
-  double* p = a.mutable_data();
-  for (int k = 0; k < 3; ++k) {
-    p[k] = state.position_m[k];
-    p[k + 3] = state.velocity_mps[k];
+  Eigen::Map<Vec3>(a.mutable_data()) = state.position_m;
+  Eigen::Map<Vec3>(a.mutable_data() + 3) = state.velocity_mps;
+  return a;
+}
+
+py::array_t<double> to_array(const std::vector<CartesianState>& states) {
+  py::array_t<double> a({static_cast<py::ssize_t>(states.size()), py::ssize_t{6}});
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    Eigen::Map<Vec3>(a.mutable_data() + 6 * k) = states[k].position_m;
+    Eigen::Map<Vec3>(a.mutable_data() + 6 * k + 3) = states[k].velocity_mps;
   }
+  return a;
+}
+
+py::array_t<double> to_array(const std::vector<Mat6>& matrices) {
+  py::array_t<double> a({static_cast<py::ssize_t>(matrices.size()), py::ssize_t{6}, py::ssize_t{6}});
+  for (std::size_t k = 0; k < matrices.size(); ++k)
+    Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(a.mutable_data() + 36 * k) = matrices[k];
   return a;
 }
 
