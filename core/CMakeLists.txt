@@ -3,6 +3,7 @@ add_library(cambench_core
   collision_probability.cpp
   conjunction_prediction.cpp
   constants.cpp
+  covariance.cpp
   environment.cpp
   environment_features.cpp
   environment_options.cpp
@@ -56,6 +57,7 @@ if(CAMBENCH_BUILD_TESTS)
       short_vector_kernels_test.cpp
       closest_approach_test.cpp
       collision_probability_test.cpp
+      covariance_test.cpp
       quadrature_test.cpp
       parallel_test.cpp
       random_test.cpp

@@ -1,12 +1,15 @@
 #include "cambench/core/collision_probability.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "cambench/core/covariance.h"
 #include "cambench/core/format.h"
 #include "cambench/core/random.h"
 #include "cambench/core/spec_string.h"
@@ -36,7 +39,10 @@ struct Principal {
   std::string message;
 };
 
-// Validates the plane and diagonalises its covariance; clips a non-positive minor eigenvalue.
+// Validates the plane and diagonalises its covariance. One that is not positive definite (a failed
+// Cholesky pivot) has its eigenvalues below (kPlaneClipFactor * HBR)^2 raised to that, as CARA's
+// Pc2D does; CARA retries larger factors when round-off in the rebuilt matrix fails the pivots
+// again, which cannot happen here: the clipped eigenvalues are used directly.
 bool to_principal(const EncounterPlane& p, Principal* out, PcResult* failure) {
   const double values[] = {p.miss_x_m, p.miss_y_m, p.cov_xx_m2, p.cov_xy_m2, p.cov_yy_m2, p.hbr_m};
   for (double v : values) {
@@ -49,25 +55,48 @@ bool to_principal(const EncounterPlane& p, Principal* out, PcResult* failure) {
     *failure = invalid("hard-body radius must be positive, got " + format_double(p.hbr_m) + " m");
     return false;
   }
-  const double a = p.cov_xx_m2, b = p.cov_xy_m2, c = p.cov_yy_m2;
+  // Scaled so that no product overflows: variances of 1e308 m^2 still give finite eigenvalues.
+  const double scale = std::max({std::abs(p.cov_xx_m2), std::abs(p.cov_xy_m2), std::abs(p.cov_yy_m2)});
+  if (!(scale > 0.0)) {
+    *failure = invalid("covariance is zero");
+    return false;
+  }
+  const double a = p.cov_xx_m2 / scale, b = p.cov_xy_m2 / scale, c = p.cov_yy_m2 / scale;
   const double mean = 0.5 * (a + c);
   const double radius = std::hypot(0.5 * (a - c), b);
-  const double major = mean + radius;
+  double major = scale * (mean + radius);
   if (!(major > 0.0)) {
-    *failure = invalid("covariance has no positive eigenvalue");
+    *failure = invalid("covariance has no positive eigenvalue (" + format_double(major) +
+                       " m^2 is the largest): not remediable");
     return false;
   }
   // The minor eigenvalue from the determinant: mean - radius cancels for elongated covariances.
-  double minor = (a * c - b * b) / major;
+  double minor = scale * ((a * c - b * b) / (mean + radius));  // det / major, scaled back
   out->status = PcStatus::kOk;
-  const double floor = major * 1e-20;
-  if (!(minor > floor)) {
+  if (minor < -kMaxClippedEigenvalueRatio * major) {
+    *failure =
+        invalid("conjunction-plane covariance not positive definite (eigenvalues " + format_double(major) +
+                ", " + format_double(minor) + " m^2): too far from a covariance to clip (more than " +
+                format_double(kMaxClippedEigenvalueRatio) + " of the largest)");
+    return false;
+  }
+  // Positive definite: both Cholesky pivots positive (CARA's test), and the determinant above its own
+  // round-off, else the minor eigenvalue is noise (a variance of 1e308 m^2 rotated beside 100 m^2).
+  const double det = a * c - b * b;
+  const double det_round_off = 8.0 * std::numeric_limits<double>::epsilon() * (std::abs(a * c) + b * b);
+  const bool positive_definite = a > 0.0 && c - b * (b / a) > 0.0 && det > det_round_off;
+  if (!positive_definite) {
+    const double clip_m2 = (kPlaneClipFactor * p.hbr_m) * (kPlaneClipFactor * p.hbr_m);
     std::ostringstream msg;
-    msg << "covariance not positive definite (eigenvalues " << format_double(major) << ", "
-        << format_double(minor) << " m^2): minor eigenvalue clipped to " << format_double(floor) << " m^2";
+    msg << "conjunction-plane covariance not positive definite (eigenvalues " << format_double(major) << ", "
+        << format_double(minor) << " m^2"
+        << (std::abs(det) <= det_round_off ? ", the minor one lost to round-off" : "")
+        << "): eigenvalues below (" << format_double(kPlaneClipFactor)
+        << " HBR)^2 = " << format_double(clip_m2) << " m^2 set to it (CARA's eigenvalue clipping)";
     out->status = PcStatus::kCovarianceRepaired;
     out->message = msg.str();
-    minor = floor;
+    minor = clip_m2;
+    major = std::max(major, clip_m2);
   }
   const double angle = 0.5 * std::atan2(2.0 * b, a - c);  // direction of the major axis
   const double cu = std::cos(angle), su = std::sin(angle);
@@ -153,9 +182,31 @@ Encounter encounter_from_states(const CartesianState& primary, const Mat3& cov_p
   e.axes.row(1) = y.transpose();
   e.axes.row(2) = z.transpose();
   e.relative_speed_mps = speed;
-  const Mat3 combined = cov_primary_m2 + cov_secondary_m2;
+  Mat3 combined = cov_primary_m2 + cov_secondary_m2;
+  if (!combined.allFinite()) throw std::invalid_argument("encounter: the combined covariance overflows");
+  // CARA's practice: a combined covariance with negative eigenvalues beyond round-off has them
+  // clipped to 0 (CovRemEigValClip), and the result says so; positive definite ones skip the solver.
+  if (combined.llt().info() != Eigen::Success) {
+    const ClippedCovariance clipped = clip_eigenvalues(combined, 0.0);
+    if (clipped.before.negative_beyond_round_off()) {
+      const std::string what = "combined position covariance not positive semi-definite (eigenvalues " +
+                               format_double(clipped.before.smallest) + " to " +
+                               format_double(clipped.before.largest) + " m^2)";
+      if (clipped.before.remediable()) {
+        combined = clipped.covariance;
+        e.covariance_status = PcStatus::kCovarianceRepaired;
+        e.covariance_message = what + ": negative ones clipped to 0";
+      } else {
+        e.covariance_status = PcStatus::kInvalid;
+        e.covariance_message = what + ": too far from a covariance to clip (more than " +
+                               format_double(kMaxClippedEigenvalueRatio) + " of the largest)";
+      }
+    }
+  }
   const Eigen::Matrix<double, 2, 3> plane_axes = e.axes.topRows<2>();
-  const Eigen::Matrix2d c = plane_axes * combined * plane_axes.transpose();
+  // Projected on a scaled copy: the products of a rotation with variances near 1e308 m^2 overflow.
+  const double scale = std::max(combined.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
+  const Eigen::Matrix2d c = scale * (plane_axes * (combined / scale) * plane_axes.transpose());
   e.plane.miss_x_m = dr.norm();
   e.plane.miss_y_m = 0.0;
   e.plane.cov_xx_m2 = c(0, 0);
@@ -433,6 +484,21 @@ PcResult evaluate_pc(PcMethod method, const EncounterPlane& plane, const ChenBai
                          chen_bai->secondary, chen_bai->sigma_secondary_ntw_m, chen_bai->radius_secondary_m);
   }
   return invalid("unknown Pc method");
+}
+
+PcResult evaluate_pc(PcMethod method, const Encounter& encounter, const ChenBaiInput* chen_bai,
+                     const MonteCarloOptions& monte_carlo) {
+  // chen-bai takes per-object sigmas, not the combined matrix: the check does not concern it.
+  if (encounter.covariance_status == PcStatus::kInvalid && method != PcMethod::kChenBai)
+    return invalid(encounter.covariance_message);
+  PcResult r = evaluate_pc(method, encounter.plane, chen_bai, monte_carlo);
+  if (encounter.covariance_status == PcStatus::kOk || method == PcMethod::kChenBai ||
+      r.status == PcStatus::kInvalid)
+    return r;
+  r.status = PcStatus::kCovarianceRepaired;
+  r.message =
+      r.message.empty() ? encounter.covariance_message : encounter.covariance_message + "; " + r.message;
+  return r;
 }
 
 }  // namespace cambench

@@ -225,14 +225,99 @@ TEST(CollisionProbabilityTest, BadCovariancesAreRepairedOrRejected) {
   EncounterPlane singular{10.0, 0.0, 100.0, 10.0, 1.0, 5.0};  // determinant 0
   const PcResult repaired = pc_circle(singular);
   EXPECT_EQ(repaired.status, PcStatus::kCovarianceRepaired);
-  EXPECT_NE(repaired.message.find("clipped"), std::string::npos);
+  EXPECT_NE(repaired.message.find("(0.0001 HBR)^2 = 2.5e-07 m^2"), std::string::npos) << repaired.message;
   EXPECT_TRUE(std::isfinite(repaired.pc));
   const PcResult negative = pc_circle({10.0, 0.0, -1.0, 0.0, -2.0, 5.0});
   EXPECT_EQ(negative.status, PcStatus::kInvalid);
   EXPECT_TRUE(std::isnan(negative.pc));
   EXPECT_EQ(pc_circle(EncounterPlane::from_sigmas(0, 0, 1, 1, 0.0)).status, PcStatus::kInvalid);
   EXPECT_EQ(pc_circle(EncounterPlane::from_sigmas(NAN, 0, 1, 1, 1.0)).status, PcStatus::kInvalid);
+  EXPECT_EQ(pc_circle({10.0, 0.0, 0.0, 0.0, 0.0, 5.0}).status, PcStatus::kInvalid);
   EXPECT_EQ(to_string(PcStatus::kCovarianceRepaired), "covariance-repaired");
+}
+
+// The validation cases of CARA's RemediateCovariance2x2 (NASA CARA Analysis Tools): projected
+// covariances [(1,1) (2,1) (2,2)] and HBR; cases 1 and 2 are positive definite, case 3 is remediated
+// by eigenvalue clipping, case 4 cannot be. Each method reports the same status.
+TEST(CollisionProbabilityTest, CarasRemediationCases) {
+  struct Case {
+    double xx, xy, yy, hbr;
+    PcStatus status;
+  };
+  const Case cases[] = {
+      {11.493179239816058, -0.769923146607295, 0.707747983192529, 0.020, PcStatus::kOk},
+      {0.002280085895642, 0.001406387796577, 0.001118756581322, 0.020, PcStatus::kOk},
+      {3.775449988240942e+12, 1.989896921166833e+12, 1.048799414199283e+12, 52.84,
+       PcStatus::kCovarianceRepaired},
+      {3.775449987954567e+03, 1.989896922635340e+12, 1.048799406668917e+12, 0.05284, PcStatus::kInvalid},
+  };
+  for (const Case& c : cases) {
+    const EncounterPlane plane{30.0, 20.0, c.xx, c.xy, c.yy, c.hbr};
+    for (const PcMethod m : {PcMethod::kCircle, PcMethod::kSquareEqualArea, PcMethod::kChan}) {
+      const PcResult r = evaluate_pc(m, plane);
+      // chan may also refuse for its own reason (R beyond 0.3 sigma_min of a clipped covariance).
+      if (m == PcMethod::kChan && r.status == PcStatus::kInvalid && c.status != PcStatus::kInvalid) continue;
+      EXPECT_EQ(r.status, c.status) << c.xx << " " << to_string(m) << ": " << r.message;
+      EXPECT_EQ(std::isfinite(r.pc), c.status != PcStatus::kInvalid);
+    }
+  }
+  // Case 3 after clipping is the 1-D integral along the major axis with a minor sigma of 1e-4 HBR.
+  const Case& c3 = cases[2];
+  const PcResult r3 = pc_circle({0.0, 0.0, c3.xx, c3.xy, c3.yy, c3.hbr});
+  const double major = 0.5 * (c3.xx + c3.yy) + std::hypot(0.5 * (c3.xx - c3.yy), c3.xy);
+  const PcResult principal = pc_circle({0.0, 0.0, major, 0.0, std::pow(1e-4 * c3.hbr, 2), c3.hbr});
+  EXPECT_NEAR(r3.pc, principal.pc, 1e-9 * principal.pc);
+}
+
+// Variances near the top of double's range: no intermediate overflows, and a minor eigenvalue lost to
+// round-off beside a huge major one is reported as such (issue 19: CR_R = 1e308 gave a -nan).
+TEST(CollisionProbabilityTest, HugeVariancesGiveNumbersOrSayWhy) {
+  // Along the axes: Pc falls as 1 / sigma_x once sigma_x >> R.
+  const PcResult a = pc_circle({10.0, 0.0, 1e308, 0.0, 100.0, 5.0});
+  const PcResult b = pc_circle({10.0, 0.0, 1e300, 0.0, 100.0, 5.0});
+  EXPECT_EQ(a.status, PcStatus::kOk) << a.message;
+  EXPECT_NEAR(a.pc / b.pc, 1e-4, 1e-12);
+  // Rotated by 30 degrees: the 100 m^2 is below the round-off of 1e308 m^2, so it is clipped.
+  const double c = std::cos(std::numbers::pi / 6), s = std::sin(std::numbers::pi / 6);
+  const EncounterPlane rotated{
+      10.0, 0.0, 1e308 * c * c + 100 * s * s, (1e308 - 100) * c * s, 1e308 * s * s + 100 * c * c, 5.0};
+  const PcResult r = pc_circle(rotated);
+  EXPECT_EQ(r.status, PcStatus::kCovarianceRepaired);
+  EXPECT_NE(r.message.find("lost to round-off"), std::string::npos) << r.message;
+  EXPECT_TRUE(std::isfinite(r.pc));
+}
+
+// The combined position covariance is checked before its projection: a matrix whose negative
+// eigenvalue lies along the relative velocity projects to a positive definite plane and was reported
+// ok (issue 19). Small defects are clipped to 0 and said; large ones are refused.
+TEST(CollisionProbabilityTest, CombinedCovarianceIsCheckedBeforeProjection) {
+  const CartesianState primary{Vec3(7000e3, 0.0, 0.0), Vec3(0.0, 7500.0, 0.0)};
+  const CartesianState secondary{Vec3(7000e3, 0.0, 50.0), Vec3(0.0, 0.0, 7500.0)};
+  // Relative velocity along (0, -1, 1)/sqrt(2): put an eigenvalue lambda along it.
+  const Vec3 along = Vec3(0.0, -1.0, 1.0).normalized();
+  const auto with_eigenvalue = [&](double lambda) {
+    return Mat3(Mat3::Identity() * 100.0 + (lambda - 100.0) * along * along.transpose());
+  };
+  const Mat3 zero = Mat3::Zero();
+  const Encounter fine = encounter_from_states(primary, with_eigenvalue(100.0), secondary, zero, 5.0);
+  EXPECT_EQ(fine.covariance_status, PcStatus::kOk);
+  EXPECT_EQ(evaluate_pc(PcMethod::kCircle, fine).status, PcStatus::kOk);
+  // Round-off (-1e-12 of the largest): nothing to say.
+  EXPECT_EQ(encounter_from_states(primary, with_eigenvalue(-1e-10), secondary, zero, 5.0).covariance_status,
+            PcStatus::kOk);
+  const Encounter small = encounter_from_states(primary, with_eigenvalue(-1e-5), secondary, zero, 5.0);
+  EXPECT_EQ(small.covariance_status, PcStatus::kCovarianceRepaired);
+  const PcResult repaired = evaluate_pc(PcMethod::kCircle, small);
+  EXPECT_EQ(repaired.status, PcStatus::kCovarianceRepaired);
+  EXPECT_NE(repaired.message.find("negative ones clipped to 0"), std::string::npos) << repaired.message;
+  EXPECT_NEAR(repaired.pc, evaluate_pc(PcMethod::kCircle, fine).pc, 1e-9);
+  const Encounter bad = encounter_from_states(primary, with_eigenvalue(-10.0), secondary, zero, 5.0);
+  EXPECT_EQ(bad.covariance_status, PcStatus::kInvalid);
+  EXPECT_EQ(pc_circle(bad.plane).status, PcStatus::kOk);  // the projection alone looks fine
+  const PcResult refused = evaluate_pc(PcMethod::kCircle, bad);
+  EXPECT_EQ(refused.status, PcStatus::kInvalid);
+  EXPECT_TRUE(std::isnan(refused.pc));
+  EXPECT_NE(refused.message.find("too far from a covariance to clip"), std::string::npos) << refused.message;
 }
 
 // docs/reference.md: Chen-Bai, the ISS case.

@@ -37,8 +37,8 @@ PcResult PcModel::evaluate(const CartesianState& primary, const Mat3& cov_primar
                              secondary, sigma_debris_ntw_m,    radius_secondary_m};
     return evaluate_pc(method, EncounterPlane{}, &input);
   }
-  return evaluate_pc(
-      method, encounter_from_states(primary, cov_primary_m2, secondary, cov_secondary_m2, hbr_m).plane);
+  return evaluate_pc(method,
+                     encounter_from_states(primary, cov_primary_m2, secondary, cov_secondary_m2, hbr_m));
 }
 
 ConjunctionPredictor::ConjunctionPredictor(ForceModel model, PropagatorOptions options, PcModel pc_model,

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cambench/core/constants.h"
+#include "cambench/core/covariance.h"
 #include "cambench/core/force_model.h"
 #include "cambench/core/kepler.h"
 
@@ -27,7 +28,16 @@ std::optional<ScenarioProblem> object_problem(const ScenarioObject& o, const std
   if (const auto why = orbit_problem(elements, surface_radius_m)) return problem("state", *why);
   if (!(o.radius_m > 0.0) || !std::isfinite(o.radius_m)) return problem("radius_m", "must be positive");
   if (!(o.fuel_mps >= 0.0) || !std::isfinite(o.fuel_mps)) return problem("fuel_mps", "must not be negative");
-  if (o.covariance_rtn && !o.covariance_rtn->allFinite()) return problem("covariance_rtn", "not finite");
+  if (o.covariance_rtn) {
+    // The position block is what collision probability reads; defects of the velocity part (the
+    // CCSDS examples have one) are left as the source wrote them.
+    if (!o.covariance_rtn->allFinite()) return problem("covariance_rtn", "not finite");
+    if (const auto p = covariance_entry_problem(Mat3(o.covariance_rtn->topLeftCorner<3, 3>()))) {
+      // Named by its place in the lower triangle, as the bank writes it.
+      const int n = p->row * (p->row + 1) / 2 + p->col;
+      return problem(("covariance_rtn[" + std::to_string(n) + "]").c_str(), p->what);
+    }
+  }
   if (!std::isfinite(o.covariance_epoch_s)) return problem("covariance_epoch_s", "not finite");
   if (o.nominal_tca_s && !std::isfinite(*o.nominal_tca_s)) return problem("nominal_tca_s", "not finite");
   return std::nullopt;

@@ -72,6 +72,25 @@ TEST(ScenarioValidationTest, EachProblemIsNamedByItsField) {
             "objects[0].fuel_mps: must not be negative");
   EXPECT_EQ(with([&](Scenario& s) { s.objects[1].covariance_rtn = Mat6::Constant(nan); }),
             "objects[1].covariance_rtn: not finite");
+  // The position block that Pc reads holds a covariance; the velocity part is kept as the source wrote it.
+  EXPECT_EQ(with([](Scenario& s) {
+              Mat6 c = Mat6::Identity();
+              c(2, 2) = -1.0;
+              s.objects[0].covariance_rtn = c;
+            }),
+            "objects[0].covariance_rtn[5]: a variance cannot be negative (-1)");
+  EXPECT_NE(with([](Scenario& s) {
+              Mat6 c = Mat6::Identity();
+              c(1, 0) = c(0, 1) = 2.0;
+              s.objects[0].covariance_rtn = c;
+            }).find("objects[0].covariance_rtn[1]: gives a correlation of 2"),
+            std::string::npos);
+  EXPECT_EQ(with([](Scenario& s) {
+              Mat6 c = Mat6::Identity();
+              c(4, 1) = c(1, 4) = -1.44;
+              s.objects[0].covariance_rtn = c;
+            }),
+            "");
   EXPECT_EQ(with([&](Scenario& s) { s.objects[1].nominal_tca_s = nan; }),
             "objects[1].nominal_tca_s: not finite");
   // An open orbit is refused; a perigee inside the Earth only where the surface counts.

@@ -7,7 +7,9 @@
 #include <set>
 #include <sstream>
 
+#include "cambench/core/covariance.h"
 #include "cambench/core/files.h"
+#include "cambench/core/format.h"
 #include "cambench/core/frames.h"
 #include "cambench/core/spec_string.h"
 #include "cambench/core/time.h"
@@ -417,6 +419,14 @@ class Parser {
         o.covariance_rtn(i, j) = o.covariance_rtn(j, i) = v;
       }
     }
+    // What no covariance can hold is refused here, at its line, in the position block that collision
+    // probability reads (the velocity part of a published example has a correlation of -1.4: it is
+    // reported by cdm_covariance_notes). What clipping can remediate is left to the Pc methods.
+    if (const auto p = covariance_entry_problem(Mat3(o.covariance_rtn.topLeftCorner<3, 3>()))) {
+      const std::string key = std::string("C") + kRtnAxes[static_cast<std::size_t>(p->row)] + "_" +
+                              kRtnAxes[static_cast<std::size_t>(p->col)];
+      fail(required(s, key, label).line, qualified(label, key), p->what);
+    }
     // Every covariance entry must be a number, also those beyond the 6x6 block used here (whose
     // units mix kg and m and are not checked).
     for (const auto& [key, e] : s.entries) {
@@ -447,6 +457,35 @@ std::optional<double> Cdm::hbr_m(std::optional<double> override_m) const {
   }
   if (sum) return sum;
   return comment_hbr_m;
+}
+
+std::vector<std::string> cdm_covariance_notes(const Cdm& cdm) {
+  std::vector<std::string> notes;
+  for (const CdmObject& o : cdm.objects) {
+    std::string why;
+    if (const auto p = covariance_entry_problem(o.covariance_rtn)) {
+      why = std::string("C") + kRtnAxes[static_cast<std::size_t>(p->row)] + "_" +
+            kRtnAxes[static_cast<std::size_t>(p->col)] + " " + p->what;
+    } else if (const EigenvalueRange r = eigenvalue_range(o.covariance_rtn); r.negative_beyond_round_off()) {
+      why = "eigenvalues " + format_double(r.smallest) + " to " + format_double(r.largest);
+    }
+    if (!why.empty())
+      notes.push_back(o.label + ": the 6x6 RTN covariance is not positive semi-definite (" + why + ")");
+  }
+  if (const EigenvalueRange r = eigenvalue_range(combined_position_covariance(cdm));
+      r.negative_beyond_round_off()) {
+    notes.push_back("the combined position covariance is not positive semi-definite (eigenvalues " +
+                    format_double(r.smallest) + " to " + format_double(r.largest) + " m^2): " +
+                    (r.remediable() ? "Pc clips its negative eigenvalues to 0" : "too far from one to clip"));
+  }
+  return notes;
+}
+
+Mat3 combined_position_covariance(const Cdm& cdm) {
+  Mat3 sum = Mat3::Zero();
+  for (const CdmObject& o : cdm.objects)
+    sum += covariance_rtn_to_inertial(o.covariance_rtn.topLeftCorner<3, 3>(), o.state);
+  return sum;
 }
 
 Encounter encounter_from_cdm(const Cdm& cdm, double hbr_m) {

@@ -181,6 +181,40 @@ TEST(CdmTest, BadTextIsRejected) {
   EXPECT_THROW(parse_cdm(header + "this line has no equals sign\n", "t"), CdmError);
 }
 
+// What no covariance holds is refused at its line (issue 19: a negative CR_R gave Pc 3.0e-6 "ok",
+// the message's own is 6.1e-4); what Pc can remediate is read and reported by cdm_covariance_notes.
+TEST(CdmTest, CovariancesThatAreNoneAreRefused) {
+  const fs::path file = data_dir() / "cara" / "000020580_conj_000022015_20210315_212955_20210313_065123.cdm";
+  const std::string whole = read_text_file(file).value();
+  EXPECT_TRUE(cdm_covariance_notes(parse_cdm(whole, "whole.cdm")).empty());
+  const auto refusal = [&](const std::string& key, const std::string& value) {
+    std::string text = whole;
+    const std::size_t at = text.find("= ", text.find("\n" + key + " ")) + 2;
+    text.replace(at, text.find(' ', at) - at, value);
+    try {
+      parse_cdm(text, "edited.cdm");
+    } catch (const CdmError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(refusal("CR_R", "-1.243818360065978013e+01")
+                .find("edited.cdm:60: OBJECT1 CR_R: a variance cannot be negative"),
+            std::string::npos)
+      << refusal("CR_R", "-1.243818360065978013e+01");
+  EXPECT_NE(refusal("CT_R", "1e9").find("edited.cdm:61: OBJECT1 CT_R: gives a correlation of"),
+            std::string::npos)
+      << refusal("CT_R", "1e9");
+  // The CCSDS examples' velocity part is no covariance (a correlation of -1.44): read, and said.
+  const Cdm example = read_cdm_file((data_dir() / "ccsds-examples" / "CDMExample1.txt").string());
+  const std::vector<std::string> notes = cdm_covariance_notes(example);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("OBJECT1: the 6x6 RTN covariance is not positive semi-definite (CRDOT_T gives a "
+                          "correlation of -1.4356"),
+            std::string::npos)
+      << notes[0];
+}
+
 // docs/reference.md: CARA's 2-D Pc of three real conjunctions, end to end.
 TEST(CdmTest, CaraConjunctionsEndToEnd) {
   const std::vector<std::pair<std::string, double>> cases = {

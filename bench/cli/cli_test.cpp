@@ -243,6 +243,34 @@ TEST(CliTest, ImportSpaceNavigatorFiles) {
   EXPECT_NE(no_hbr.err.find("no hard-body radius (no HBR key, no COMMENT HBR line): give --hbr"),
             std::string::npos)
       << no_hbr.err;
+  // A covariance that is no covariance is refused by name; one Pc remediates is written and said.
+  const Result npd =
+      run("import --format cdm --hbr 10 " + cdm_dir + "ccsds-examples/CDMExample1.txt --out " + out3);
+  EXPECT_EQ(npd.exit_code, 0) << npd.err;
+  EXPECT_NE(npd.err.find("CDMExample1.txt: OBJECT1: the 6x6 RTN covariance is not positive semi-definite "
+                         "(CRDOT_T gives a correlation of -1.4356"),
+            std::string::npos)
+      << npd.err;
+  EXPECT_NE(npd.err.find("; written as given"), std::string::npos) << npd.err;
+  {
+    std::string text = cambench::testing::read_file_bytes(cdm_dir + "ccsds-examples/CDMExample1.txt");
+    const std::size_t at = text.find("= 4.142E+01");
+    ASSERT_NE(at, std::string::npos);
+    text[at + 1] = '-';  // "=-4.142E+01"
+    std::ofstream(out3 + ".cdm", std::ios::binary) << text;
+  }
+  std::remove(out3.c_str());
+  std::string import_negative = "import --format cdm --hbr 10 ", pc_negative = "pc --hbr 10 --cdm ";
+  import_negative += out3 + ".cdm --out " + out3;
+  pc_negative += out3 + ".cdm";
+  for (const std::string& command : {import_negative, pc_negative}) {
+    const Result negative = run(command);
+    EXPECT_EQ(negative.exit_code, 1) << command;
+    EXPECT_NE(negative.err.find(".cdm:22: OBJECT1 CR_R: a variance cannot be negative"), std::string::npos)
+        << negative.err;
+    EXPECT_TRUE(negative.out.empty());
+  }
+  EXPECT_FALSE(std::ifstream(out3).good());
   // A bank `run` would refuse is not written: the same id from two files (issue 19).
   std::remove(out3.c_str());
   const Result twice =

@@ -56,6 +56,9 @@ int run_import(const ImportArgs& args) {
       if (!cdm.hbr_m(cdm_options.hbr_m))
         throw UsageError(file + ": no hard-body radius (no HBR key, no COMMENT HBR line): give --hbr");
       bank.push_back(scenario_from_cdm(cdm, cdm_options));
+      // Written as given (the bank keeps the source's covariance), but not silently.
+      for (const std::string& note : cdm_covariance_notes(cdm))
+        std::cerr << "cambench import: " << file << ": " << note << "; written as given\n";
     } else {
       bank.push_back(scenario_from_space_navigator(read_space_navigator_file(file)));
     }

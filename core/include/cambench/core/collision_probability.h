@@ -30,25 +30,36 @@ struct EncounterPlane {
   double miss_m() const;
 };
 
+enum class PcStatus {
+  kOk,
+  kCovarianceRepaired,  // an eigenvalue was clipped; the message says which and to what
+  kInvalid,             // pc is NaN; the message says why
+};
+
+// CARA's remediation of a conjunction-plane covariance that is not positive definite (Pc2D_Foster's
+// RemediateCovariance2x2): eigenvalues below (kPlaneClipFactor * HBR)^2 are raised to it. A
+// determinant within its round-off counts as not positive: the minor eigenvalue is then noise.
+inline constexpr double kPlaneClipFactor = 1e-4;
+std::string_view to_string(PcStatus status);  // "ok", "covariance-repaired", "invalid"
+
 struct Encounter {
   EncounterPlane plane;
   Mat3 axes;  // rows: the plane's x and y axes and the relative-velocity direction, inertial
   double relative_speed_mps = 0.0;
+  // kCovarianceRepaired when the combined position covariance was not positive semi-definite beyond
+  // round-off and its negative eigenvalues were clipped to 0 before the projection; kInvalid when they
+  // were too large to clip (covariance.h). The message says which.
+  PcStatus covariance_status = PcStatus::kOk;
+  std::string covariance_message;
 };
 
 // x is along the miss vector's component normal to the relative velocity (any normal direction for a
 // zero miss), z along v_secondary - v_primary, y = z x x; the miss is |r_secondary - r_primary| along
-// x (CARA's convention: the states are at TCA). Covariances: 3x3 inertial position blocks.
+// x (CARA's convention: the states are at TCA). Covariances: 3x3 inertial position blocks; their sum
+// is remediated or refused when it is not positive semi-definite (Encounter::covariance_status).
 // Throws std::invalid_argument for a zero relative velocity or non-finite input.
 Encounter encounter_from_states(const CartesianState& primary, const Mat3& cov_primary_m2,
                                 const CartesianState& secondary, const Mat3& cov_secondary_m2, double hbr_m);
-
-enum class PcStatus {
-  kOk,
-  kCovarianceRepaired,  // a non-positive eigenvalue was clipped; the message says which
-  kInvalid,             // pc is NaN; the message says why
-};
-std::string_view to_string(PcStatus status);  // "ok", "covariance-repaired", "invalid"
 
 // Chan's series is used only where it holds: R at most this many sigma_min (or an isotropic
 // covariance); outside, pc_chan reports invalid.
@@ -120,6 +131,10 @@ struct ChenBaiInput {
 // One method on one conjunction: the encounter plane for every method but chen-bai, `chen_bai` for
 // that one (without it the result is invalid and says so).
 PcResult evaluate_pc(PcMethod method, const EncounterPlane& plane, const ChenBaiInput* chen_bai = nullptr,
+                     const MonteCarloOptions& monte_carlo = {});
+// The same on an encounter: a repair of its combined covariance makes an ok result
+// covariance-repaired, a refusal makes it invalid; the message says which.
+PcResult evaluate_pc(PcMethod method, const Encounter& encounter, const ChenBaiInput* chen_bai = nullptr,
                      const MonteCarloOptions& monte_carlo = {});
 
 // 1 - prod(1 - p_i), summed in log space so that many small probabilities keep their precision.

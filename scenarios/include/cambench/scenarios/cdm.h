@@ -54,6 +54,13 @@ struct Cdm {
 // axes, combined in the plane normal to the relative velocity, with this hard-body radius.
 Encounter encounter_from_cdm(const Cdm& cdm, double hbr_m);
 
+// What the reader accepts but a user should hear of: an object's 6x6 covariance that is not positive
+// semi-definite beyond round-off (its position block passed the reader's checks: the defect is in the
+// velocity part or in the block as a whole), a combined position covariance that Pc must remediate.
+std::vector<std::string> cdm_covariance_notes(const Cdm& cdm);
+// The sum of the objects' RTN position covariances, each in inertial axes.
+Mat3 combined_position_covariance(const Cdm& cdm);
+
 // Throws CdmError (also for a file that cannot be read).
 Cdm read_cdm_file(const std::string& path);
 Cdm parse_cdm(std::string_view text, const std::string& source);
