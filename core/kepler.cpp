@@ -180,6 +180,11 @@ std::optional<std::string> orbit_problem(const KeplerianElements& el, double bod
     msg << "semi-major axis " << el.a_m << " m is not positive";
     return msg.str();
   }
+  if (const double apogee_m = el.a_m * (1.0 + el.e); !(apogee_m <= kMaxApogeeRadiusM)) {
+    msg << "apogee radius " << apogee_m << " m is beyond the Earth's Hill sphere (" << kMaxApogeeRadiusM
+        << " m): not an Earth orbit";
+    return msg.str();
+  }
   const double perigee_m = el.a_m * (1.0 - el.e);
   if (perigee_m <= body_radius_m) {
     msg << "perigee radius " << perigee_m << " m is below the Earth's surface (" << body_radius_m << " m)";

@@ -65,6 +65,11 @@ TEST(ScenarioValidationTest, EachProblemIsNamedByItsField) {
   EXPECT_EQ(with([](Scenario& s) { s.hbr_m = 0.0; }), "hbr_m: must be positive");
   EXPECT_EQ(with([](Scenario& s) { s.objects.clear(); }),
             "objects: none (the first is the protected object)");
+  // import wrote a = 1e30 m, which the bank reader then refused (issue 19): refused at every entry.
+  EXPECT_NE(with([](Scenario& s) {
+              s.objects[1].state = elements_to_state({1e10, 0.001, 0.9, 0.2, 0.3, 0.4}, kMu);
+            }).find("objects[1].state: apogee radius "),
+            std::string::npos);
   EXPECT_EQ(with([&](Scenario& s) { s.objects[1].state.position_m.x() = nan; }),
             "objects[1].state: not finite");
   EXPECT_EQ(with([](Scenario& s) { s.objects[1].radius_m = 0.0; }), "objects[1].radius_m: must be positive");

@@ -37,8 +37,12 @@ CartesianState elements_to_state(const KeplerianElements& elements, double mu_m3
 // Throws std::invalid_argument when the state is not a closed orbit (e >= 1) or not finite.
 KeplerianElements state_to_elements(const CartesianState& state, double mu_m3ps2);
 
-// Why these elements are not an orbit about a body of this radius (perigee inside it, e >= 1, ...),
-// or nothing when they are.
+// The Earth's Hill sphere (1.5e9 m): an orbit whose apogee lies beyond it is the Sun's, not the
+// Earth's, and a bank holding one could not be read back (its written elements lose metres at 1e30 m).
+inline constexpr double kMaxApogeeRadiusM = 1.5e9;
+
+// Why these elements are not an orbit about a body of this radius (perigee inside it, e >= 1, an
+// apogee beyond kMaxApogeeRadiusM, ...), or nothing when they are.
 std::optional<std::string> orbit_problem(const KeplerianElements& elements, double body_radius_m);
 
 // Two-body motion: the same elements with the mean anomaly advanced by n dt.
