@@ -459,8 +459,8 @@ PcMethod pc_method_by_name(std::string_view name) {
   for (PcMethod m : kPcMethods) {
     if (to_string(m) == name) return m;
   }
-  throw std::invalid_argument("unknown Pc method '" + std::string(name) +
-                              "' (valid: " + join_names(pc_method_names()) + ")");
+  throw std::invalid_argument("unknown Pc method " + quoted_value(name) +
+                              " (valid: " + join_names(pc_method_names()) + ")");
 }
 
 bool usable_in_episodes(PcMethod method) { return method != PcMethod::kMonteCarlo; }

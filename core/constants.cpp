@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "cambench/core/format.h"
+
 namespace cambench {
 namespace {
 
@@ -32,7 +34,7 @@ const Constants& constants_by_name(std::string_view name) {
   }
   std::string valid;
   for (const std::string& n : constants_names()) valid += (valid.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown constants set '" + std::string(name) + "' (valid: " + valid + ")");
+  throw std::invalid_argument("unknown constants set " + quoted_value(name) + " (valid: " + valid + ")");
 }
 
 std::vector<std::string> constants_names() {

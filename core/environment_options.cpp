@@ -14,8 +14,8 @@ namespace {
 bool parse_bool(std::string_view text, std::string_view key) {
   if (text == "1" || text == "true" || text == "on") return true;
   if (text == "0" || text == "false" || text == "off") return false;
-  throw std::invalid_argument(std::string(key) + ": expected on/off, true/false or 1/0, got '" +
-                              std::string(text) + "'");
+  throw std::invalid_argument(std::string(key) + ": expected on/off, true/false or 1/0, got " +
+                              quoted_value(text));
 }
 
 // One number for all three axes or three comma-separated numbers.
@@ -26,8 +26,8 @@ Vec3 parse_vec3(std::string_view text, std::string_view key) {
     return Vec3(v, v, v);
   }
   if (parts.size() != 3)
-    throw std::invalid_argument(std::string(key) + ": expected one number or three (R,T,N), got '" +
-                                std::string(text) + "'");
+    throw std::invalid_argument(std::string(key) + ": expected one number or three (R,T,N), got " +
+                                quoted_value(text));
   return Vec3(parse_finite_double(parts[0], key), parse_finite_double(parts[1], key),
               parse_finite_double(parts[2], key));
 }
@@ -71,7 +71,7 @@ const std::vector<OptionKey>& option_keys() {
          else if (v == "inertial")
            o.dv_frame = O::DvFrame::kInertial;
          else
-           throw std::invalid_argument("dv_frame: expected rtn or inertial, got '" + std::string(v) + "'");
+           throw std::invalid_argument("dv_frame: expected rtn or inertial, got " + quoted_value(v));
        },
        [](const O& o) { return std::string(o.dv_frame == O::DvFrame::kRtn ? "rtn" : "inertial"); }},
       {"pc_method", [](O& o, std::string_view v) { o.pc.method = pc_method_by_name(v); },
@@ -101,7 +101,7 @@ const std::vector<OptionKey>& option_keys() {
          else if (v == "raw")
            o.features = O::FeatureSet::kRaw;
          else
-           throw std::invalid_argument("obs: expected relative or raw, got '" + std::string(v) + "'");
+           throw std::invalid_argument("obs: expected relative or raw, got " + quoted_value(v));
        },
        [](const O& o) { return std::string(o.features == O::FeatureSet::kRelative ? "relative" : "raw"); }},
       {"feature_slots",
@@ -122,7 +122,7 @@ const std::vector<OptionKey>& option_keys() {
        [](O& o, std::string_view v) {
          const long long n = parse_integer(v, "max_decisions");
          if (n < 0 || n > 1000000)
-           throw std::invalid_argument("max_decisions: expected 0..1000000, got '" + std::string(v) + "'");
+           throw std::invalid_argument("max_decisions: expected 0..1000000, got " + quoted_value(v));
          o.max_decisions = static_cast<int>(n);
        },
        [](const O& o) { return std::to_string(o.max_decisions); }},
@@ -154,8 +154,8 @@ EnvironmentOptions EnvironmentOptions::preset_by_name(std::string_view name) {
     o.noise = false;
     return o;
   }
-  throw std::invalid_argument("unknown preset '" + std::string(name) +
-                              "' (valid: " + join_names(preset_names()) + ")");
+  throw std::invalid_argument("unknown preset " + quoted_value(name) +
+                              " (valid: " + join_names(preset_names()) + ")");
 }
 
 std::vector<std::string> EnvironmentOptions::preset_names() { return {"paper", "space-navigator"}; }
@@ -173,8 +173,8 @@ void EnvironmentOptions::set(std::string_view key, std::string_view value) {
       return;
     }
   }
-  throw std::invalid_argument("unknown environment key '" + std::string(key) +
-                              "' (valid: " + join_names(keys()) + ")");
+  throw std::invalid_argument("unknown environment key " + quoted_value(key) +
+                              " (valid: " + join_names(keys()) + ")");
 }
 
 std::vector<std::pair<std::string, std::string>> EnvironmentOptions::key_values() const {

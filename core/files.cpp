@@ -13,6 +13,9 @@ namespace cambench {
 namespace fs = std::filesystem;
 
 std::optional<std::string> read_text_file(const fs::path& path, std::uintmax_t max_bytes) {
+  // A directory opens as a stream that reads nothing: it would pass for an empty file.
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw std::runtime_error(path.string() + ": is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
   std::string text;
@@ -22,6 +25,9 @@ std::optional<std::string> read_text_file(const fs::path& path, std::uintmax_t m
     if (text.size() > max_bytes)
       throw std::runtime_error(path.string() + ": larger than " + std::to_string(max_bytes) + " bytes");
   }
+  if (in.bad())
+    throw std::runtime_error(path.string() + ": reading failed after " + std::to_string(text.size()) +
+                             " bytes");
   return text;
 }
 

@@ -34,6 +34,18 @@ int claim_in_child(const fs::path& folder) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 3;
 }
 
+// A directory opens as a stream that reads nothing; it used to pass for an empty file (issue 19: a CDM
+// "missing CCSDS_CDM_VERS").
+TEST(ReadTextFileTest, ADirectoryIsNamedAsOne) {
+  try {
+    (void)read_text_file(::testing::TempDir());
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(": is a directory, not a file"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(read_text_file(::testing::TempDir() + "/cambench-no-such-file"));
+}
+
 TEST(FolderLockTest, ASecondClaimIsRefusedUntilTheFirstEnds) {
   const fs::path folder = fs::temp_directory_path() / ("cambench-lock-" + std::to_string(getpid())) / "out";
   fs::remove_all(folder.parent_path());

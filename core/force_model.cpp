@@ -38,8 +38,8 @@ ForceModel ForceModel::parse(std::string_view text, const Constants& constants) 
   DragProperties drag_props;
   const auto set_gravity = [&](int d, const std::string& term) {
     if (degree >= 0) {
-      throw std::invalid_argument("force model '" + std::string(text) + "': more than one gravity term ('" +
-                                  term + "'); use one of two-body, j2, zonal");
+      throw std::invalid_argument("force model " + quoted_value(text) + ": more than one gravity term (" +
+                                  quoted_value(term) + "); use one of two-body, j2, zonal");
     }
     degree = d;
   };
@@ -65,14 +65,14 @@ ForceModel ForceModel::parse(std::string_view text, const Constants& constants) 
       }
       set_gravity(static_cast<int>(d), term.name);
     } else if (term.name == "drag") {
-      if (drag) throw std::invalid_argument("force model '" + std::string(text) + "': 'drag' given twice");
+      if (drag) throw std::invalid_argument("force model " + quoted_value(text) + ": 'drag' given twice");
       const SpecParams params(term, {"cd", "area_to_mass"});
       drag = true;
       drag_props.cd = params.get_double("cd", drag_props.cd);
       drag_props.area_to_mass_m2pkg = params.get_double("area_to_mass", drag_props.area_to_mass_m2pkg);
     } else {
-      throw std::invalid_argument("unknown force model term '" + term.name +
-                                  "' (valid: " + join_names(term_names()) + ")");
+      throw std::invalid_argument("unknown force model term " + quoted_value(term.name) +
+                                  " (valid: " + join_names(term_names()) + ")");
     }
   }
   return ForceModel(constants, degree < 0 ? 0 : degree, drag, drag_props);

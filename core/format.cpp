@@ -25,4 +25,67 @@ std::string csv_field(std::string_view text) {
   return quoted + "\"";
 }
 
+namespace {
+
+void append_escaped(std::string* out, unsigned char byte) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  switch (byte) {
+    case '\n':
+      *out += "\\n";
+      return;
+    case '\r':
+      *out += "\\r";
+      return;
+    case '\t':
+      *out += "\\t";
+      return;
+    default:
+      *out += "\\x";
+      *out += kHex[byte >> 4];
+      *out += kHex[byte & 15];
+  }
+}
+
+bool is_control(unsigned char byte) { return byte < 0x20 || byte == 0x7f; }
+
+}  // namespace
+
+std::string quoted_value(std::string_view text) {
+  std::string out = "'";
+  const std::string_view kept = text.substr(0, kQuotedMaxBytes);
+  for (const char c : kept) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (is_control(byte)) {
+      append_escaped(&out, byte);
+    } else {
+      out += c;
+    }
+  }
+  if (kept.size() < text.size()) return out + "...' (" + std::to_string(text.size()) + " bytes)";
+  return out + "'";
+}
+
+std::string printable_message(std::string_view message) {
+  constexpr std::size_t kMaxBytes = 4000, kKeptEnd = 1000;
+  std::string out;
+  const auto append = [&out](std::string_view part) {
+    for (const char c : part) {
+      const auto byte = static_cast<unsigned char>(c);
+      if (is_control(byte) && c != '\n' && c != '\t') {
+        append_escaped(&out, byte);
+      } else {
+        out += c;
+      }
+    }
+  };
+  if (message.size() <= kMaxBytes) {
+    append(message);
+  } else {
+    append(message.substr(0, kMaxBytes - kKeptEnd));
+    out += " [... " + std::to_string(message.size() - kMaxBytes) + " bytes left out ...] ";
+    append(message.substr(message.size() - kKeptEnd));
+  }
+  return out;
+}
+
 }  // namespace cambench

@@ -28,5 +28,22 @@ TEST(FormatTest, ShortestTextThatReadsBack) {
   }
 }
 
+// Values echoed in error messages (issue 19: a NUL cut the message, a 10 MB value was echoed whole).
+TEST(FormatTest, QuotedValuesAreEscapedAndBounded) {
+  EXPECT_EQ(quoted_value("f_min"), "'f_min'");
+  EXPECT_EQ(quoted_value(std::string("a\0b\nc\x7f", 6)), "'a\\x00b\\nc\\x7f'");
+  EXPECT_EQ(quoted_value("caf\xc3\xa9"), "'caf\xc3\xa9'");  // UTF-8 is text
+  const std::string huge(10'000'000, '9');
+  EXPECT_EQ(quoted_value(huge), "'" + std::string(kQuotedMaxBytes, '9') + "...' (10000000 bytes)");
+  EXPECT_EQ(printable_message("f.cdm:3: X: bad\nnext"), "f.cdm:3: X: bad\nnext");
+  EXPECT_EQ(printable_message(std::string("a\0b", 3)), "a\\x00b");
+  const std::string message = "f.jsonl:1: id: " + huge + " is bad";
+  const std::string printed = printable_message(message);
+  EXPECT_LT(printed.size(), 4100u);
+  EXPECT_EQ(printed.rfind("f.jsonl:1: id: 999", 0), 0u);
+  EXPECT_NE(printed.find("bytes left out"), std::string::npos);
+  EXPECT_EQ(printed.substr(printed.size() - 7), " is bad");
+}
+
 }  // namespace
 }  // namespace cambench

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -110,12 +111,15 @@ struct Propagator::Impl {
   sunindextype size() const { return n * (kStateSize + (options.compute_stm ? kStmSize : 0)); }
   double* data() const { return N_VGetArrayPointer(y.get()); }
 
-  void check(int flag, const char* what) const {
+  // `at`: where the failure happened when it is not the current epoch (an integration that failed
+  // after reaching t_reached from t).
+  void check(int flag, const char* what, std::optional<double> at = std::nullopt) const {
     if (flag < 0) {
       std::ostringstream msg;
       msg << "CVODE " << what << " failed (" << CVodeGetReturnFlagName(flag) << ")";
       if (!last_error.empty()) msg << ": " << last_error;
-      msg << " at t = " << format_double(t) << " s";
+      msg << " at t = " << format_double(at.value_or(t)) << " s";
+      if (at && *at != t) msg << " (integrating from t = " << format_double(t) << " s)";
       throw PropagationError(msg.str());
     }
   }
@@ -354,7 +358,7 @@ struct Propagator::Impl {
         check(CVodeSetStopTime(cvode.get(), stop_time), "SetStopTime");
         continue;
       }
-      check(flag, "integration");
+      check(flag, "integration", t_reached);
       t = t_reached;
       if (flag == CV_ROOT_RETURN) {
         record_roots(t_reached, events);

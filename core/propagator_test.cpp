@@ -35,6 +35,23 @@ TEST(PropagatorOptionsTest, ValidatesEveryField) {
   EXPECT_THROW(Propagator(ForceModel(egm96()), 0.0, {}), std::invalid_argument);
 }
 
+// A failed integration says where it failed, not where the call began (issue 19: "at t = 0 s" for a
+// failure at 5.3e7 s).
+TEST(PropagatorTest, AFailureNamesTheEpochItFailedAt) {
+  PropagatorOptions o;
+  o.max_steps_per_call = 50;  // CV_TOO_MUCH_WORK after 50 steps of a day-long call
+  Propagator p(ForceModel(egm96()), 1000.0, {{Vec3(7e6, 0, 0), Vec3(0, 7.5e3, 0)}}, o);
+  try {
+    p.propagate_to(1000.0 + kDay);
+    FAIL();
+  } catch (const PropagationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("CV_TOO_MUCH_WORK"), std::string::npos) << what;
+    EXPECT_EQ(what.find("at t = 1000 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("(integrating from t = 1000 s)"), std::string::npos) << what;
+  }
+}
+
 // Two-body, 1 day from LEO states at the default tolerance vs the analytic Kepler solution.
 TEST(PropagatorTest, TwoBodyMatchesKeplerOverOneDay) {
   testing::TestRandom rng(42);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cambench/core/format.h"
+
 namespace cambench {
 namespace {
 
@@ -24,7 +26,7 @@ bool valid_identifier(std::string_view s) {
 }
 
 [[noreturn]] void fail(std::string_view text, const std::string& why) {
-  throw std::invalid_argument("spec '" + std::string(text) + "': " + why);
+  throw std::invalid_argument("spec " + quoted_value(text) + ": " + why);
 }
 
 }  // namespace
@@ -54,14 +56,13 @@ Spec parse_spec(std::string_view text) {
       for (const std::string_view piece : split(body, ',')) {
         const std::string_view item = trim(piece);
         const auto eq = item.find('=');
-        if (eq == std::string_view::npos)
-          fail(text, "parameter '" + std::string(item) + "' is not key=value");
+        if (eq == std::string_view::npos) fail(text, "parameter " + quoted_value(item) + " is not key=value");
         const std::string key(trim(item.substr(0, eq)));
         const std::string value(trim(item.substr(eq + 1)));
-        if (!valid_identifier(key)) fail(text, "bad parameter name '" + key + "'");
-        if (value.empty()) fail(text, "parameter '" + key + "' has no value");
+        if (!valid_identifier(key)) fail(text, "bad parameter name " + quoted_value(key));
+        if (value.empty()) fail(text, "parameter " + quoted_value(key) + " has no value");
         for (const auto& [k, v] : spec.params) {
-          if (k == key) fail(text, "parameter '" + key + "' given twice");
+          if (k == key) fail(text, "parameter " + quoted_value(key) + " given twice");
         }
         spec.params.emplace_back(key, value);
       }
@@ -95,10 +96,10 @@ double parse_finite_double(std::string_view text, std::string_view what) {
   if (!s.empty() && *begin == '+') ++begin;  // from_chars does not take a leading '+'
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (s.empty() || ec != std::errc() || ptr != end) {
-    throw std::invalid_argument(std::string(what) + ": '" + std::string(text) + "' is not a number");
+    throw std::invalid_argument(std::string(what) + ": " + quoted_value(text) + " is not a number");
   }
   if (!std::isfinite(value)) {
-    throw std::invalid_argument(std::string(what) + ": '" + std::string(text) + "' is not finite");
+    throw std::invalid_argument(std::string(what) + ": " + quoted_value(text) + " is not finite");
   }
   return value;
 }
@@ -108,7 +109,7 @@ long long parse_integer(std::string_view text, std::string_view what) {
   long long value = 0;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   if (s.empty() || ec != std::errc() || ptr != s.data() + s.size()) {
-    throw std::invalid_argument(std::string(what) + ": '" + std::string(text) + "' is not an integer");
+    throw std::invalid_argument(std::string(what) + ": " + quoted_value(text) + " is not an integer");
   }
   return value;
 }
@@ -133,8 +134,9 @@ std::string join_names(const std::vector<std::string>& names) {
 SpecParams::SpecParams(const Spec& spec, std::vector<std::string> valid_keys) : spec_(spec) {
   for (const auto& [key, value] : spec_.params) {
     if (std::find(valid_keys.begin(), valid_keys.end(), key) == valid_keys.end()) {
-      throw std::invalid_argument("'" + spec_.name + "' has no parameter '" + key + "' (valid: " +
-                                  (valid_keys.empty() ? std::string("none") : join_names(valid_keys)) + ")");
+      throw std::invalid_argument(
+          quoted_value(spec_.name) + " has no parameter " + quoted_value(key) +
+          " (valid: " + (valid_keys.empty() ? std::string("none") : join_names(valid_keys)) + ")");
     }
   }
 }

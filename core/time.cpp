@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "cambench/core/format.h"
+
 namespace cambench {
 namespace {
 
@@ -28,7 +30,7 @@ long long days_from_civil(long long y, int m, int d) {
 constexpr long long kDays1970To2000 = 10957;
 
 [[noreturn]] void bad(std::string_view text, const std::string& why) {
-  throw std::invalid_argument("'" + std::string(text) + "' is not a UTC epoch: " + why);
+  throw std::invalid_argument(quoted_value(text) + " is not a UTC epoch: " + why);
 }
 
 int digits(std::string_view text, std::size_t pos, std::size_t count) {

@@ -4,6 +4,7 @@
 #include <array>
 #include <stdexcept>
 
+#include "cambench/core/format.h"
 #include "cambench/core/spec_string.h"
 
 namespace cambench {
@@ -103,15 +104,15 @@ std::vector<int> parse_action_set(const std::string& text, const std::string& wh
     } catch (const std::invalid_argument&) {
     }
     if (a < 0 || a >= kDiscreteActionCount)
-      throw std::invalid_argument(what + ": '" + std::string(part) +
-                                  "' is not an action index in 0..624 (actions: all or indices joined by +)");
+      throw std::invalid_argument(what + ": " + quoted_value(part) +
+                                  " is not an action index in 0..624 (actions: all or indices joined by +)");
     out.push_back(static_cast<int>(a));
   }
   std::sort(out.begin(), out.end());
   if (std::adjacent_find(out.begin(), out.end()) != out.end())
-    throw std::invalid_argument(what + ": an action index is repeated in '" + text + "'");
+    throw std::invalid_argument(what + ": an action index is repeated in " + quoted_value(text));
   if (out.front() >= 5)
-    throw std::invalid_argument(what + ": '" + text + "' has no no-burn action (indices 0..4)");
+    throw std::invalid_argument(what + ": " + quoted_value(text) + " has no no-burn action (indices 0..4)");
   return out;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cambench/core/format.h"
+
 namespace cambench {
 
 Vec3 direction_rtn(const std::string& name, const std::string& policy) {
@@ -14,14 +16,16 @@ Vec3 direction_rtn(const std::string& name, const std::string& policy) {
   if (axis == "T") return Vec3(0, sign, 0);
   if (axis == "N") return Vec3(0, 0, sign);
   throw std::invalid_argument("policy '" + policy +
-                              "': parameter 'direction': expected R, T, N, -R, -T or -N, got '" + name + "'");
+                              "': parameter 'direction': expected R, T, N, -R, -T or -N, got " +
+                              quoted_value(name));
 }
 
 bool parse_info(const PolicyConfig& config) {
   const std::string& info = config.string("info");
   if (info != "observation" && info != "truth")
     throw std::invalid_argument("policy '" + config.spec().name +
-                                "': parameter 'info': expected observation or truth, got '" + info + "'");
+                                "': parameter 'info': expected observation or truth, got " +
+                                quoted_value(info));
   return info == "truth";
 }
 

@@ -5,12 +5,14 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "cambench/core/format.h"
+
 namespace cambench {
 
 namespace {
 
 void check_value(const std::string& policy, const PolicyParameter& p, const std::string& text) {
-  const std::string what = "policy '" + policy + "': parameter '" + p.name + "'";
+  const std::string what = "policy " + quoted_value(policy) + ": parameter " + quoted_value(p.name);
   switch (p.type) {
     case PolicyParameter::Type::kNumber:
       (void)parse_finite_double(text, what);
@@ -58,8 +60,9 @@ PolicyConfig::PolicyConfig(const Spec& spec, const std::vector<PolicyParameter>&
                                  [&](const PolicyParameter& p) { return p.name == key; });
     if (it == parameters.end()) {
       const auto names = parameter_names(parameters);
-      throw std::invalid_argument("policy '" + spec.name + "': unknown parameter '" + key + "' (valid: " +
-                                  (names.empty() ? std::string("none") : join_names(names)) + ")");
+      throw std::invalid_argument(
+          "policy " + quoted_value(spec.name) + ": unknown parameter " + quoted_value(key) +
+          " (valid: " + (names.empty() ? std::string("none") : join_names(names)) + ")");
     }
     check_value(spec.name, *it, text);
     values_[static_cast<std::size_t>(it - parameters.begin())].second = text;
@@ -70,16 +73,17 @@ const std::string& PolicyConfig::value(std::string_view name) const {
   for (const auto& [key, text] : values_) {
     if (key == name) return text;
   }
-  throw std::logic_error("policy '" + spec_.name + "' has no parameter '" + std::string(name) + "'");
+  throw std::logic_error("policy " + quoted_value(spec_.name) + " has no parameter " + quoted_value(name));
 }
 
 double PolicyConfig::number(std::string_view name) const {
   return parse_finite_double(value(name),
-                             "policy '" + spec_.name + "': parameter '" + std::string(name) + "'");
+                             "policy " + quoted_value(spec_.name) + ": parameter " + quoted_value(name));
 }
 
 long long PolicyConfig::integer(std::string_view name) const {
-  return parse_integer(value(name), "policy '" + spec_.name + "': parameter '" + std::string(name) + "'");
+  return parse_integer(value(name),
+                       "policy " + quoted_value(spec_.name) + ": parameter " + quoted_value(name));
 }
 
 const std::string& PolicyConfig::string(std::string_view name) const { return value(name); }
@@ -101,8 +105,9 @@ PolicyRegistry& PolicyRegistry::global() {
 
 void PolicyRegistry::add(PolicyInfo info) {
   if (info.name.empty()) throw std::invalid_argument("a policy needs a name");
-  if (!info.make) throw std::invalid_argument("policy '" + info.name + "' has no factory");
-  if (find(info.name)) throw std::invalid_argument("policy '" + info.name + "' is already registered");
+  if (!info.make) throw std::invalid_argument("policy " + quoted_value(info.name) + " has no factory");
+  if (find(info.name))
+    throw std::invalid_argument("policy " + quoted_value(info.name) + " is already registered");
   for (const PolicyParameter& p : info.parameters) check_value(info.name, p, p.default_value);
   policies_.push_back(std::move(info));
 }
@@ -133,7 +138,8 @@ PolicyConfig PolicyRegistry::configure(std::string_view text, const std::string&
   const Spec spec = parse_spec(text);
   const PolicyInfo* info = find(spec.name);
   if (!info) {
-    throw std::invalid_argument("unknown policy '" + spec.name + "' (valid: " + join_names(names()) + ")");
+    throw std::invalid_argument("unknown policy " + quoted_value(spec.name) +
+                                " (valid: " + join_names(names()) + ")");
   }
   return PolicyConfig(spec, info->parameters, base_dir);
 }

@@ -227,7 +227,7 @@ class Parser {
     cdm.version = required(h, "CCSDS_CDM_VERS", "").value;
     if (cdm.version != "1.0" && cdm.version != "2.0") {
       fail(h.entries.at("CCSDS_CDM_VERS").line, "CCSDS_CDM_VERS",
-           "version '" + cdm.version + "' is not 1.0 or 2.0");
+           "version " + quoted_value(cdm.version) + " is not 1.0 or 2.0");
     }
     if (const Entry* e = find(h, "MESSAGE_ID")) cdm.message_id = e->value;
     const Entry& tca = required(h, "TCA", "");
@@ -254,8 +254,9 @@ class Parser {
     if (itrf != is_itrf(cdm.objects[1])) {
       // The ITRF-aligned inertial frame is not EME2000: mixing them would misplace one object.
       fail(objects_[1].entries.at("REF_FRAME").line, "OBJECT2 REF_FRAME",
-           "'" + cdm.objects[1].ref_frame + "' while OBJECT1 is in '" + cdm.objects[0].ref_frame +
-               "': objects in an Earth-fixed and an inertial frame are not supported");
+           quoted_value(cdm.objects[1].ref_frame) + " while OBJECT1 is in " +
+               quoted_value(cdm.objects[0].ref_frame) +
+               ": objects in an Earth-fixed and an inertial frame are not supported");
     }
     cdm.frame_note = itrf ? "ITRF states taken into the inertial frame aligned with ITRF at TCA "
                             "(v_inertial = v_ITRF + omega x r, omega = 7.292115e-5 rad/s)"
@@ -356,7 +357,7 @@ class Parser {
     try {
       value = parse_finite_double(e.value, "value");
     } catch (const std::invalid_argument&) {
-      fail(e.line, key, "'" + e.value + "' is not a finite number");
+      fail(e.line, key, quoted_value(e.value) + " is not a finite number");
     }
     if (check_unit && !e.unit.empty()) {
       bool ok = false;
@@ -381,11 +382,12 @@ class Parser {
   CdmObject object(const Section& s, const std::string& label) const {
     CdmObject o;
     o.label = required(s, "OBJECT", label).value;
-    if (o.label != label) fail(s.first_line, "OBJECT", "expected " + label + ", got '" + o.label + "'");
+    if (o.label != label)
+      fail(s.first_line, "OBJECT", "expected " + label + ", got " + quoted_value(o.label));
     if (const Entry* e = find(s, "OBJECT_DESIGNATOR")) o.designator = e->value;
     if (const Entry* e = find(s, "OBJECT_NAME")) o.name = e->value;
     if (const Entry* e = find(s, "ORBIT_CENTER"); e && e->value != "EARTH") {
-      fail(e->line, "ORBIT_CENTER", "only EARTH is supported, got '" + e->value + "'");
+      fail(e->line, "ORBIT_CENTER", "only EARTH is supported, got " + quoted_value(e->value));
     }
     const Entry& frame = required(s, "REF_FRAME", label);
     o.ref_frame = frame.value;
@@ -393,8 +395,8 @@ class Parser {
     const bool itrf = o.ref_frame.rfind("ITRF", 0) == 0;
     if (!inertial && !itrf) {
       fail(frame.line, label + " REF_FRAME",
-           "frame '" + o.ref_frame +
-               "' is not supported (EME2000, GCRF, ICRF are used as inertial; ITRF* is converted)");
+           "frame " + quoted_value(o.ref_frame) +
+               " is not supported (EME2000, GCRF, ICRF are used as inertial; ITRF* is converted)");
     }
     Vec6 x;
     for (int k = 0; k < 6; ++k) {

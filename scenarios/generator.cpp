@@ -78,8 +78,8 @@ void GeneratorOptions::set(const std::string& name, const std::string& value) {
       return;
     }
   }
-  throw std::invalid_argument("unknown generator parameter '" + name +
-                              "' (valid: " + join_names(parameter_names()) + ")");
+  throw std::invalid_argument("unknown generator parameter " + quoted_value(name) +
+                              " (valid: " + join_names(parameter_names()) + ")");
 }
 
 std::vector<std::pair<std::string, double>> GeneratorOptions::numeric_parameters() const {

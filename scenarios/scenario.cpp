@@ -6,6 +6,7 @@
 #include <set>
 
 #include "cambench/core/files.h"
+#include "cambench/core/format.h"
 #include "cambench/core/kepler.h"
 #include "cambench/core/spec_string.h"
 #include "text_file.h"
@@ -226,7 +227,7 @@ ScenarioSource decode_source(const Json& j, const Reader& r) {
     out.file = r.text(source, "source", "file");
     if (out.kind == "cdm") out.message_id = r.text(source, "source", "message_id");
   } else {
-    r.fail("source.kind", "'" + out.kind + "' is not generated, cdm or space-navigator");
+    r.fail("source.kind", quoted_value(out.kind) + " is not generated, cdm or space-navigator");
   }
   return out;
 }
@@ -259,7 +260,8 @@ Scenario scenario_from_json_line(std::string_view line, const std::string& file,
   if (!duplicate.empty()) r.fail(duplicate, "given twice in one object");
   if (!j.is_object()) r.fail("line", "expected a JSON object");
   const std::string schema = r.text(j, "", "schema");
-  if (schema != kScenarioSchema) r.fail("schema", "'" + schema + "' is not " + std::string(kScenarioSchema));
+  if (schema != kScenarioSchema)
+    r.fail("schema", quoted_value(schema) + " is not " + std::string(kScenarioSchema));
   Scenario s;
   s.id = r.text(j, "", "id");
   decode_dynamics(j, r, &s);

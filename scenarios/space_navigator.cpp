@@ -1,6 +1,7 @@
 #include "cambench/scenarios/space_navigator.h"
 
 #include "cambench/core/files.h"
+#include "cambench/core/format.h"
 #include "cambench/core/spec_string.h"
 #include "text_file.h"
 
@@ -21,11 +22,11 @@ class Reader {
     f.start_mjd2000 = window[0];
     f.end_mjd2000 = window[1];
     if (!(f.end_mjd2000 > f.start_mjd2000)) fail(1, "end_mjd2000", "the window ends before it starts");
-    if (line(1) != "osc") fail(2, "element type", "expected 'osc', got '" + std::string(line(1)) + "'");
+    if (line(1) != "osc") fail(2, "element type", "expected 'osc', got " + quoted_value(line(1)));
     constexpr std::size_t kLinesPerObject = 5;
     for (std::size_t first = 2; first < lines_.size(); first += kLinesPerObject) {
       if (first + kLinesPerObject > lines_.size()) {
-        fail(static_cast<int>(lines_.size()), "object '" + std::string(line(first)) + "'",
+        fail(static_cast<int>(lines_.size()), "object " + quoted_value(line(first)),
              "incomplete: an object takes 5 lines (name, epoch, elements, mu/radii, fuel), the file ends "
              "after " +
                  std::to_string(lines_.size() - first));
@@ -35,7 +36,7 @@ class Reader {
     if (f.objects.empty()) fail(static_cast<int>(lines_.size()), "objects", "the file has no objects");
     if (f.objects.front().name != "PROTECTED") {
       fail(f.objects.front().first_line, "name",
-           "the first object must be PROTECTED, got '" + f.objects.front().name + "'");
+           "the first object must be PROTECTED, got " + quoted_value(f.objects.front().name));
     }
     return f;
   }
@@ -66,7 +67,7 @@ class Reader {
       try {
         values.push_back(parse_finite_double(fields[k], names[k]));
       } catch (const std::invalid_argument&) {
-        fail(line_number, names[k], "'" + std::string(fields[k]) + "' is not a finite number");
+        fail(line_number, names[k], quoted_value(fields[k]) + " is not a finite number");
       }
     }
     return values;

@@ -1,5 +1,6 @@
 #include "cli_common.h"
 
+#include "cambench/core/format.h"
 #include "cambench/core/spec_string.h"
 #include "cambench_version.h"
 
@@ -40,7 +41,7 @@ std::pair<std::uint64_t, std::uint64_t> parse_seed_range(const std::string& text
   const long long a = parse_whole_number(first, option);
   const long long b = parse_whole_number(last, option);
   if (a < 0 || b < a) {
-    throw UsageError(std::string(option) + ": expected A:B with 0 <= A <= B, got '" + text + "'");
+    throw UsageError(std::string(option) + ": expected A:B with 0 <= A <= B, got " + quoted_value(text));
   }
   return {static_cast<std::uint64_t>(a), static_cast<std::uint64_t>(b)};
 }
@@ -48,7 +49,7 @@ std::pair<std::uint64_t, std::uint64_t> parse_seed_range(const std::string& text
 std::pair<std::string, std::string> split_key_value(std::string_view text, std::string_view option) {
   const auto eq = text.find('=');
   if (eq == std::string_view::npos) {
-    throw UsageError(std::string(option) + ": '" + std::string(text) + "' is not key=value");
+    throw UsageError(std::string(option) + ": " + quoted_value(text) + " is not key=value");
   }
   return {std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
 }
@@ -61,7 +62,7 @@ std::vector<double> parse_number_list(std::string_view text, std::string_view op
   if (fields.size() != names.size()) {
     throw UsageError(std::string(option) + ": expected " + std::to_string(names.size()) +
                      " comma-separated numbers " + expected + ", got " + std::to_string(fields.size()) +
-                     " field(s) in '" + std::string(text) + "'");
+                     " field(s) in " + quoted_value(text));
   }
   std::vector<double> values;
   for (std::size_t k = 0; k < fields.size(); ++k) {

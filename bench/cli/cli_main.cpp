@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 
+#include "cambench/core/format.h"
 #include "cambench_version.h"
 #include "cli_common.h"
 #include "generate_command.h"
@@ -71,10 +72,11 @@ int run(int argc, char** argv) {
     try {
       return output_checked(sub->get_name(), commands.at(sub->get_name())());
     } catch (const cambench::UsageError& e) {
-      std::cerr << "cambench " << sub->get_name() << ": " << e.what() << "\n";
+      std::cerr << "cambench " << sub->get_name() << ": " << cambench::printable_message(e.what()) << "\n";
       return kExitUsage;
     } catch (const std::exception& e) {
-      std::cerr << "cambench " << sub->get_name() << ": error: " << e.what() << "\n";
+      std::cerr << "cambench " << sub->get_name() << ": error: " << cambench::printable_message(e.what())
+                << "\n";
       return kExitFailure;
     }
   }
@@ -107,7 +109,7 @@ int main_with_args(int argc, char** argv) {
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {
-    std::cerr << "cambench: error: " << e.what() << "\n";
+    std::cerr << "cambench: error: " << cambench::printable_message(e.what()) << "\n";
   } catch (...) {
     std::cerr << "cambench: unknown error\n";
   }

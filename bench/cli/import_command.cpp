@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cambench/core/force_model.h"
+#include "cambench/core/format.h"
 #include "cambench/core/spec_string.h"
 #include "cambench/scenarios/cdm.h"
 #include "cambench/scenarios/importers.h"
@@ -30,8 +31,8 @@ struct ImportArgs {
 int run_import(const ImportArgs& args) {
   const std::vector<std::string> formats = {"cdm", "space-navigator"};
   if (std::find(formats.begin(), formats.end(), args.format) == formats.end()) {
-    throw UsageError("--format: '" + args.format +
-                     "' is not an import format (valid: " + join_names(formats) + ")");
+    throw UsageError("--format: " + quoted_value(args.format) +
+                     " is not an import format (valid: " + join_names(formats) + ")");
   }
   if (args.files.empty()) throw UsageError("no input files");
   CdmImportOptions cdm_options;

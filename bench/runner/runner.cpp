@@ -9,6 +9,7 @@
 #include <set>
 
 #include "cambench/core/files.h"
+#include "cambench/core/format.h"
 #include "cambench/core/parallel.h"
 #include "cambench/core/random.h"
 #include "cambench/policies/episode.h"
@@ -72,7 +73,7 @@ void configure_policies(const RunOptions& o, PolicyRegistry& registry, RunPlan* 
     }
     const std::string canonical = plan->configs.back().spec().to_string();
     if (std::find(plan->policies.begin(), plan->policies.end(), canonical) != plan->policies.end())
-      throw UsageError("--policy: '" + canonical + "' is given twice");
+      throw UsageError("--policy: " + quoted_value(canonical) + " is given twice");
     plan->policies.push_back(canonical);
   }
 }
@@ -105,7 +106,7 @@ void load_bank(const RunOptions& o, RunPlan* plan) {
   std::set<std::string> ids;
   for (const Scenario& s : plan->bank) {
     if (!ids.insert(s.id).second)
-      throw UsageError(o.bank_path + ": scenario id '" + s.id + "' appears twice");
+      throw UsageError(o.bank_path + ": scenario id " + quoted_value(s.id) + " appears twice");
   }
 }
 

@@ -206,12 +206,12 @@ Grid parse_sweep(const std::string& text) {
     const std::string item(part);
     const auto eq = item.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw UsageError("--sweep: '" + item + "' is not key=value1,value2,...");
+      throw UsageError("--sweep: " + quoted_value(item) + " is not key=value1,value2,...");
     const std::string key = item.substr(0, eq);
     Grid next;
     for (const auto& point : grid) {
       for (std::string_view value : split(std::string_view(item).substr(eq + 1), ',')) {
-        if (value.empty()) throw UsageError("--sweep: an empty value for '" + key + "'");
+        if (value.empty()) throw UsageError("--sweep: an empty value for " + quoted_value(key));
         auto p = point;
         p.emplace_back(key, std::string(value));
         next.push_back(std::move(p));
@@ -234,7 +234,7 @@ std::pair<Spec, DrqnOptions> configure_drqn(const std::string& spec_text) {
     }
   }();
   if (c.spec().name != "drqn")
-    throw UsageError("--policy: only drqn(...) is trained, got '" + spec_text + "'");
+    throw UsageError("--policy: only drqn(...) is trained, got " + quoted_value(spec_text));
   for (const auto& [key, value] : c.spec().params) {
     if (key == "model")
       throw UsageError("--policy: 'model' is what training writes (--out), not a parameter");

@@ -3,6 +3,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "cambench/core/format.h"
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/drqn.h"
 #include "discrete_actions.h"
@@ -92,7 +93,7 @@ bool choice(const PolicyConfig& c, const char* name, const char* off, const char
   const std::string& value = c.string(name);
   if (value != off && value != on) {
     throw std::invalid_argument(std::string("drqn: parameter '") + name + "' must be " + off + " or " + on +
-                                ", got '" + value + "'");
+                                ", got " + quoted_value(value));
   }
   return value == on;
 }
@@ -118,7 +119,7 @@ std::optional<double> number_or(const PolicyConfig& c, const char* name, const c
     return parse_finite_double(value, name);
   } catch (const std::invalid_argument&) {
     throw std::invalid_argument(std::string("drqn: parameter '") + name + "' must be " + none_word +
-                                " or a number, got '" + value + "'");
+                                " or a number, got " + quoted_value(value));
   }
 }
 

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "builtin.h"
+#include "cambench/core/format.h"
 #include "cambench/core/random.h"
 #include "cambench/core/seed_purposes.h"
 #include "cambench/core/spec_string.h"
@@ -26,7 +27,8 @@ nlopt::algorithm algorithm_by_name(const std::string& name, const char* paramete
     for (int k = 0; k < NLOPT_NUM_ALGORITHMS; ++k)
       names.emplace_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(k)));
     throw std::invalid_argument(std::string("policy 'nlopt': parameter '") + parameter +
-                                "': unknown algorithm '" + name + "' (valid: " + join_names(names) + ")");
+                                "': unknown algorithm " + quoted_value(name) +
+                                " (valid: " + join_names(names) + ")");
   }
   return static_cast<nlopt::algorithm>(a);
 }
@@ -216,32 +218,34 @@ PolicyInfo nlopt_policy_info() {
       {"max_dv", T::kNumber, "5", "bound on each delta-v component [m/s]"},
       {"starts", T::kInteger, "3", "starting points per epoch (the best of a coarse scan of the axes)"}};
   for (PolicyParameter& p : schedule_parameters()) parameters.push_back(std::move(p));
-  return {
-      "nlopt", "receding-horizon burn optimisation with NLopt on an STM prediction", std::move(parameters),
-      [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
-        const nlopt::algorithm algorithm = algorithm_by_name(c.string("algorithm"), "algorithm");
-        std::optional<nlopt::algorithm> local;
-        if (c.string("local") != "none") local = algorithm_by_name(c.string("local"), "local");
-        const std::string& objective = c.string("objective");
-        if (objective != "reward" && objective != "min-fuel")
-          throw std::invalid_argument(
-              "policy 'nlopt': parameter 'objective': expected reward or min-fuel, got '" + objective + "'");
-        const double pc = c.number("pc"), max_dv = c.number("max_dv");
-        const long long budget = c.integer("budget");
-        if (!(pc > 0.0 && pc < 1.0)) throw std::invalid_argument("policy 'nlopt': pc must be in (0, 1)");
-        if (budget < 8 || budget > 1'000'000)
-          throw std::invalid_argument("policy 'nlopt': budget must be in 8..1000000");
-        if (!(max_dv > 0.0)) throw std::invalid_argument("policy 'nlopt': max_dv must be positive");
-        const long long starts = c.integer("starts");
-        if (starts < 1 || starts > 24) throw std::invalid_argument("policy 'nlopt': starts must be in 1..24");
-        const std::string& deviations = c.string("deviations");
-        if (deviations != "limit" && deviations != "ignore")
-          throw std::invalid_argument(
-              "policy 'nlopt': parameter 'deviations': expected limit or ignore, got '" + deviations + "'");
-        return std::make_unique<NloptPlanner>(read_schedule(c), parse_info(c), algorithm, local,
-                                              objective == "min-fuel", pc, static_cast<int>(budget), max_dv,
-                                              static_cast<int>(starts), deviations == "limit");
-      }};
+  return {"nlopt", "receding-horizon burn optimisation with NLopt on an STM prediction",
+          std::move(parameters), [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
+            const nlopt::algorithm algorithm = algorithm_by_name(c.string("algorithm"), "algorithm");
+            std::optional<nlopt::algorithm> local;
+            if (c.string("local") != "none") local = algorithm_by_name(c.string("local"), "local");
+            const std::string& objective = c.string("objective");
+            if (objective != "reward" && objective != "min-fuel")
+              throw std::invalid_argument(
+                  "policy 'nlopt': parameter 'objective': expected reward or min-fuel, got " +
+                  quoted_value(objective));
+            const double pc = c.number("pc"), max_dv = c.number("max_dv");
+            const long long budget = c.integer("budget");
+            if (!(pc > 0.0 && pc < 1.0)) throw std::invalid_argument("policy 'nlopt': pc must be in (0, 1)");
+            if (budget < 8 || budget > 1'000'000)
+              throw std::invalid_argument("policy 'nlopt': budget must be in 8..1000000");
+            if (!(max_dv > 0.0)) throw std::invalid_argument("policy 'nlopt': max_dv must be positive");
+            const long long starts = c.integer("starts");
+            if (starts < 1 || starts > 24)
+              throw std::invalid_argument("policy 'nlopt': starts must be in 1..24");
+            const std::string& deviations = c.string("deviations");
+            if (deviations != "limit" && deviations != "ignore")
+              throw std::invalid_argument(
+                  "policy 'nlopt': parameter 'deviations': expected limit or ignore, got " +
+                  quoted_value(deviations));
+            return std::make_unique<NloptPlanner>(read_schedule(c), parse_info(c), algorithm, local,
+                                                  objective == "min-fuel", pc, static_cast<int>(budget),
+                                                  max_dv, static_cast<int>(starts), deviations == "limit");
+          }};
 }
 
 }  // namespace cambench
