@@ -4,13 +4,16 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <vector>
 
 #include "cambench/core/environment.h"
+#include "cambench/core/files.h"
 #include "cambench/core/format.h"
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/drqn.h"
+#include "cambench/policies/drqn_model_file.h"
 #include "cambench/runner/training.h"
 #include "cli_common.h"
 
@@ -74,58 +77,16 @@ int run_train(const TrainArgs& args, const std::string& command_line) {
   return kExitOk;
 }
 
-std::string float_text(float v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", static_cast<double>(v));
-  return buffer;
-}
-
-// Feature rows: comma-separated numbers, one row per decision; a first line of names only is a header
-// and skipped; blank lines are skipped; an input without rows is an error.
+// Feature rows (drqn::q_values_csv); a bad row or none is a usage error.
 int run_q_values(const std::string& model_path, const std::string& input_path) {
   DrqnModel model = DrqnModel::load(model_path);
-  std::ifstream in(input_path, std::ios::binary);
-  if (!in) throw std::runtime_error(input_path + ": cannot be read");
-  std::string out = "row,greedy_action";
-  for (int a = 0; a < model.action_count(); ++a) out += ",q" + std::to_string(a);
-  out += "\n";
-  std::string line;
-  int line_number = 0;
-  int row = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    const std::vector<std::string_view> fields = split(line, ',');
-    std::vector<double> features;
-    features.reserve(fields.size());
-    bool numbers = true;
-    std::string error;
-    for (std::size_t k = 0; k < fields.size(); ++k) {
-      try {
-        features.push_back(parse_finite_double(fields[k], "field " + std::to_string(k + 1)));
-      } catch (const std::invalid_argument& e) {
-        numbers = false;
-        if (error.empty()) error = e.what();
-      }
-    }
-    // A header: a first line of names only. One with numbers among its fields is a row with an error.
-    if (!numbers && features.empty() && line_number == 1) continue;
-    const std::string where = input_path + ":" + std::to_string(line_number) + ": ";
-    if (!numbers) throw UsageError(where + error);
-    if (static_cast<int>(features.size()) != model.input_size()) {
-      throw UsageError(where + std::to_string(features.size()) + " fields, the model takes " +
-                       std::to_string(model.input_size()) + " features");
-    }
-    const std::vector<float>& q = model.step(features);
-    out += std::to_string(row) + "," + std::to_string(model.greedy_action());
-    for (float v : q) out += "," + float_text(v);
-    out += "\n";
-    ++row;
+  const std::optional<std::string> rows = read_text_file(input_path);
+  if (!rows) throw std::runtime_error(input_path + ": cannot be read");
+  try {
+    std::cout << drqn::q_values_csv(model, *rows, input_path);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
-  if (row == 0)
-    throw UsageError(input_path + ": no feature rows (comma-separated numbers, one row per decision)");
-  std::cout << out;
   return kExitOk;
 }
 

@@ -18,6 +18,7 @@
 
 #include "cambench/core/files.h"
 #include "cambench/core/random.h"
+#include "cambench/core/spec_string.h"
 #include "discrete_actions.h"
 #include "drqn/hyperparameters.h"
 #include "drqn/inputs.h"
@@ -347,6 +348,56 @@ const std::vector<float>& DrqnModel::step(const std::vector<double>& features) {
 int DrqnModel::greedy_action() const {
   if (actions().empty()) return argmax(impl_->q.data(), action_count());
   return feasible_argmax(impl_->q.data(), std::numeric_limits<double>::infinity(), actions());
+}
+
+std::string drqn::q_values_csv(DrqnModel& model, std::string_view rows, const std::string& source) {
+  const auto float_text = [](float v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.9g", static_cast<double>(v));
+    return std::string(buffer);
+  };
+  std::string out = "row,greedy_action";
+  for (int a = 0; a < model.action_count(); ++a) out += ",q" + std::to_string(a);
+  out += "\n";
+  int line_number = 0;
+  int row = 0;
+  for (std::string_view line : split(rows, '\n')) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.find_first_not_of(" \t") == std::string_view::npos) continue;
+    const std::vector<std::string_view> fields = split(line, ',');
+    std::vector<double> features;
+    features.reserve(fields.size());
+    bool numbers = true;
+    std::string error;
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      try {
+        features.push_back(parse_finite_double(fields[k], "field " + std::to_string(k + 1)));
+      } catch (const std::invalid_argument& e) {
+        numbers = false;
+        if (error.empty()) error = e.what();
+      }
+    }
+    // A header: a first line of names only. One with numbers among its fields is a row with an error.
+    if (!numbers && features.empty() && line_number == 1) continue;
+    const std::string where = source + ":" + std::to_string(line_number) + ": ";
+    if (!numbers) throw std::invalid_argument(where + error);
+    if (static_cast<int>(features.size()) != model.input_size()) {
+      throw std::invalid_argument(where + std::to_string(features.size()) + " fields, the model takes " +
+                                  std::to_string(model.input_size()) + " features");
+    }
+    const std::vector<float>& q = model.step(features);
+    out += std::to_string(row) + "," + std::to_string(model.greedy_action());
+    for (float v : q) {
+      out += ',';
+      out += float_text(v);
+    }
+    out += "\n";
+    ++row;
+  }
+  if (row == 0)
+    throw std::invalid_argument(source + ": no feature rows (comma-separated numbers, one row per decision)");
+  return out;
 }
 
 }  // namespace cambench

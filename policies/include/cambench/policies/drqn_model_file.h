@@ -19,4 +19,10 @@ std::string model_file_text(const LstmQParameters<float>& parameters, const Envi
 // and field.
 LstmQParameters<float> read_model_parameters(const std::string& path);
 
+// `cambench q-values`: the model's Q-values, as CSV `row,greedy_action,q0,...`, for feature rows given
+// as text (comma-separated numbers, one row per decision, the LSTM state carried from row to row; a
+// first line of names only is a header, blank lines are skipped). Throws std::invalid_argument
+// "SOURCE:LINE: what" for a row that is not numbers or has the wrong width, and for no rows at all.
+std::string q_values_csv(DrqnModel& model, std::string_view rows, const std::string& source);
+
 }  // namespace cambench::drqn
