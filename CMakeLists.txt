@@ -16,6 +16,7 @@ set(CAMBENCH_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,un
 option(CAMBENCH_BUILD_TESTS "Build the test suite" ON)
 option(CAMBENCH_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(CAMBENCH_BUILD_PYTHON "Build the Python module (python/) when pybind11 and Python's headers are found" ON)
+option(CAMBENCH_FUZZ "Build the libFuzzer harnesses (fuzz/; clang only, the fuzz preset)" OFF)
 
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _cambench_build_type)
@@ -29,6 +30,13 @@ if(CAMBENCH_SANITIZE)
   add_compile_options(-fsanitize=${CAMBENCH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${CAMBENCH_SANITIZE})
   string(APPEND CAMBENCH_FLAGS " -fsanitize=${CAMBENCH_SANITIZE}")
+endif()
+
+if(CAMBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CAMBENCH_FUZZ needs clang (libFuzzer); use the fuzz preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -81,6 +89,9 @@ add_subdirectory(policies)
 add_subdirectory(bench)
 if(CAMBENCH_PYTHON_PATH)
   add_subdirectory(python)
+endif()
+if(CAMBENCH_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # The installed package, for plug-in authors: find_package(cambench) gives cambench::core,

@@ -1,6 +1,8 @@
 #include "cambench/core/scenario.h"
 
 #include <cmath>
+#include <string_view>
+#include <utility>
 
 #include "cambench/core/constants.h"
 #include "cambench/core/covariance.h"
@@ -11,11 +13,59 @@ namespace cambench {
 
 namespace {
 
+// The first byte offset where `text` stops being UTF-8 (RFC 3629: no overlong forms, no surrogates,
+// nothing past U+10FFFF), or npos.
+std::size_t invalid_utf8_at(std::string_view text) {
+  std::size_t k = 0;
+  while (k < text.size()) {
+    const auto b = static_cast<unsigned char>(text[k]);
+    int length = 0;
+    unsigned char low = 0x80, high = 0xbf;  // the allowed range of the second byte
+    if (b < 0x80) {
+      length = 1;
+    } else if (b >= 0xc2 && b <= 0xdf) {
+      length = 2;
+    } else if (b >= 0xe0 && b <= 0xef) {
+      length = 3;
+      if (b == 0xe0) low = 0xa0;   // overlong
+      if (b == 0xed) high = 0x9f;  // surrogates
+    } else if (b >= 0xf0 && b <= 0xf4) {
+      length = 4;
+      if (b == 0xf0) low = 0x90;   // overlong
+      if (b == 0xf4) high = 0x8f;  // past U+10FFFF
+    } else {
+      return k;
+    }
+    if (k + length > text.size()) return k;
+    for (int i = 1; i < length; ++i) {
+      const auto c = static_cast<unsigned char>(text[k + i]);
+      if (i == 1 ? (c < low || c > high) : (c < 0x80 || c > 0xbf)) return k;
+    }
+    k += length;
+  }
+  return std::string_view::npos;
+}
+
+// A text written into a bank line: printable UTF-8 of bounded length (a NUL or a newline would cut or
+// split a CSV row or a message; invalid UTF-8 cannot be written as JSON).
+std::optional<std::string> text_problem(std::string_view text, std::size_t max_bytes) {
+  if (text.size() > max_bytes) return "longer than " + std::to_string(max_bytes) + " bytes";
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) return "holds a control character (byte " + std::to_string(byte) + ")";
+  }
+  if (const std::size_t at = invalid_utf8_at(text); at != std::string_view::npos)
+    return "is not valid UTF-8 (byte " + std::to_string(static_cast<unsigned char>(text[at])) +
+           " at offset " + std::to_string(at) + ")";
+  return std::nullopt;
+}
+
 std::optional<ScenarioProblem> object_problem(const ScenarioObject& o, const std::string& path,
                                               double mu_m3ps2, double surface_radius_m) {
   const auto problem = [&](const char* field, std::string what) {
     return ScenarioProblem{path + "." + field, std::move(what)};
   };
+  if (auto why = text_problem(o.name, kMaxScenarioTextBytes)) return problem("name", std::move(*why));
   if (!o.state.position_m.allFinite() || !o.state.velocity_mps.allFinite())
     return problem("state", "not finite");
   KeplerianElements elements;
@@ -49,12 +99,12 @@ std::optional<ScenarioProblem> scenario_problem(const Scenario& s) {
   if (s.id.empty()) return ScenarioProblem{"id", "empty"};
   // An id is a field of every CSV row and a part of messages: printable text of bounded length (UTF-8
   // is fine), never a control character that would cut or split a row.
-  if (s.id.size() > kMaxScenarioIdBytes)
-    return ScenarioProblem{"id", "longer than " + std::to_string(kMaxScenarioIdBytes) + " bytes"};
-  for (const char c : s.id) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte < 0x20 || byte == 0x7f)
-      return ScenarioProblem{"id", "holds a control character (byte " + std::to_string(byte) + ")"};
+  if (auto why = text_problem(s.id, kMaxScenarioIdBytes)) return ScenarioProblem{"id", std::move(*why)};
+  for (const auto& [field, text] : {std::pair<const char*, const std::string*>{"source.file", &s.source.file},
+                                    {"source.message_id", &s.source.message_id},
+                                    {"source.kind", &s.source.kind},
+                                    {"source.generator", &s.source.generator}}) {
+    if (auto why = text_problem(*text, kMaxScenarioTextBytes)) return ScenarioProblem{field, std::move(*why)};
   }
   if (!std::isfinite(s.epoch_mjd2000)) return ScenarioProblem{"epoch_mjd2000", "not finite"};
   if (!(s.duration_s > 0.0) || !std::isfinite(s.duration_s))

@@ -54,6 +54,17 @@ TEST(ScenarioValidationTest, EachProblemIsNamedByItsField) {
   EXPECT_EQ(with([](Scenario& s) { s.id = "a\rb"; }), "id: holds a control character (byte 13)");
   EXPECT_EQ(with([](Scenario& s) { s.id = std::string(257, 'x'); }), "id: longer than 256 bytes");
   EXPECT_EQ(with([](Scenario& s) { s.id = std::string(256, 'x'); }), "");
+  // Every text a bank line holds is valid UTF-8 (found by the fuzzer: an imported object name of
+  // invalid UTF-8 made the bank writer throw).
+  EXPECT_EQ(with([](Scenario& s) { s.id = "caf\xc3\xa9 \xf0\x9f\x9b\xb0"; }), "");
+  EXPECT_EQ(with([](Scenario& s) { s.id = "a\xfd"; }), "id: is not valid UTF-8 (byte 253 at offset 1)");
+  EXPECT_EQ(with([](Scenario& s) { s.id = "\xc0\xaf"; }), "id: is not valid UTF-8 (byte 192 at offset 0)");
+  EXPECT_EQ(with([](Scenario& s) { s.id = "\xed\xa0\x80"; }), "id: is not valid UTF-8 (byte 237 at offset 0)");
+  EXPECT_EQ(with([](Scenario& s) { s.id = "x\xe2\x82"; }), "id: is not valid UTF-8 (byte 226 at offset 1)");
+  EXPECT_EQ(with([](Scenario& s) { s.objects[1].name = std::string("DE\0BRIS", 7); }),
+            "objects[1].name: holds a control character (byte 0)");
+  EXPECT_EQ(with([](Scenario& s) { s.source.message_id = "m\xff"; }),
+            "source.message_id: is not valid UTF-8 (byte 255 at offset 1)");
   EXPECT_EQ(with([](Scenario& s) { s.duration_s = 0.0; }), "window.end_s: must be after window.start_s");
   EXPECT_EQ(with([&](Scenario& s) { s.duration_s = nan; }), "window.end_s: must be after window.start_s");
   EXPECT_NE(

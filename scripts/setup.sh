@@ -15,6 +15,10 @@ packages=(
 if [ "${CAMBENCH_WITH_ORACLES:-0}" = 1 ]; then
   packages+=(python3-poliastro)
 fi
+# clang with libFuzzer and the sanitizer runtimes, for scripts/fuzz.sh (CI runs it).
+if [ "${CAMBENCH_WITH_FUZZ:-0}" = 1 ]; then
+  packages+=(clang libclang-rt-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,5 @@
 #include "train_command.h"
 
-#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>

@@ -63,8 +63,12 @@ inline constexpr std::size_t kMaxScenarioIdBytes = 256;
 // An episode's window at most: a year (a run of such windows still ends; a CAM window is days).
 inline constexpr double kMaxScenarioDurationS = 366.0 * 86400.0;
 
+// Every text a bank line holds (id, object names, source file and message id) is valid UTF-8 without
+// control characters, of at most this many bytes (the id: kMaxScenarioIdBytes).
+inline constexpr std::size_t kMaxScenarioTextBytes = 4096;
+
 // The one check of a scenario, shared by the bank reader, the importers and Environment::reset: an id
-// (1 to kMaxScenarioIdBytes bytes, no control characters),
+// (1 to kMaxScenarioIdBytes bytes) and texts as above,
 // a positive window of at most a year (kMaxScenarioDurationS), known constants, a positive mu, a force model
 // that parses, a positive hard-body radius if any, a protected object first, and for every object a finite
 // state on a closed orbit (with its perigee above the surface when surface_impacts), a positive radius, fuel
