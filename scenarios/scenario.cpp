@@ -254,7 +254,7 @@ Scenario scenario_from_json_line(std::string_view line, const std::string& file,
   };
   try {
     j = Json::parse(line, check_keys);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, and out_of_range for a number past double
     r.fail("line", std::string("not valid JSON (") + e.what() + ")");
   }
   if (!duplicate.empty()) r.fail(duplicate, "given twice in one object");

@@ -115,6 +115,9 @@ TEST(ScenarioTest, BadLinesNameLineAndField) {
   };
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"{not json", "bank.jsonl:7: line: not valid JSON"},
+      // A number past double's range is nlohmann's out_of_range, not a parse_error (found by fuzzing).
+      {replaced("\"radius_m\":0.3", "\"radius_m\":2e261728707226673"),
+       "bank.jsonl:7: line: not valid JSON ([json.exception.out_of_range.406] number overflow"},
       {replaced("cambench.scenario/1", "cambench.scenario/9"),
        "bank.jsonl:7: schema: 'cambench.scenario/9' is not"},
       {replaced("\"radius_m\":0.3", "\"radius_m\":-0.3"),

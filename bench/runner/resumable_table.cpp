@@ -26,7 +26,7 @@ void check_or_write_record(const fs::path& dir, const Json& fingerprint, bool re
   Json previous;
   try {
     previous = Json::parse(read_file(record));
-  } catch (const Json::parse_error&) {
+  } catch (const Json::exception&) {
     throw UsageError(record.string() + ": not a cambench run record");
   }
   if (previous == fingerprint) return;

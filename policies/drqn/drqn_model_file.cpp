@@ -166,7 +166,7 @@ std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, and out_of_range for a number past double
     throw std::runtime_error(path + ": not JSON (" + e.what() + ")");
   }
   const auto field = [&](const Json& parent, const char* name, const std::string& where) -> const Json& {
