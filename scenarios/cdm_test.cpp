@@ -9,6 +9,7 @@
 
 #include "cambench/core/collision_probability.h"
 #include "cambench/core/files.h"
+#include "cambench/scenarios/importers.h"
 
 namespace cambench {
 namespace {
@@ -205,6 +206,26 @@ TEST(CdmTest, CovariancesThatAreNoneAreRefused) {
   EXPECT_NE(refusal("CT_R", "1e9").find("edited.cdm:61: OBJECT1 CT_R: gives a correlation of"),
             std::string::npos)
       << refusal("CT_R", "1e9");
+  // Pairwise correlations of 0.9, 0.9 and -0.9: each within [-1, 1], the whole not a covariance. The
+  // reader accepts it (no entry is impossible), Pc and import refuse it, and say why.
+  {
+    std::string text = whole;
+    const std::vector<std::pair<std::string, std::string>> edits = {{"CR_R", "1e6"},  {"CT_R", "9e5"},
+                                                                    {"CT_T", "1e6"},  {"CN_R", "9e5"},
+                                                                    {"CN_T", "-9e5"}, {"CN_N", "1e6"}};
+    for (const auto& [key, value] : edits) {
+      const std::size_t at = text.find("= ", text.find("\n" + key + " ")) + 2;
+      text.replace(at, text.find(' ', at) - at, value);
+    }
+    const Cdm npd = parse_cdm(text, "npd.cdm");
+    const Encounter e = encounter_from_cdm(npd, 10.0);
+    EXPECT_EQ(e.covariance_status, PcStatus::kInvalid);
+    EXPECT_EQ(evaluate_pc(PcMethod::kCircle, e).status, PcStatus::kInvalid);
+    const std::vector<std::string> notes = cdm_covariance_notes(npd);
+    ASSERT_FALSE(notes.empty());
+    EXPECT_NE(notes.back().find("too far from one to clip"), std::string::npos) << notes.back();
+    EXPECT_THROW(scenario_from_cdm(npd), CdmError);
+  }
   // The CCSDS examples' velocity part is no covariance (a correlation of -1.44): read, and said.
   const Cdm example = read_cdm_file((data_dir() / "ccsds-examples" / "CDMExample1.txt").string());
   const std::vector<std::string> notes = cdm_covariance_notes(example);

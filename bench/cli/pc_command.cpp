@@ -24,10 +24,11 @@ struct PcArgs {
   std::string seed = "1";
 };
 
-// One conjunction to evaluate: its plane and, from a CDM, the states for chen-bai.
+// One conjunction to evaluate: its encounter (the plane, and from a CDM what the check of the combined
+// covariance found) and, from a CDM, the states for chen-bai.
 struct Conjunction {
   std::string source;
-  EncounterPlane plane;
+  Encounter encounter;
   std::optional<Cdm> cdm;
 };
 
@@ -40,7 +41,7 @@ std::optional<ChenBaiInput> chen_bai_input(const Conjunction& c) {
   const auto sigmas = [](const CdmObject& o) {
     return Vec3(o.covariance_rtn.diagonal().head<3>().cwiseSqrt());
   };
-  return ChenBaiInput{a.state, sigmas(a), c.plane.hbr_m, b.state, sigmas(b), 0.0};
+  return ChenBaiInput{a.state, sigmas(a), c.encounter.plane.hbr_m, b.state, sigmas(b), 0.0};
 }
 
 int run_pc(const PcArgs& args) {
@@ -75,16 +76,17 @@ int run_pc(const PcArgs& args) {
       const std::optional<double> hbr = cdm.hbr_m(hbr_override);
       if (!hbr)
         throw UsageError(file + ": no hard-body radius (no HBR key, no COMMENT HBR line): give --hbr");
-      const Encounter e = encounter_from_cdm(cdm, *hbr);
-      conjunctions.push_back({file, e.plane, std::move(cdm)});
+      Encounter e = encounter_from_cdm(cdm, *hbr);
+      conjunctions.push_back({file, std::move(e), std::move(cdm)});
     }
   } else {
     const std::vector<double> v =
         parse_number_list(args.encounter_plane, "--encounter-plane", {"xm", "ym", "sx", "sy", "R"});
     if (!(v[2] > 0.0 && v[3] > 0.0)) throw UsageError("--encounter-plane: sigmas must be positive");
     if (!(v[4] > 0.0)) throw UsageError("--encounter-plane: R must be positive");
-    conjunctions.push_back(
-        {"encounter-plane", EncounterPlane::from_sigmas(v[0], v[1], v[2], v[3], v[4]), {}});
+    Encounter e;
+    e.plane = EncounterPlane::from_sigmas(v[0], v[1], v[2], v[3], v[4]);
+    conjunctions.push_back({"encounter-plane", std::move(e), {}});
   }
 
   // Built in memory and written only when every conjunction could be evaluated.
@@ -92,15 +94,15 @@ int run_pc(const PcArgs& args) {
   for (const Conjunction& c : conjunctions) {
     const std::optional<ChenBaiInput> chen_bai = chen_bai_input(c);
     for (const PcMethod method : methods) {
-      const PcResult r = evaluate_pc(method, c.plane, chen_bai ? &*chen_bai : nullptr, mc);
+      const PcResult r = evaluate_pc(method, c.encounter, chen_bai ? &*chen_bai : nullptr, mc);
       const std::string name(to_string(method));
       if (!r.message.empty()) {
         std::cerr << "cambench pc: " << c.source << ": " << name << ": " << r.message;
         if (!chen_bai && method == PcMethod::kChenBai) std::cerr << ": give --cdm";
         std::cerr << "\n";
       }
-      csv += csv_field(c.source) + "," + name + "," + format_double(c.plane.hbr_m) + "," +
-             format_double(c.plane.miss_m()) + "," + format_double(r.pc) + "," +
+      csv += csv_field(c.source) + "," + name + "," + format_double(c.encounter.plane.hbr_m) + "," +
+             format_double(c.encounter.plane.miss_m()) + "," + format_double(r.pc) + "," +
              std::string(to_string(r.status)) + "\n";
     }
   }

@@ -44,7 +44,7 @@ std::string_view to_string(PcStatus status);  // "ok", "covariance-repaired", "i
 
 struct Encounter {
   EncounterPlane plane;
-  Mat3 axes;  // rows: the plane's x and y axes and the relative-velocity direction, inertial
+  Mat3 axes = Mat3::Identity();  // rows: the plane's x and y axes and the relative-velocity direction, inertial
   double relative_speed_mps = 0.0;
   // kCovarianceRepaired when the combined position covariance was not positive semi-definite beyond
   // round-off and its negative eigenvalues were clipped to 0 before the projection; kInvalid when they
