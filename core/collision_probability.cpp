@@ -1,3 +1,9 @@
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 kernels of the 3x3 Cholesky
+// test below (in the sanitizer build); the code is Eigen's (see policies/burn_evaluator.cpp).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 #include "cambench/core/collision_probability.h"
 
 #include <Eigen/Cholesky>
