@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -116,7 +118,9 @@ struct Propagator::Impl {
   void check(int flag, const char* what, std::optional<double> at = std::nullopt) const {
     if (flag < 0) {
       std::ostringstream msg;
-      msg << "CVODE " << what << " failed (" << CVodeGetReturnFlagName(flag) << ")";
+      // SUNDIALS allocates the name with malloc and leaves it to the caller to free.
+      const std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
+      msg << "CVODE " << what << " failed (" << (name ? name.get() : "unknown flag") << ")";
       if (!last_error.empty()) msg << ": " << last_error;
       msg << " at t = " << format_double(at.value_or(t)) << " s";
       if (at && *at != t) msg << " (integrating from t = " << format_double(t) << " s)";
