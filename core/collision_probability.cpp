@@ -161,6 +161,29 @@ EncounterPlane EncounterPlane::from_sigmas(double miss_x_m, double miss_y_m, dou
 
 double EncounterPlane::miss_m() const { return std::hypot(miss_x_m, miss_y_m); }
 
+CombinedCovarianceCheck check_combined_covariance(const Mat3& combined) {
+  CombinedCovarianceCheck check;
+  check.covariance = combined;
+  // Positive definite ones (every covariance the environment estimates) skip the eigensolver.
+  if (combined.llt().info() == Eigen::Success) return check;
+  const ClippedCovariance clipped = clip_eigenvalues(combined, 0.0);
+  check.eigenvalues = clipped.before;
+  if (!clipped.before.negative_beyond_round_off()) return check;
+  const std::string what = "combined position covariance not positive semi-definite (eigenvalues " +
+                           format_double(clipped.before.smallest) + " to " +
+                           format_double(clipped.before.largest) + " m^2)";
+  if (clipped.before.remediable()) {
+    check.covariance = clipped.covariance;
+    check.status = PcStatus::kCovarianceRepaired;
+    check.message = what + ": negative ones clipped to 0";
+  } else {
+    check.status = PcStatus::kInvalid;
+    check.message = what + ": too far from a covariance to clip (more than " +
+                    format_double(kMaxClippedEigenvalueRatio) + " of the largest)";
+  }
+  return check;
+}
+
 Encounter encounter_from_states(const CartesianState& primary, const Mat3& cov_primary_m2,
                                 const CartesianState& secondary, const Mat3& cov_secondary_m2, double hbr_m) {
   if (!primary.is_finite() || !secondary.is_finite() || !cov_primary_m2.allFinite() ||
@@ -188,27 +211,12 @@ Encounter encounter_from_states(const CartesianState& primary, const Mat3& cov_p
   e.axes.row(1) = y.transpose();
   e.axes.row(2) = z.transpose();
   e.relative_speed_mps = speed;
-  Mat3 combined = cov_primary_m2 + cov_secondary_m2;
-  if (!combined.allFinite()) throw std::invalid_argument("encounter: the combined covariance overflows");
-  // CARA's practice: a combined covariance with negative eigenvalues beyond round-off has them
-  // clipped to 0 (CovRemEigValClip), and the result says so; positive definite ones skip the solver.
-  if (combined.llt().info() != Eigen::Success) {
-    const ClippedCovariance clipped = clip_eigenvalues(combined, 0.0);
-    if (clipped.before.negative_beyond_round_off()) {
-      const std::string what = "combined position covariance not positive semi-definite (eigenvalues " +
-                               format_double(clipped.before.smallest) + " to " +
-                               format_double(clipped.before.largest) + " m^2)";
-      if (clipped.before.remediable()) {
-        combined = clipped.covariance;
-        e.covariance_status = PcStatus::kCovarianceRepaired;
-        e.covariance_message = what + ": negative ones clipped to 0";
-      } else {
-        e.covariance_status = PcStatus::kInvalid;
-        e.covariance_message = what + ": too far from a covariance to clip (more than " +
-                               format_double(kMaxClippedEigenvalueRatio) + " of the largest)";
-      }
-    }
-  }
+  const Mat3 sum = cov_primary_m2 + cov_secondary_m2;
+  if (!sum.allFinite()) throw std::invalid_argument("encounter: the combined covariance overflows");
+  CombinedCovarianceCheck check = check_combined_covariance(sum);
+  const Mat3& combined = check.covariance;
+  e.covariance_status = check.status;
+  e.covariance_message = std::move(check.message);
   const Eigen::Matrix<double, 2, 3> plane_axes = e.axes.topRows<2>();
   // Projected on a scaled copy: the products of a rotation with variances near 1e308 m^2 overflow.
   const double scale = std::max(combined.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());

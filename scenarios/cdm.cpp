@@ -183,6 +183,11 @@ const std::set<std::string, std::less<>>& object_keywords() {
 }
 
 constexpr std::array<const char*, 6> kRtnAxes = {"R", "T", "N", "RDOT", "TDOT", "NDOT"};
+// The keyword of the RTN covariance entry (row, col), row >= col: CT_R for (1, 0).
+std::string covariance_key(int row, int col) {
+  return std::string("C") + kRtnAxes[static_cast<std::size_t>(row)] + "_" +
+         kRtnAxes[static_cast<std::size_t>(col)];
+}
 constexpr std::array<const char*, 6> kStateKeys = {"X", "Y", "Z", "X_DOT", "Y_DOT", "Z_DOT"};
 
 // "OBJECT2 CR_R": the key as an error message names it.
@@ -413,8 +418,7 @@ class Parser {
     }
     for (int i = 0; i < 6; ++i) {
       for (int j = 0; j <= i; ++j) {
-        const std::string key = std::string("C") + kRtnAxes[static_cast<std::size_t>(i)] + "_" +
-                                kRtnAxes[static_cast<std::size_t>(j)];
+        const std::string key = covariance_key(i, j);
         const int velocities = (i >= 3) + (j >= 3);
         const char* unit = velocities == 0 ? "m**2" : velocities == 1 ? "m**2/s" : "m**2/s**2";
         const double v = number(required(s, key, label), qualified(label, key), {unit});
@@ -425,8 +429,7 @@ class Parser {
     // probability reads (the velocity part of a published example has a correlation of -1.4: it is
     // reported by cdm_covariance_notes). What clipping can remediate is left to the Pc methods.
     if (const auto p = covariance_entry_problem(Mat3(o.covariance_rtn.topLeftCorner<3, 3>()))) {
-      const std::string key = std::string("C") + kRtnAxes[static_cast<std::size_t>(p->row)] + "_" +
-                              kRtnAxes[static_cast<std::size_t>(p->col)];
+      const std::string key = covariance_key(p->row, p->col);
       fail(required(s, key, label).line, qualified(label, key), p->what);
     }
     // Every covariance entry must be a number, also those beyond the 6x6 block used here (whose
@@ -466,19 +469,20 @@ std::vector<std::string> cdm_covariance_notes(const Cdm& cdm) {
   for (const CdmObject& o : cdm.objects) {
     std::string why;
     if (const auto p = covariance_entry_problem(o.covariance_rtn)) {
-      why = std::string("C") + kRtnAxes[static_cast<std::size_t>(p->row)] + "_" +
-            kRtnAxes[static_cast<std::size_t>(p->col)] + " " + p->what;
+      why = covariance_key(p->row, p->col) + " " + p->what;
     } else if (const EigenvalueRange r = eigenvalue_range(o.covariance_rtn); r.negative_beyond_round_off()) {
       why = "eigenvalues " + format_double(r.smallest) + " to " + format_double(r.largest);
     }
     if (!why.empty())
       notes.push_back(o.label + ": the 6x6 RTN covariance is not positive semi-definite (" + why + ")");
   }
-  if (const EigenvalueRange r = eigenvalue_range(combined_position_covariance(cdm));
-      r.negative_beyond_round_off()) {
+  if (const CombinedCovarianceCheck c = check_combined_covariance(combined_position_covariance(cdm));
+      c.status != PcStatus::kOk) {
     notes.push_back("the combined position covariance is not positive semi-definite (eigenvalues " +
-                    format_double(r.smallest) + " to " + format_double(r.largest) + " m^2): " +
-                    (r.remediable() ? "Pc clips its negative eigenvalues to 0" : "too far from one to clip"));
+                    format_double(c.eigenvalues.smallest) + " to " + format_double(c.eigenvalues.largest) +
+                    " m^2): " +
+                    (c.status == PcStatus::kCovarianceRepaired ? "Pc clips its negative eigenvalues to 0"
+                                                               : "too far from one to clip"));
   }
   return notes;
 }

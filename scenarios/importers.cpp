@@ -2,8 +2,8 @@
 
 #include <filesystem>
 
+#include "cambench/core/collision_probability.h"
 #include "cambench/core/constants.h"
-#include "cambench/core/covariance.h"
 #include "cambench/core/force_model.h"
 #include "cambench/core/format.h"
 #include "cambench/core/kepler.h"
@@ -53,11 +53,12 @@ Scenario scenario_from_cdm(const Cdm& cdm, const CdmImportOptions& options) {
   const std::optional<double> hbr = cdm.hbr_m(options.hbr_m);
   if (!hbr) throw CdmError(cdm.source + ": no hard-body radius (no HBR key, no COMMENT HBR line): give one");
   // What Pc would refuse is not written to a bank (docs/collision_probability.md).
-  if (const EigenvalueRange r = eigenvalue_range(combined_position_covariance(cdm));
-      !r.remediable() && r.negative_beyond_round_off()) {
-    throw CdmError(
-        cdm.source + ": the combined position covariance is not positive semi-definite (eigenvalues " +
-        format_double(r.smallest) + " to " + format_double(r.largest) + " m^2) and too far from one to clip");
+  if (const CombinedCovarianceCheck c = check_combined_covariance(combined_position_covariance(cdm));
+      c.status == PcStatus::kInvalid) {
+    throw CdmError(cdm.source +
+                   ": the combined position covariance is not positive semi-definite (eigenvalues " +
+                   format_double(c.eigenvalues.smallest) + " to " + format_double(c.eigenvalues.largest) +
+                   " m^2) and too far from one to clip");
   }
   const Constants& constants = constants_by_name("egm96");
   const ForceModel model = ForceModel::parse(options.force_model, constants);

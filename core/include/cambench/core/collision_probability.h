@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cambench/core/covariance.h"
 #include "cambench/core/types.h"
 
 namespace cambench {
@@ -44,7 +45,8 @@ std::string_view to_string(PcStatus status);  // "ok", "covariance-repaired", "i
 
 struct Encounter {
   EncounterPlane plane;
-  Mat3 axes = Mat3::Identity();  // rows: the plane's x and y axes and the relative-velocity direction, inertial
+  Mat3 axes =
+      Mat3::Identity();  // rows: the plane's x and y axes and the relative-velocity direction, inertial
   double relative_speed_mps = 0.0;
   // kCovarianceRepaired when the combined position covariance was not positive semi-definite beyond
   // round-off and its negative eigenvalues were clipped to 0 before the projection; kInvalid when they
@@ -52,6 +54,20 @@ struct Encounter {
   PcStatus covariance_status = PcStatus::kOk;
   std::string covariance_message;
 };
+
+// The check of a combined position covariance before its projection (CARA's practice,
+// docs/collision_probability.md): kOk when it is positive semi-definite to round-off;
+// kCovarianceRepaired, its negative eigenvalues clipped to 0, when they lie within
+// kMaxClippedEigenvalueRatio of the largest; kInvalid beyond. `covariance` is the matrix to project,
+// `eigenvalues` those of the matrix as given (zero when its Cholesky test passed), `message` says what
+// was found and done.
+struct CombinedCovarianceCheck {
+  PcStatus status = PcStatus::kOk;
+  std::string message;
+  Mat3 covariance = Mat3::Zero();
+  EigenvalueRange eigenvalues;
+};
+CombinedCovarianceCheck check_combined_covariance(const Mat3& combined);
 
 // x is along the miss vector's component normal to the relative velocity (any normal direction for a
 // zero miss), z along v_secondary - v_primary, y = z x x; the miss is |r_secondary - r_primary| along
