@@ -1,7 +1,8 @@
-// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 kernels of the 6x6
+// GCC 12 reports a false -W(maybe-)uninitialized inside Eigen's AVX-512 kernels of the 6x6
 // eigensolver below; the code is Eigen's (see policies/burn_evaluator.cpp).
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"  // the same, as the sanitizer build reports it
 #endif
 
 #include "cambench/core/covariance.h"
