@@ -16,6 +16,7 @@ add_library(cambench_core
   kepler.cpp
   parallel.cpp
   propagator.cpp
+  two_body_motion.cpp
   random.cpp
   reward.cpp
   scenario.cpp

@@ -40,6 +40,7 @@ ForceModel scenario_force_model(const Scenario& scenario) {
 PropagatorOptions Environment::Impl::propagator_options(double rtol) const {
   PropagatorOptions p = PropagatorOptions::for_rtol(rtol);
   p.detect_surface_impact = scenario.surface_impacts;
+  p.method = options.two_body;
   return p;
 }
 

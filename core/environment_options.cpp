@@ -138,6 +138,18 @@ const std::vector<OptionKey>& option_keys() {
        }},
       number_key("rtol", &O::rtol),
       number_key("prediction_rtol", &O::prediction_rtol),
+      {"two_body",
+       [](O& o, std::string_view v) {
+         if (v == "closed-form")
+           o.two_body = PropagatorOptions::Method::kAutomatic;
+         else if (v == "cvode")
+           o.two_body = PropagatorOptions::Method::kNumerical;
+         else
+           throw std::invalid_argument("two_body: expected closed-form or cvode, got " + quoted_value(v));
+       },
+       [](const O& o) {
+         return std::string(o.two_body == PropagatorOptions::Method::kAutomatic ? "closed-form" : "cvode");
+       }},
   };
   return keys;
 }

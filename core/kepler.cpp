@@ -1,9 +1,12 @@
 #include "cambench/core/kepler.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace cambench {
 namespace {
@@ -202,6 +205,59 @@ KeplerianElements kepler_advance(const KeplerianElements& el, double mu, double 
 
 CartesianState kepler_propagate(const CartesianState& state, double mu, double dt_s) {
   return elements_to_state(kepler_advance(state_to_elements(state, mu), mu, dt_s), mu);
+}
+
+KeplerOrbit::KeplerOrbit(const CartesianState& state, double mu) : start_(state), mu_m3ps2_(mu) {
+  if (!state.is_finite() || !(mu > 0.0) || !std::isfinite(mu))
+    throw std::invalid_argument("two-body orbit: state or mu is not finite");
+  r0_m_ = state.position_m.norm();
+  const double v2 = state.velocity_mps.squaredNorm();
+  const double inverse_a = 2.0 / r0_m_ - v2 / mu;  // vis-viva
+  if (!(r0_m_ > 0.0) || !(inverse_a > 0.0) || !std::isfinite(inverse_a))
+    throw std::invalid_argument("two-body orbit: not a closed orbit (specific energy " +
+                                std::to_string(0.5 * v2 - mu / r0_m_) + " J/kg)");
+  a_m_ = 1.0 / inverse_a;
+  sqrt_a_ = std::sqrt(a_m_);
+  sigma0_ = state.position_m.dot(state.velocity_mps) / std::sqrt(mu);
+  // e cos E0 = 1 - r0 / a and e sin E0 = sigma0 / sqrt(a).
+  e_ = std::hypot(1.0 - r0_m_ / a_m_, sigma0_ / sqrt_a_);
+  mean_motion_radps_ = std::sqrt(mu / (a_m_ * a_m_ * a_m_));
+  period_s_ = kTwoPi / mean_motion_radps_;
+}
+
+CartesianState KeplerOrbit::state_after(double dt_s) const {
+  if (!std::isfinite(dt_s)) throw std::invalid_argument("two-body orbit: time step is not finite");
+  // Whole periods change nothing: take them out, so that the anomaly difference stays in [-pi, pi].
+  const double turns = std::nearbyint(dt_s / period_s_);
+  const double dt = dt_s - turns * period_s_;
+  const double mean_step = mean_motion_radps_ * dt;
+  // Kepler's equation between the two epochs, F(x) = x - c sin x + s (1 - cos x) - n dt with
+  // x = E - E0: F' = r / a >= 1 - e, and the root lies within 2 e of n dt.
+  const double c = 1.0 - r0_m_ / a_m_;
+  const double s = sigma0_ / sqrt_a_;
+  double lo = mean_step - 2.0 * e_, hi = mean_step + 2.0 * e_;
+  double x = mean_step;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const double sin_x = std::sin(x), cos_x = std::cos(x);
+    const double f = x - c * sin_x + s * (1.0 - cos_x) - mean_step;
+    if (f == 0.0) break;
+    (f > 0.0 ? hi : lo) = x;
+    double next = x - f / (1.0 - c * cos_x + s * sin_x);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket: bisect
+    const double change = std::abs(next - x);
+    x = next;
+    if (change <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(x))) break;
+  }
+  const double sin_x = std::sin(x);
+  const double half = std::sin(0.5 * x);
+  const double one_minus_cos = 2.0 * half * half;  // 1 - cos x without cancellation
+  const double r = r0_m_ + (a_m_ - r0_m_) * one_minus_cos + sigma0_ * sqrt_a_ * sin_x;
+  const double f = 1.0 - a_m_ / r0_m_ * one_minus_cos;
+  const double g = dt - (x - sin_x) / mean_motion_radps_;
+  const double f_dot = -std::sqrt(mu_m3ps2_ * a_m_) * sin_x / (r * r0_m_);
+  const double g_dot = 1.0 - a_m_ / r * one_minus_cos;
+  return {f * start_.position_m + g * start_.velocity_mps,
+          f_dot * start_.position_m + g_dot * start_.velocity_mps};
 }
 
 }  // namespace cambench

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "cambench/testing/test_support.h"
 
@@ -179,6 +180,39 @@ TEST(KeplerTest, KeplerPropagationIsPeriodic) {
   const CartesianState s = elements_to_state(el, mu);
   const CartesianState after = kepler_propagate(s, mu, 5.0 * period);
   EXPECT_LT((after.position_m - s.position_m).norm(), 1e-6);
+}
+
+// The closed form (f and g from one state) against the route through the elements, on orbits where
+// the elements are singular (e = 0, i = 0) too, over many revolutions and backwards: micrometres
+// (1e-12 of the orbit's size) apart, round-off of the two routes.
+TEST(KeplerTest, KeplerOrbitAgreesWithTheElementsRoute) {
+  const double mu = 3.986004418e14;
+  const std::vector<KeplerianElements> orbits = {{7.0e6, 0.0, 0.9, 0.2, 0.0, 0.4},
+                                                 {7.2e6, 0.001, 0.0, 0.0, 1.0, 2.0},
+                                                 {6.9e6, 0.0, 0.0, 0.0, 0.0, 5.0},
+                                                 {2.6e7, 0.7, 1.1, 4.0, 3.0, 0.1},
+                                                 {4.2e7, 0.95, 0.3, 1.0, 2.0, 3.1}};
+  for (const KeplerianElements& el : orbits) {
+    const CartesianState s0 = elements_to_state(el, mu);
+    const KeplerOrbit orbit(s0, mu);
+    EXPECT_NEAR(orbit.semi_major_axis_m() / el.a_m, 1.0, 1e-14);
+    EXPECT_NEAR(orbit.eccentricity(), el.e, 1e-12);
+    for (double dt : {0.0, 1.0, 1234.5, -5000.0, 86400.0, 10 * 86400.0, -3 * 86400.0}) {
+      const CartesianState expected = elements_to_state(kepler_advance(el, mu, dt), mu);
+      const CartesianState got = orbit.state_after(dt);
+      const double scale = el.a_m * (1.0 + el.e);
+      EXPECT_LT((got.position_m - expected.position_m).norm(), 1e-12 * scale) << el.a_m << " dt " << dt;
+      EXPECT_LT((got.velocity_mps - expected.velocity_mps).norm(), 1e-12 * expected.velocity_mps.norm());
+    }
+    // Exactly periodic and reversible.
+    EXPECT_LT((orbit.state_after(7.0 * orbit.period_s()).position_m - s0.position_m).norm(), 1e-6);
+    const KeplerOrbit later(orbit.state_after(5000.0), mu);
+    EXPECT_LT((later.state_after(-5000.0).position_m - s0.position_m).norm(), 1e-6);
+  }
+  EXPECT_THROW(KeplerOrbit({Vec3(7e6, 0, 0), Vec3(0, 11e3, 0)}, mu), std::invalid_argument);  // escaping
+  EXPECT_THROW(KeplerOrbit({Vec3(7e6, 0, 0), Vec3(0, std::nan(""), 0)}, mu), std::invalid_argument);
+  EXPECT_THROW(KeplerOrbit({Vec3(7e6, 0, 0), Vec3(0, 7.5e3, 0)}, mu).state_after(INFINITY),
+               std::invalid_argument);
 }
 
 }  // namespace

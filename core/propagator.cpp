@@ -20,6 +20,7 @@
 #include "cambench/core/format.h"
 #include "force_model_eval.h"
 #include "short_vector_kernels.h"
+#include "two_body_motion.h"
 
 namespace cambench {
 namespace {
@@ -109,6 +110,7 @@ struct Propagator::Impl {
   MatrixPtr matrix;
   LinearSolverPtr linear_solver;
   CvodePtr cvode;  // declared last, so destroyed first: CVodeFree before the solvers it points to
+  std::unique_ptr<detail::TwoBodyMotion> motion;  // in closed form instead of CVODE
 
   sunindextype size() const { return n * (kStateSize + (options.compute_stm ? kStmSize : 0)); }
   double* data() const { return N_VGetArrayPointer(y.get()); }
@@ -328,6 +330,14 @@ struct Propagator::Impl {
   // is infinite for none). When CVODE passes t_out, y is its interpolant there.
   void advance(double t_out, double stop_time, std::vector<ClosestApproach>* events) {
     if (t_out == t) return;
+    if (motion) {
+      std::vector<ClosestApproach> passed = motion->advance(t_out, primary, options.max_steps_per_call);
+      if (events) events->insert(events->end(), passed.begin(), passed.end());
+      t = t_out;
+      states = motion->states();
+      check_above_surface();
+      return;
+    }
     const int wanted = t_out > t ? 1 : -1;
     if (direction != 0 && wanted != direction) reinit();  // CVODE cannot turn back: restart here
     const double span = std::abs(t_out - t);
@@ -411,7 +421,17 @@ Propagator::Propagator(ForceModel model, double t0_s, std::vector<CartesianState
   s.states = std::move(states);
   s.drag = std::move(drag);
   s.check_above_surface();
-  s.create();
+  const ForceModel& m = s.model;
+  if (options.method == PropagatorOptions::Method::kAutomatic && m.zonal_degree() == 0 && !m.has_drag() &&
+      !options.compute_stm) {
+    try {
+      s.motion = std::make_unique<detail::TwoBodyMotion>(
+          s.states, t0_s, m.constants().mu_m3ps2, m.constants().radius_m, options.detect_surface_impact);
+    } catch (const std::invalid_argument&) {
+      s.motion.reset();  // an object on an open orbit: CVODE carries them all
+    }
+  }
+  if (!s.motion) s.create();
 }
 
 Propagator::~Propagator() = default;
@@ -427,8 +447,16 @@ const std::vector<CartesianState>& Propagator::states() const { return impl_->st
 const ForceModel& Propagator::force_model() const { return impl_->model; }
 const PropagatorOptions& Propagator::options() const { return impl_->options; }
 
+bool Propagator::analytic() const { return impl_->motion != nullptr; }
+
 PropagatorStats Propagator::stats() const {
   PropagatorStats s;
+  if (impl_->motion) {
+    s.analytic = true;
+    s.steps = impl_->motion->samples();
+    s.rhs_evaluations = impl_->motion->evaluations();
+    return s;
+  }
   long value = 0;
   CVodeGetNumSteps(impl_->cvode.get(), &value);
   s.steps = value;
@@ -443,7 +471,7 @@ PropagatorStats Propagator::stats() const {
 void Propagator::watch_closest_approaches(int primary) {
   if (primary < 0 || primary >= impl_->n) throw std::out_of_range("primary object index out of range");
   impl_->primary = primary;
-  impl_->arm_roots();
+  if (!impl_->motion) impl_->arm_roots();
 }
 
 std::vector<ClosestApproach> Propagator::propagate_to(double t_s, Landing landing) {
@@ -476,6 +504,11 @@ void Propagator::apply_burn(int object, const Vec3& dv_inertial_mps) {
   if (object < 0 || object >= impl_->n) throw std::out_of_range("object index out of range");
   if (!dv_inertial_mps.allFinite()) throw std::invalid_argument("burn delta-v is not finite");
   Impl& s = *impl_;
+  if (s.motion) {
+    s.motion->apply_burn(object, dv_inertial_mps);
+    s.states = s.motion->states();
+    return;
+  }
   s.states[static_cast<std::size_t>(object)].velocity_mps += dv_inertial_mps;
   Eigen::Map<Vec3>(s.data() + kStateSize * object + 3) =
       s.states[static_cast<std::size_t>(object)].velocity_mps;

@@ -17,6 +17,20 @@ constexpr double kPi = std::numbers::pi;
 const Constants& egm96() { return constants_by_name("egm96"); }
 double mu() { return egm96().mu_m3ps2; }
 
+using Method = PropagatorOptions::Method;
+// Point-mass dynamics move in closed form by default: tests of CVODE itself ask for it.
+PropagatorOptions numerical(PropagatorOptions o = {}) {
+  o.method = Method::kNumerical;
+  return o;
+}
+PropagatorOptions with_method(Method method) {
+  PropagatorOptions o;
+  o.method = method;
+  return o;
+}
+constexpr Method kBothMethods[] = {Method::kNumerical, Method::kAutomatic};
+const char* name_of(Method m) { return m == Method::kNumerical ? "CVODE" : "closed form"; }
+
 TEST(PropagatorOptionsTest, ValidatesEveryField) {
   std::string why;
   EXPECT_TRUE(PropagatorOptions{}.IsValid(&why));
@@ -38,7 +52,7 @@ TEST(PropagatorOptionsTest, ValidatesEveryField) {
 // A failed integration says where it failed, not where the call began (issue 19: "at t = 0 s" for a
 // failure at 5.3e7 s).
 TEST(PropagatorTest, AFailureNamesTheEpochItFailedAt) {
-  PropagatorOptions o;
+  PropagatorOptions o = numerical();
   o.max_steps_per_call = 50;  // CV_TOO_MUCH_WORK after 50 steps of a day-long call
   Propagator p(ForceModel(egm96()), 1000.0, {{Vec3(7e6, 0, 0), Vec3(0, 7.5e3, 0)}}, o);
   try {
@@ -52,18 +66,47 @@ TEST(PropagatorTest, AFailureNamesTheEpochItFailedAt) {
   }
 }
 
-// Two-body, 1 day from LEO states at the default tolerance vs the analytic Kepler solution.
+// Two-body, 1 day from LEO states vs the solution through the elements: CVODE at the default
+// tolerance within 1 m, the closed form to round-off.
 TEST(PropagatorTest, TwoBodyMatchesKeplerOverOneDay) {
-  testing::TestRandom rng(42);
-  for (int trial = 0; trial < 8; ++trial) {
-    const KeplerianElements el = testing::random_leo(rng, trial % 2 ? 0.1 : 0.002);
-    const CartesianState s0 = elements_to_state(el, mu());
-    Propagator p(ForceModel(egm96()), 0.0, {s0});
-    p.propagate_to(kDay);
-    const CartesianState expected = elements_to_state(kepler_advance(el, mu(), kDay), mu());
-    EXPECT_LT((p.state(0).position_m - expected.position_m).norm(), 1.0) << "trial " << trial;
-    EXPECT_LT((p.state(0).velocity_mps - expected.velocity_mps).norm(), 1e-3);
+  for (Method method : kBothMethods) {
+    const bool closed_form = method == Method::kAutomatic;
+    testing::TestRandom rng(42);
+    for (int trial = 0; trial < 8; ++trial) {
+      const KeplerianElements el = testing::random_leo(rng, trial % 2 ? 0.1 : 0.002);
+      const CartesianState s0 = elements_to_state(el, mu());
+      Propagator p(ForceModel(egm96()), 0.0, {s0}, with_method(method));
+      EXPECT_EQ(p.analytic(), closed_form);
+      p.propagate_to(kDay);
+      const CartesianState expected = elements_to_state(kepler_advance(el, mu(), kDay), mu());
+      EXPECT_LT((p.state(0).position_m - expected.position_m).norm(), closed_form ? 1e-5 : 1.0)
+          << name_of(method) << " trial " << trial;
+      EXPECT_LT((p.state(0).velocity_mps - expected.velocity_mps).norm(), closed_form ? 1e-8 : 1e-3);
+    }
   }
+}
+
+// The closed form is chosen for point-mass dynamics only, and never when the STM is wanted or an
+// object is not on a closed orbit.
+TEST(PropagatorTest, ClosedFormIsChosenWhereItIsExact) {
+  const CartesianState leo{Vec3(7e6, 0, 0), Vec3(0, 7.5e3, 0)};
+  EXPECT_TRUE(Propagator(ForceModel(egm96()), 0.0, {leo}).analytic());
+  EXPECT_FALSE(Propagator(ForceModel(egm96()), 0.0, {leo}, numerical()).analytic());
+  EXPECT_FALSE(Propagator(ForceModel::parse("j2", egm96()), 0.0, {leo}).analytic());
+  EXPECT_FALSE(Propagator(ForceModel::parse("two-body+drag", egm96()), 0.0, {leo}).analytic());
+  PropagatorOptions stm;
+  stm.compute_stm = true;
+  EXPECT_FALSE(Propagator(ForceModel(egm96()), 0.0, {leo}, stm).analytic());
+  const CartesianState escaping{Vec3(7e6, 0, 0), Vec3(0, 11.5e3, 0)};
+  Propagator open(ForceModel(egm96()), 0.0, {leo, escaping});
+  EXPECT_FALSE(open.analytic());
+  open.propagate_to(600.0);  // CVODE carries an open orbit
+  EXPECT_GT(open.state(1).position_m.norm(), 7e6);
+  // A burn onto an escape orbit in closed form is an error that names it.
+  Propagator p(ForceModel(egm96()), 0.0, {leo});
+  EXPECT_THROW(p.apply_burn(0, Vec3(0, 4e3, 0)), PropagationError);
+  const PropagatorStats stats = p.stats();
+  EXPECT_TRUE(stats.analytic);
 }
 
 TEST(PropagatorTest, TwoBodyConservesEnergyAndAngularMomentum) {
@@ -75,15 +118,18 @@ TEST(PropagatorTest, TwoBodyConservesEnergyAndAngularMomentum) {
   const double e0 = energy(s0);
   std::vector<double> grid;
   for (int k = 1; k <= 288; ++k) grid.push_back(300.0 * k);
-  double worst_energy = 0.0, worst_h = 0.0;
-  Propagator p(ForceModel(egm96()), 0.0, {s0});
-  p.sample(grid, [&](double, const std::vector<CartesianState>& s) {
-    worst_energy = std::max(worst_energy, std::abs(energy(s[0]) / e0 - 1.0));
-    worst_h = std::max(worst_h, (s[0].position_m.cross(s[0].velocity_mps) - h0).norm() / h0.norm());
-  });
-  EXPECT_LT(worst_energy, 1e-9);
-  EXPECT_LT(worst_h, 1e-9);
-  EXPECT_DOUBLE_EQ(p.time_s(), kDay);
+  for (Method method : kBothMethods) {
+    double worst_energy = 0.0, worst_h = 0.0;
+    Propagator p(ForceModel(egm96()), 0.0, {s0}, with_method(method));
+    p.sample(grid, [&](double, const std::vector<CartesianState>& s) {
+      worst_energy = std::max(worst_energy, std::abs(energy(s[0]) / e0 - 1.0));
+      worst_h = std::max(worst_h, (s[0].position_m.cross(s[0].velocity_mps) - h0).norm() / h0.norm());
+    });
+    const double bound = method == Method::kNumerical ? 1e-9 : 1e-14;
+    EXPECT_LT(worst_energy, bound) << name_of(method);
+    EXPECT_LT(worst_h, bound) << name_of(method);
+    EXPECT_DOUBLE_EQ(p.time_s(), kDay);
+  }
 }
 
 // J2 over one day against a fixed-step RK4 integration (independent code, step 1 s).
@@ -138,7 +184,7 @@ TEST(PropagatorTest, BurnMidArcMatchesAnalyticTwoBody) {
   const Vec3 dv(0.3, -0.7, 1.1);
   const double t_burn = 43210.5;
   // The reference tolerance is tighter than the default, so the comparison tests the burn, not rtol.
-  PropagatorOptions tight;
+  PropagatorOptions tight = numerical();
   tight.rtol = 1e-12;
   tight.atol_position_m = 1e-6;
   tight.atol_velocity_mps = 1e-9;
@@ -153,11 +199,18 @@ TEST(PropagatorTest, BurnMidArcMatchesAnalyticTwoBody) {
   EXPECT_LT((p.state(0).position_m - expected.position_m).norm(), 0.1);
 
   // And at the default tolerance, it stays within the 1 m budget of the two-body test.
-  Propagator q(ForceModel(egm96()), 0.0, {s0});
+  Propagator q(ForceModel(egm96()), 0.0, {s0}, numerical());
   q.propagate_to(t_burn);
   q.apply_burn(0, dv);
   q.propagate_to(kDay);
   EXPECT_LT((q.state(0).position_m - expected.position_m).norm(), 1.0);
+
+  // In closed form, to round-off.
+  Propagator closed(ForceModel(egm96()), 0.0, {s0});
+  closed.propagate_to(t_burn);
+  closed.apply_burn(0, dv);
+  closed.propagate_to(kDay);
+  EXPECT_LT((closed.state(0).position_m - expected.position_m).norm(), 1e-5);
 }
 
 // docs/reference.md: the Space Navigator burn of (1, 1, 1) m/s.
@@ -193,17 +246,20 @@ TEST(PropagatorTest, SamplingAgreesWithStoppingAndEndsExactly) {
   const CartesianState s0 = elements_to_state({7.0e6, 0.02, 0.5, 0.0, 0.0, 0.0}, mu());
   std::vector<double> grid;
   for (int k = 1; k <= 100; ++k) grid.push_back(37.3 * k);
-  std::vector<CartesianState> sampled;
-  Propagator p(ForceModel(egm96()), 0.0, {s0});
-  p.sample(grid, [&](double, const std::vector<CartesianState>& s) { sampled.push_back(s[0]); });
-  ASSERT_EQ(sampled.size(), grid.size());
-  EXPECT_EQ(p.time_s(), grid.back());
-  for (std::size_t k = 0; k < grid.size(); ++k) {
-    const CartesianState exact = kepler_propagate(s0, mu(), grid[k]);
-    EXPECT_LT((sampled[k].position_m - exact.position_m).norm(), 1e-3) << "t = " << grid[k];
+  for (Method method : kBothMethods) {
+    std::vector<CartesianState> sampled;
+    Propagator p(ForceModel(egm96()), 0.0, {s0}, with_method(method));
+    p.sample(grid, [&](double, const std::vector<CartesianState>& s) { sampled.push_back(s[0]); });
+    ASSERT_EQ(sampled.size(), grid.size());
+    EXPECT_EQ(p.time_s(), grid.back());
+    for (std::size_t k = 0; k < grid.size(); ++k) {
+      const CartesianState exact = kepler_propagate(s0, mu(), grid[k]);
+      EXPECT_LT((sampled[k].position_m - exact.position_m).norm(), method == Method::kNumerical ? 1e-3 : 1e-6)
+          << name_of(method) << " t = " << grid[k];
+    }
+    const std::vector<double> bad = {5000.0, 4000.0};  // not monotone from the current epoch
+    EXPECT_THROW(p.sample(bad, nullptr), std::invalid_argument);
   }
-  const std::vector<double> bad = {5000.0, 4000.0};  // not monotone from the current epoch
-  EXPECT_THROW(p.sample(bad, nullptr), std::invalid_argument);
 }
 
 TEST(PropagatorTest, InterpolatedLandingAgreesWithExactLanding) {
@@ -249,7 +305,7 @@ TEST(PropagatorTest, SeveralObjectsInOneStateEachStayAccurate) {
     elements.push_back(testing::random_leo(rng, 0.05));
     states.push_back(elements_to_state(elements.back(), mu()));
   }
-  Propagator p(ForceModel(egm96()), 0.0, states);
+  Propagator p(ForceModel(egm96()), 0.0, states, numerical());
   p.propagate_to(kDay);
   for (int k = 0; k < 4; ++k) {
     const CartesianState expected = elements_to_state(kepler_advance(elements[k], mu(), kDay), mu());
@@ -268,7 +324,7 @@ TEST(PropagatorTest, WorstObjectNormKeepsEachObjectAsAccurateAsAlone) {
   }
   const Vec3 exact = elements_to_state(kepler_advance(eccentric, mu(), kDay), mu()).position_m;
   const auto error_m = [&](const std::vector<CartesianState>& start, PropagatorOptions::ErrorNorm norm) {
-    PropagatorOptions o;
+    PropagatorOptions o = numerical();
     o.error_norm = norm;
     Propagator p(ForceModel(egm96()), 0.0, start, o);
     p.propagate_to(kDay);
@@ -283,7 +339,7 @@ TEST(PropagatorTest, WorstObjectNormKeepsEachObjectAsAccurateAsAlone) {
 }
 
 TEST(PropagatorTest, NewtonIterationAlsoWorks) {
-  PropagatorOptions o;
+  PropagatorOptions o = numerical();
   o.iteration = PropagatorOptions::Iteration::kNewton;
   const KeplerianElements el{7.0e6, 0.01, 0.5, 0.0, 0.0, 0.0};
   Propagator p(ForceModel(egm96()), 0.0, {elements_to_state(el, mu())}, o);
@@ -348,33 +404,45 @@ TEST(PropagatorTest, StateTransitionMatrixMatchesFiniteDifferences) {
 TEST(PropagatorTest, FallingIntoTheEarthIsAnError) {
   // Perigee 300 km below the surface.
   const KeplerianElements el{6.5e6, 0.065, 0.5, 0.0, 0.0, kPi * 0.9};
-  Propagator p(ForceModel(egm96()), 0.0, {elements_to_state(el, mu())});
-  try {
-    p.propagate_to(kDay);
-    FAIL() << "expected a PropagationError";
-  } catch (const PropagationError& e) {
-    EXPECT_NE(std::string(e.what()).find("below the Earth's surface"), std::string::npos) << e.what();
+  // Both ways find the same epoch: the first crossing of the surface.
+  std::vector<std::string> messages;
+  for (Method method : kBothMethods) {
+    Propagator p(ForceModel(egm96()), 0.0, {elements_to_state(el, mu())}, with_method(method));
+    try {
+      p.propagate_to(kDay);
+      FAIL() << "expected a PropagationError";
+    } catch (const PropagationError& e) {
+      EXPECT_NE(std::string(e.what()).find("below the Earth's surface"), std::string::npos) << e.what();
+      messages.emplace_back(e.what());
+    }
+    EXPECT_THROW(
+        Propagator(ForceModel(egm96()), 0.0, {{Vec3(6e6, 0, 0), Vec3(0, 7.5e3, 0)}}, with_method(method)),
+        PropagationError);
   }
-  EXPECT_THROW(Propagator(ForceModel(egm96()), 0.0, {{Vec3(6e6, 0, 0), Vec3(0, 7.5e3, 0)}}),
-               PropagationError);
+  ASSERT_EQ(messages.size(), 2u);
+  const auto epoch = [](const std::string& m) { return std::stod(m.substr(m.rfind("at t = ") + 7)); };
+  EXPECT_NEAR(epoch(messages[0]), epoch(messages[1]), 1e-3) << messages[0] << "\n" << messages[1];
 }
 
 TEST(PropagatorTest, PointMassEarthHasNoSurface) {
   // The orbit of FallingIntoTheEarthIsAnError, with impacts off: it passes its perigee inside the Earth
   // and comes back out, as under Space Navigator's dynamics, matching Kepler.
   const KeplerianElements el{6.5e6, 0.065, 0.5, 0.0, 0.0, kPi * 0.9};
-  PropagatorOptions o;
-  o.detect_surface_impact = false;
-  Propagator p(ForceModel(egm96()), 0.0, {elements_to_state(el, mu())}, o);
-  p.watch_closest_approaches(0);
-  p.propagate_to(kDay);
-  const CartesianState expected = elements_to_state(kepler_advance(el, mu(), kDay), mu());
-  EXPECT_LT((p.state(0).position_m - expected.position_m).norm(), 1.0);
+  for (Method method : kBothMethods) {
+    PropagatorOptions o = with_method(method);
+    o.detect_surface_impact = false;
+    Propagator p(ForceModel(egm96()), 0.0, {elements_to_state(el, mu())}, o);
+    p.watch_closest_approaches(0);
+    p.propagate_to(kDay);
+    const CartesianState expected = elements_to_state(kepler_advance(el, mu(), kDay), mu());
+    EXPECT_LT((p.state(0).position_m - expected.position_m).norm(),
+              method == Method::kNumerical ? 1.0 : 1e-5);
+  }
 }
 
 TEST(PropagatorTest, TinyStepsAreExact) {
   const CartesianState s0 = elements_to_state({7.0e6, 0.01, 0.5, 0.0, 0.0, 0.0}, mu());
-  Propagator p(ForceModel(egm96()), 0.0, {s0});
+  Propagator p(ForceModel(egm96()), 0.0, {s0}, numerical());
   p.propagate_to(1e-12);
   p.propagate_to(100.0);
   EXPECT_LT((p.state(0).position_m - kepler_propagate(s0, mu(), 100.0).position_m).norm(), 1e-3);

@@ -306,6 +306,8 @@ Batch generate_batch(const GeneratorOptions& base, std::uint64_t master_seed, st
   const ForceModel model = ForceModel::parse(drafts.front().scenario.force_model);
   PropagatorOptions options;
   options.error_norm = PropagatorOptions::ErrorNorm::kWorstObject;
+  // CVODE for two-body banks too: the closed form would change their bytes (a version 3).
+  options.method = PropagatorOptions::Method::kNumerical;
   Batch batch;
   batch.errors.resize(drafts.size());
 

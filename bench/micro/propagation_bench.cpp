@@ -47,13 +47,16 @@ BENCHMARK(BM_AccelerationJacobianJ2);
 
 // One day from LEO; counters: CVODE steps, RHS evaluations and the error against a reference
 // (analytic Kepler for two-body, a 1 s RK4 integration for J2). Argument: -log10(rtol).
+// two_body_closed_form: the same day in closed form (KeplerOrbit; rtol does not apply).
 void propagate_day(benchmark::State& state, const char* spec, PropagatorOptions::Iteration iteration,
-                   bool short_vector_kernels = true) {
+                   bool short_vector_kernels = true,
+                   PropagatorOptions::Method method = PropagatorOptions::Method::kNumerical) {
   const ForceModel model = ForceModel::parse(spec, egm96());
   const double rtol = std::pow(10.0, -static_cast<double>(state.range(0)));
   PropagatorOptions options = PropagatorOptions::for_rtol(rtol);
   options.iteration = iteration;
   options.short_vector_kernels = short_vector_kernels;
+  options.method = method;
   const CartesianState reference =
       model.zonal_degree() == 0
           ? kepler_propagate(leo(), egm96().mu_m3ps2, kDay)
@@ -72,6 +75,10 @@ void propagate_day(benchmark::State& state, const char* spec, PropagatorOptions:
 }
 BENCHMARK_CAPTURE(propagate_day, two_body, "two-body", PropagatorOptions::Iteration::kFixedPoint)
     ->Arg(10)
+    ->Arg(12)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(propagate_day, two_body_closed_form, "two-body", PropagatorOptions::Iteration::kFixedPoint, true,
+                  PropagatorOptions::Method::kAutomatic)
     ->Arg(12)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(propagate_day, j2, "j2", PropagatorOptions::Iteration::kFixedPoint)
@@ -93,6 +100,7 @@ void BM_ToleranceSurvey(benchmark::State& state) {
   PropagatorOptions options =
       PropagatorOptions::for_rtol(std::pow(10.0, -static_cast<double>(state.range(0))));
   options.nonlinear_convergence_coefficient = static_cast<double>(state.range(1)) / 1000.0;
+  options.method = PropagatorOptions::Method::kNumerical;
   std::vector<KeplerianElements> orbits;
   for (int o = 0; o < 16; ++o) {
     orbits.push_back(
@@ -132,14 +140,18 @@ std::vector<CartesianState> episode_objects() {
 }
 
 // The episode pattern: all four objects in one CVODE state, closest approaches watched, 100 stops
-// reached exactly (CVODE's stop time) or through its interpolant.
-void episode_pattern(benchmark::State& state, Propagator::Landing landing) {
-  const ForceModel model = ForceModel::parse("j2", egm96());
+// reached exactly (CVODE's stop time) or through its interpolant. two_body_*: the same under
+// point-mass gravity by CVODE and in closed form, the cost of exactness (docs/propagation.md).
+void episode_pattern(benchmark::State& state, Propagator::Landing landing, const char* spec = "j2",
+                     PropagatorOptions::Method method = PropagatorOptions::Method::kNumerical) {
+  const ForceModel model = ForceModel::parse(spec, egm96());
   const std::vector<CartesianState> objects = episode_objects();
+  PropagatorOptions options;
+  options.method = method;
   std::size_t events = 0;
   PropagatorStats stats;
   for (auto _ : state) {
-    Propagator p(model, 0.0, objects);
+    Propagator p(model, 0.0, objects, options);
     p.watch_closest_approaches(0);
     events = 0;
     for (int k = 1; k <= 100; ++k) events += p.propagate_to(kDay * k / 100.0, landing).size();
@@ -152,6 +164,12 @@ void episode_pattern(benchmark::State& state, Propagator::Landing landing) {
 }
 BENCHMARK_CAPTURE(episode_pattern, exact_stops, Propagator::Landing::kExact)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(episode_pattern, interpolated_stops, Propagator::Landing::kInterpolated)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(episode_pattern, two_body_cvode, Propagator::Landing::kInterpolated, "two-body",
+                  PropagatorOptions::Method::kNumerical)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(episode_pattern, two_body_closed_form, Propagator::Landing::kInterpolated, "two-body",
+                  PropagatorOptions::Method::kAutomatic)
     ->Unit(benchmark::kMillisecond);
 
 // The alternative layout: one integrator per object (no closest-approach search possible across them),

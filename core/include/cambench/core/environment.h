@@ -82,6 +82,10 @@ struct EnvironmentOptions {
   std::optional<double> first_decision_lead_s;
   double rtol = 1e-12;            // truth propagation
   double prediction_rtol = 1e-9;  // the policies' ConjunctionPredictor
+  // How point-mass (two-body) scenarios move, the truth and the predictions alike: kAutomatic in
+  // closed form (exact; `two_body=closed-form`), kNumerical by CVODE at the tolerances above
+  // (`two_body=cvode`, to measure it). Other force models always go through CVODE.
+  PropagatorOptions::Method two_body = PropagatorOptions::Method::kAutomatic;
 
   // "space-navigator" or "paper"; throws std::invalid_argument listing the valid ones.
   static EnvironmentOptions preset_by_name(std::string_view name);

@@ -49,6 +49,26 @@ std::optional<std::string> orbit_problem(const KeplerianElements& elements, doub
 KeplerianElements kepler_advance(const KeplerianElements& elements, double mu_m3ps2, double dt_s);
 // Two-body propagation of a state by dt (analytic, via the elements).
 CartesianState kepler_propagate(const CartesianState& state, double mu_m3ps2, double dt_s);
+// An elliptic two-body orbit from one state, moved in closed form: Lagrange's f and g coefficients in
+// the eccentric-anomaly difference from that state, whole periods taken out first. Unlike the route
+// through the elements it has no singularity at e = 0 or i = 0, and since every call starts from the
+// same state its error does not grow with the number of calls or the time covered: positions are
+// exact to round-off (micrometres in LEO) however far it goes. The analytic Propagator's motion.
+class KeplerOrbit {
+ public:
+  // Throws std::invalid_argument when the state is not finite or not a closed orbit.
+  KeplerOrbit(const CartesianState& state, double mu_m3ps2);
+  CartesianState state_after(double dt_s) const;
+  const CartesianState& start() const { return start_; }
+  double semi_major_axis_m() const { return a_m_; }
+  double eccentricity() const { return e_; }
+  double period_s() const { return period_s_; }
+
+ private:
+  CartesianState start_;
+  double mu_m3ps2_, r0_m_, sigma0_, a_m_, e_, sqrt_a_, mean_motion_radps_, period_s_;
+};
+
 // Its state-transition matrix d state(dt) / d state(0), by central differences of kepler_propagate
 // (steps 1 m and 1 mm/s): a cheap, accurate map of state errors over hours, used to carry a reported
 // covariance to a predicted TCA. Throws std::invalid_argument like kepler_propagate.

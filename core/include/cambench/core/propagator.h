@@ -46,6 +46,12 @@ struct PropagatorOptions {
   // Reaching the Earth's surface ends the propagation with a PropagationError. Off for dynamics that
   // treat the Earth as a point (Space Navigator's scenarios have debris with perigees inside it).
   bool detect_surface_impact = true;
+  // How the objects move. kAutomatic: in closed form where the force model is a point mass and no
+  // state-transition matrix is asked for (every object on its KeplerOrbit: exact to round-off, and
+  // cheaper than CVODE; docs/propagation.md), by CVODE otherwise. kNumerical: always CVODE (to measure
+  // it against the closed form). The tolerances above apply to CVODE only.
+  enum class Method { kAutomatic, kNumerical };
+  Method method = Method::kAutomatic;
 
   // Options with this rtol and absolute tolerances scaled with it as in the defaults
   // (rtol x 1e4 m, rtol x 10 m/s).
@@ -65,6 +71,7 @@ struct ClosestApproach {
 };
 
 struct PropagatorStats {
+  bool analytic = false;  // moved in closed form: steps are samples, rhs_evaluations orbit evaluations
   long steps = 0;
   long rhs_evaluations = 0;
   long root_evaluations = 0;
@@ -95,6 +102,7 @@ class Propagator {
   const ForceModel& force_model() const;
   const PropagatorOptions& options() const;
   PropagatorStats stats() const;
+  bool analytic() const;  // moving in closed form (PropagatorOptions::Method)
 
   // Report closest approaches between `primary` and every other object from now on.
   void watch_closest_approaches(int primary);
