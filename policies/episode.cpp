@@ -27,8 +27,50 @@ EpisodeInfo episode_info(const Environment& environment, std::uint64_t policy_se
   return info;
 }
 
+namespace {
+
+void append_bytes(std::string* key, const double* values, std::size_t count) {
+  key->append(reinterpret_cast<const char*>(values), count * sizeof(double));
+}
+
+void append_object(std::string* key, const ObservedObject& o) {
+  append_bytes(key, o.state.position_m.data(), 3);
+  append_bytes(key, o.state.velocity_mps.data(), 3);
+  append_bytes(key, o.covariance.data(), 36);
+  append_bytes(key, &o.radius_m, 1);
+}
+
+}  // namespace
+
+const std::vector<PredictedConjunction>& PredictionMemo::predict(const Environment& environment,
+                                                                 const Observation& observation) {
+  // What ConjunctionPredictor::predict reads, byte for byte, after what makes the predictor.
+  std::string context = environment.scenario().id;
+  for (const auto& [key, value] : environment.options().key_values()) context += '\n' + key + '=' + value;
+  if (context != context_) {
+    made_.clear();
+    context_ = std::move(context);
+  }
+  key_.clear();
+  append_bytes(&key_, &observation.time_s, 1);
+  append_object(&key_, observation.protected_object);
+  for (const ObservedObject& d : observation.debris) append_object(&key_, d);
+  append_bytes(&key_, observation.hbr_m.data(), observation.hbr_m.size());
+  if (const auto found = made_.find(key_); found != made_.end()) {
+    ++hits_;
+    return found->second;
+  }
+  ++misses_;
+  std::vector<PredictedConjunction> made = environment.predict(observation);
+  if (made_.size() >= kMaxEntries) {
+    unkept_ = std::move(made);
+    return unkept_;
+  }
+  return made_.emplace(key_, std::move(made)).first->second;
+}
+
 const Observation& observation_for(const ObservationNeeds& needs, const Environment& environment,
-                                   Observation* scratch) {
+                                   Observation* scratch, PredictionMemo* memo) {
   if (!needs.predictions && !needs.features && !needs.truth) return environment.observation();
   *scratch = environment.observation();
   if (needs.truth) {
@@ -37,13 +79,14 @@ const Observation& observation_for(const ObservationNeeds& needs, const Environm
     for (std::size_t k = 0; k < scratch->debris.size(); ++k)
       scratch->debris[k].state = (*scratch->truth)[k + 1];
   }
-  if (needs.predictions || needs.features) scratch->predictions = environment.predict(*scratch);
+  if (needs.predictions || needs.features)
+    scratch->predictions = memo ? memo->predict(environment, *scratch) : environment.predict(*scratch);
   if (needs.features) scratch->features = environment.features(*scratch);
   return *scratch;
 }
 
 EpisodeSummary play_episode(Environment& environment, Policy& policy, const Scenario& scenario,
-                            const EpisodeSeeds& seeds, const EpisodeHooks& hooks) {
+                            const EpisodeSeeds& seeds, const EpisodeHooks& hooks, PredictionMemo* memo) {
   environment.reset(scenario, seeds.noise);
   policy.reset(episode_info(environment, seeds.policy));
   const ObservationNeeds needs = policy.needs();
@@ -51,7 +94,7 @@ EpisodeSummary play_episode(Environment& environment, Policy& policy, const Scen
   summary.oracle = needs.truth;
   Observation scratch;
   while (!environment.done()) {
-    const Observation& observation = observation_for(needs, environment, &scratch);
+    const Observation& observation = observation_for(needs, environment, &scratch, memo);
     const auto start = std::chrono::steady_clock::now();
     const Action action = policy.act(observation);
     summary.decision_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "cambench/scenarios/generator.h"
@@ -159,6 +160,49 @@ TEST(EpisodeTest, WhatThePolicyThrowsReachesTheCaller) {
   } policy;
   Environment env(EnvironmentOptions::preset_by_name("paper"));
   EXPECT_THROW(play_episode(env, policy, short_scenario(), {1, 2}), std::runtime_error);
+}
+
+// The memo gives what Environment::predict gives, byte for byte, shares it only for the very same
+// observation, and forgets what it made for another scenario.
+TEST(EpisodeTest, PredictionMemoSharesOnlyTheSameObservation) {
+  const auto same = [](const std::vector<PredictedConjunction>& a,
+                       const std::vector<PredictedConjunction>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      if (a[k].found != b[k].found || a[k].tca_s != b[k].tca_s || a[k].miss_m != b[k].miss_m ||
+          a[k].pc != b[k].pc || a[k].cov_debris_m2 != b[k].cov_debris_m2)
+        return false;
+    }
+    return true;
+  };
+  Environment env(EnvironmentOptions::preset_by_name("paper"));
+  const Scenario s = short_scenario();
+  env.reset(s, 1);
+  PredictionMemo memo;
+  Observation obs = env.observation();
+  const std::vector<PredictedConjunction> direct = env.predict(obs);
+  EXPECT_TRUE(same(memo.predict(env, obs), direct));
+  EXPECT_TRUE(same(memo.predict(env, obs), direct));
+  EXPECT_EQ(memo.misses(), 1);
+  EXPECT_EQ(memo.hits(), 1);
+  // One bit of one debris' velocity is another observation.
+  Observation moved = obs;
+  moved.debris[1].state.velocity_mps.x() = std::nextafter(moved.debris[1].state.velocity_mps.x(), 1e9);
+  memo.predict(env, moved);
+  EXPECT_EQ(memo.misses(), 2);
+  Observation later = obs;
+  later.time_s += 1.0;
+  memo.predict(env, later);
+  EXPECT_EQ(memo.misses(), 3);
+  // Other environment options: nothing made before is used.
+  EnvironmentOptions loose = EnvironmentOptions::preset_by_name("paper");
+  loose.set("prediction_rtol", "1e-6");
+  Environment other(loose);
+  other.reset(s, 1);
+  EXPECT_TRUE(same(memo.predict(other, obs), other.predict(obs)));
+  EXPECT_EQ(memo.misses(), 4);
+  EXPECT_TRUE(same(memo.predict(env, obs), direct));
+  EXPECT_EQ(memo.misses(), 5);
 }
 
 }  // namespace

@@ -4,6 +4,9 @@
 // so the ratio is the environment's own overhead.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "cambench/core/environment.h"
 #include "cambench/scenarios/generator.h"
 
@@ -52,6 +55,39 @@ void BM_RelativeFeatures(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(env.features(env.observation()));
 }
 BENCHMARK(BM_RelativeFeatures)->Unit(benchmark::kMillisecond);
+
+// What a prediction's tolerance buys (issue 20): the first observation of 16 scenarios predicted at
+// prediction_rtol 10^-range(0) and at 1e-13 (the reference, not timed). Counters: the largest miss
+// difference of a conjunction within the screening distance and the largest relative Pc difference
+// where the reference Pc is above 1e-10 (smaller Pc carry no decision: the threshold policy's is 1e-4).
+void BM_PredictionTolerance(benchmark::State& state) {
+  EnvironmentOptions reference_options = EnvironmentOptions::preset_by_name("paper");
+  reference_options.prediction_rtol = 1e-13;
+  EnvironmentOptions options = EnvironmentOptions::preset_by_name("paper");
+  options.prediction_rtol = std::pow(10.0, -static_cast<double>(state.range(0)));
+  Environment reference(reference_options), env(options);
+  double worst_miss_m = 0.0, worst_pc = 0.0;
+  for (std::size_t k = 0; k < scenarios().size(); ++k) {
+    reference.reset(scenarios()[k], k);
+    env.reset(scenarios()[k], k);
+    const std::vector<PredictedConjunction> a = reference.predict(reference.observation());
+    const std::vector<PredictedConjunction> b = env.predict(reference.observation());
+    for (std::size_t d = 0; d < a.size(); ++d) {
+      if (!a[d].found || !b[d].found || a[d].miss_m > options.screening_distance_m) continue;
+      worst_miss_m = std::max(worst_miss_m, std::abs(a[d].miss_m - b[d].miss_m));
+      if (a[d].pc > 1e-10) worst_pc = std::max(worst_pc, std::abs(b[d].pc / a[d].pc - 1.0));
+    }
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    env.reset(scenarios()[k % scenarios().size()], k);
+    ++k;
+    benchmark::DoNotOptimize(env.predict(env.observation()));
+  }
+  state.counters["worst_miss_m"] = worst_miss_m;
+  state.counters["worst_pc_relative"] = worst_pc;
+}
+BENCHMARK(BM_PredictionTolerance)->DenseRange(7, 12, 1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace cambench

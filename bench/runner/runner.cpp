@@ -146,37 +146,54 @@ RunPlan plan_run(const RunOptions& o) {
     throw UsageError("--seeds: the run would hold more than " + std::to_string(kMaxRunEpisodes) +
                      " episodes (policies x scenarios x seeds): split it over several --out folders");
   check_policies_start(plan, registry_of(o));
-  for (std::size_t p = 0; p < plan.policies.size(); ++p)
-    for (std::size_t s = 0; s < plan.bank.size(); ++s)
-      for (std::uint64_t seed = o.first_seed;; ++seed) {
-        plan.tasks.push_back({p, s, seed});
-        if (seed == o.last_seed) break;
-      }
+  // Scenario, seed, then policy: the policies of one (scenario, seed) run together and share their
+  // predictions (PredictionMemo).
+  for (std::size_t s = 0; s < plan.bank.size(); ++s)
+    for (std::uint64_t seed = o.first_seed;; ++seed) {
+      for (std::size_t p = 0; p < plan.policies.size(); ++p) plan.tasks.push_back({p, s, seed});
+      if (seed == o.last_seed) break;
+    }
   plan.fingerprint = run_fingerprint(o, plan);
   return plan;
 }
 
-// The episodes not in the table yet, on the worker threads, appended in task order as they finish.
+// The episodes not in the table yet, appended in task order: each worker thread plays the remaining
+// episodes of one (scenario, seed), every policy in turn with one PredictionMemo, and the groups are
+// appended in order as they finish.
 void run_remaining(const RunOptions& o, const RunPlan& plan, ResumableTable* table) {
   const std::size_t first = table->rows().size();
+  // Groups of consecutive tasks of one (scenario, seed); the first may have lost its head to an
+  // earlier, interrupted run.
+  std::vector<std::size_t> group_start;
+  for (std::size_t k = first; k < plan.tasks.size(); ++k) {
+    if (k == first || plan.tasks[k].scenario != plan.tasks[k - 1].scenario ||
+        plan.tasks[k].seed != plan.tasks[k - 1].seed)
+      group_start.push_back(k);
+  }
+  group_start.push_back(plan.tasks.size());
   std::vector<std::optional<EpisodeRow>> done(plan.tasks.size());
   Progress progress("cambench run", static_cast<long>(plan.tasks.size()), static_cast<long>(first),
                     o.progress);
-  const auto work = [&](std::size_t k) {
-    const Task& t = plan.tasks[k];
-    Environment env(plan.environment);
-    done[k] =
-        run_episode(env, registry_of(o), plan.configs[t.policy], plan.bank[t.scenario], t.seed, o.timings);
+  const auto work = [&](std::size_t g) {
+    PredictionMemo memo;
+    for (std::size_t k = group_start[g]; k < group_start[g + 1]; ++k) {
+      const Task& t = plan.tasks[k];
+      Environment env(plan.environment);
+      done[k] = run_episode(env, registry_of(o), plan.configs[t.policy], plan.bank[t.scenario], t.seed,
+                            o.timings, nullptr, &memo);
+    }
   };
   bool stopped = false;
-  const auto consume = [&](std::size_t k) {
-    table->append(std::move(*done[k]));
-    done[k].reset();
+  const auto consume = [&](std::size_t g) {
+    for (std::size_t k = group_start[g]; k < group_start[g + 1]; ++k) {
+      table->append(std::move(*done[k]));
+      done[k].reset();
+    }
     progress.update(static_cast<long>(table->rows().size()));
     stopped = o.keep_going && !o.keep_going();
     return !stopped;
   };
-  parallel_for_ordered(first, plan.tasks.size(), o.threads, work, consume);
+  parallel_for_ordered(0, group_start.size() - 1, o.threads, work, consume);
   progress.finish();
   if (stopped) {
     throw RunInterrupted("interrupted after " + std::to_string(table->rows().size()) + " of " +
@@ -231,7 +248,7 @@ void fill_outcome(const EpisodeSummary& played, bool timings, EpisodeRow* row) {
 
 EpisodeRow run_episode(Environment& env, const PolicyRegistry& registry, const PolicyConfig& config,
                        const Scenario& scenario, std::uint64_t seed, bool timings,
-                       const DecisionObserver& observer) {
+                       const DecisionObserver& observer, PredictionMemo* memo) {
   EpisodeRow row;
   row.policy = config.spec().to_string();
   row.scenario_id = scenario.id;
@@ -240,8 +257,9 @@ EpisodeRow run_episode(Environment& env, const PolicyRegistry& registry, const P
     std::unique_ptr<Policy> policy = registry.make(config);
     EpisodeHooks hooks;
     hooks.on_decision = observer;
-    fill_outcome(play_episode(env, *policy, scenario, EpisodeSeeds::for_scenario(scenario.id, seed), hooks),
-                 timings, &row);
+    fill_outcome(
+        play_episode(env, *policy, scenario, EpisodeSeeds::for_scenario(scenario.id, seed), hooks, memo),
+        timings, &row);
   } catch (const std::exception& e) {
     EpisodeRow failed;
     failed.policy = row.policy;

@@ -87,6 +87,35 @@ void register_test_policy() {
 
 const char* kFiles[] = {"episodes.csv", "summary.csv", "pairwise.csv"};
 
+// The policies of a (scenario, seed) share predictions (PredictionMemo): each policy's rows are the
+// bytes it gives when it runs alone.
+TEST(RunnerTest, SharedPredictionsChangeNoRow) {
+  const std::vector<std::string> policies = {"threshold", "nlopt(budget=20)", "threshold(pc=1e-6)"};
+  RunOptions together = options(fresh_dir("together"), 2);
+  together.policies = policies;
+  together.last_seed = 0;
+  run_benchmark(together);
+  std::istringstream rows(slurp(fs::path(together.out_dir) / "episodes.csv"));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(rows, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 1 + 4 * policies.size());  // rows by scenario, then policy
+  for (std::size_t p = 0; p < policies.size(); ++p) {
+    const std::string& policy = policies[p];
+    RunOptions alone = together;
+    alone.out_dir = fresh_dir("alone").string();
+    alone.policies = {policy};
+    run_benchmark(alone);
+    std::istringstream own(slurp(fs::path(alone.out_dir) / "episodes.csv"));
+    std::string line, header;
+    std::getline(own, header);
+    EXPECT_EQ(header, lines.front());
+    std::vector<std::string> expected, got;
+    while (std::getline(own, line)) expected.push_back(line);
+    for (std::size_t row = 1 + p; row < lines.size(); row += policies.size()) got.push_back(lines[row]);
+    EXPECT_EQ(got, expected) << policy;
+  }
+}
+
 TEST(RunnerTest, FilesAreTheSameForAnyThreadCount) {
   register_test_policy();
   const fs::path one = fresh_dir("one"), two = fresh_dir("two");

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "cambench/core/environment.h"
 #include "cambench/core/scenario.h"
@@ -26,11 +28,36 @@ struct EpisodeSeeds {
 // What a policy is told before its first decision, for the environment's current episode.
 EpisodeInfo episode_info(const Environment& environment, std::uint64_t policy_seed);
 
+// Predictions already made, by exactly what they were made from, so that the episodes of one
+// (scenario, seed) share a propagation wherever their policies see the same observation: every
+// policy sees the same one until its first burn, since the observation noise does not depend on the
+// policy (EpisodeSeeds). A prediction is a function of the observation (the observed states,
+// covariances, radii and time) and of the scenario and environment options, and all of them are the
+// key, so a shared prediction is the same bytes as the policy's own would be: results do not change.
+// Bounded (kMaxEntries; past it, predictions are made and not kept); not thread-safe.
+class PredictionMemo {
+ public:
+  static constexpr std::size_t kMaxEntries = 20000;
+  // environment.predict(observation), or the same prediction made before.
+  const std::vector<PredictedConjunction>& predict(const Environment& environment,
+                                                   const Observation& observation);
+  long hits() const { return hits_; }
+  long misses() const { return misses_; }
+
+ private:
+  std::unordered_map<std::string, std::vector<PredictedConjunction>> made_;
+  std::vector<PredictedConjunction> unkept_;
+  std::string context_;  // the scenario's id and the options' key=value text
+  std::string key_;
+  long hits_ = 0, misses_ = 0;
+};
+
 // The environment's current observation with what `needs` asks for: for an oracle the true states in
-// place of the observed ones (and Observation::truth), then the predictions, then the features.
-// Returns the environment's own observation when nothing is asked, else `scratch` filled.
+// place of the observed ones (and Observation::truth), then the predictions (through `memo` when
+// given), then the features. Returns the environment's own observation when nothing is asked, else
+// `scratch` filled.
 const Observation& observation_for(const ObservationNeeds& needs, const Environment& environment,
-                                   Observation* scratch);
+                                   Observation* scratch, PredictionMemo* memo = nullptr);
 
 struct EpisodeHooks {
   // At each decision, with what the policy saw and answered, before the step.
@@ -50,6 +77,7 @@ struct EpisodeSummary {
 // asks for an action and steps until the episode ends. Whatever throws (the policy, a propagation)
 // propagates; what a failed episode means is the caller's.
 EpisodeSummary play_episode(Environment& environment, Policy& policy, const Scenario& scenario,
-                            const EpisodeSeeds& seeds, const EpisodeHooks& hooks = {});
+                            const EpisodeSeeds& seeds, const EpisodeHooks& hooks = {},
+                            PredictionMemo* memo = nullptr);
 
 }  // namespace cambench

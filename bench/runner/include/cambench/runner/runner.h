@@ -13,6 +13,7 @@
 
 #include "cambench/core/environment.h"
 #include "cambench/core/scenario.h"
+#include "cambench/policies/episode.h"
 #include "cambench/policies/registry.h"
 #include "cambench/runner/common.h"
 #include "cambench/runner/episode_table.h"
@@ -64,10 +65,11 @@ RunReport run_benchmark(const RunOptions& options);
 using DecisionObserver = std::function<void(const Observation&, const Action&, const Environment&)>;
 
 // One episode: the policy played through the environment by play_episode with the runner's seeds for
-// (scenario, seed). Failures of the episode (propagation, the policy throwing) become an error row;
-// the message says what happened.
+// (scenario, seed), its predictions through `memo` when given (one per scenario and seed). Failures
+// of the episode (propagation, the policy throwing) become an error row; the message says what
+// happened.
 EpisodeRow run_episode(Environment& environment, const PolicyRegistry& registry, const PolicyConfig& policy,
                        const Scenario& scenario, std::uint64_t seed, bool timings,
-                       const DecisionObserver& observer = nullptr);
+                       const DecisionObserver& observer = nullptr, PredictionMemo* memo = nullptr);
 
 }  // namespace cambench
