@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -29,6 +30,9 @@ constexpr double kSqrt2 = std::numbers::sqrt2;
 constexpr double kInvSqrt2Pi = 0.3989422804014326779399460599343819;
 
 // Upper tail Q(t) = P(Z > t).
+// pc_circle's relative tolerance.
+constexpr double kCircleTolerance = 1e-13;
+
 double upper_tail(double t) { return 0.5 * std::erfc(t / kSqrt2); }
 double normal_density(double t) { return kInvSqrt2Pi * std::exp(-0.5 * t * t); }
 
@@ -242,6 +246,18 @@ std::string_view to_string(PcStatus status) {
   return "invalid";
 }
 
+constexpr int kSeriesTerms = 40;
+// 1 / (2k+1)!, k = 0 .. kSeriesTerms - 1.
+constexpr std::array<double, kSeriesTerms> kInverseOddFactorials = [] {
+  std::array<double, kSeriesTerms> t{};
+  long double factorial = 1.0L;
+  for (int k = 0; k < kSeriesTerms; ++k) {
+    if (k > 0) factorial *= (2.0L * k) * (2.0L * k + 1.0L);
+    t[static_cast<std::size_t>(k)] = static_cast<double>(1.0L / factorial);
+  }
+  return t;
+}();
+
 double normal_interval_probability(double a, double b) {
   if (!(b > a)) return 0.0;
   const double width = b - a;
@@ -252,14 +268,15 @@ double normal_interval_probability(double a, double b) {
   if (width * scale < 0.5) {
     const double m = 0.5 * (a + b), h = 0.5 * width;
     double he_prev = 1.0, he = m;  // He_0, He_1
-    double sum = h, power = h, factorial = 1.0;
-    for (int k = 1; k < 40; ++k) {
+    double sum = h, power = h;
+    const double h2 = h * h;
+    for (int k = 1; k < kSeriesTerms; ++k) {
       // He_{2k} from He_{2k-2}, He_{2k-1}: He_{n+1} = m He_n - n He_{n-1}.
       const double he_even = m * he - (2 * k - 1) * he_prev;
       const double he_odd = m * he_even - (2 * k) * he;
-      power *= h * h;
-      factorial *= (2.0 * k) * (2.0 * k + 1.0);
-      const double term = he_even * power / factorial;
+      power *= h2;
+      // A table of 1 / (2k+1)! keeps the division off the loop's chain (circle's hot spot).
+      const double term = he_even * power * kInverseOddFactorials[k];
       sum += term;
       he_prev = he_even;
       he = he_odd;
@@ -272,20 +289,73 @@ double normal_interval_probability(double a, double b) {
   return 1.0 - upper_tail(-a) - upper_tail(b);
 }
 
+namespace {
+
+// sin and cos at the nodes of the 15-point rules on [-pi/2, 0] and [0, pi/2] (centre first), for
+// pc_circle's common case.
+struct HalfRangeTrig {
+  double sin[2][15], cos[2][15];
+};
+
+const HalfRangeTrig& half_range_trig() {
+  static const HalfRangeTrig trig = [] {
+    HalfRangeTrig t;
+    const double ends[2][2] = {{-kPi / 2, 0.0}, {0.0, kPi / 2}};
+    for (int side = 0; side < 2; ++side) {
+      double theta[15];
+      double left[7], right[7];
+      detail::gauss_kronrod_15_nodes(ends[side][0], ends[side][1], &theta[0], left, right);
+      for (int j = 0; j < 7; ++j) {
+        theta[1 + j] = left[j];
+        theta[8 + j] = right[j];
+      }
+      for (int j = 0; j < 15; ++j) {
+        t.sin[side][j] = std::sin(theta[j]);
+        t.cos[side][j] = std::cos(theta[j]);
+      }
+    }
+    return t;
+  }();
+  return trig;
+}
+
+}  // namespace
+
 PcResult pc_circle(const EncounterPlane& plane) {
   Principal q;
   PcResult failure;
   if (!to_principal(plane, &q, &failure)) return failure;
   const double R = q.hbr;
   // Chords of the disk at u = R sin(theta): the substitution removes the square-root end points.
-  const auto integrand = [&q, R](double theta) {
-    const double u = R * std::sin(theta);
-    const double h = R * std::cos(theta);
+  const auto chord = [&q, R](double sin_theta, double cos_theta) {
+    const double u = R * sin_theta;
+    const double h = R * cos_theta;
     if (!(h > 0.0)) return 0.0;
     const double outer = normal_density((u - q.u0) / q.sigma_u) / q.sigma_u;
     if (outer == 0.0) return 0.0;
     return h * outer * normal_interval_probability((-h - q.v0) / q.sigma_v, (h - q.v0) / q.sigma_v);
   };
+  const auto integrand = [&chord](double theta) { return chord(std::sin(theta), std::cos(theta)); };
+  // The common case, a disk within both sigmas: the first pass below is one rule on each half, at
+  // nodes whose sines and cosines are the same every time (computed once: they were a fifth of the
+  // work). Same values, same sums: the same result wherever this pass meets the tolerance.
+  if (!(q.sigma_v < R)) {
+    const HalfRangeTrig& trig = half_range_trig();
+    double value = 0.0, error = 0.0;
+    for (int side = 0; side < 2; ++side) {
+      double left[7], right[7];
+      for (int j = 0; j < 7; ++j) {
+        left[j] = chord(trig.sin[side][1 + j], trig.cos[side][1 + j]);
+        right[j] = chord(trig.sin[side][8 + j], trig.cos[side][8 + j]);
+      }
+      const detail::QuadratureResult piece = detail::gauss_kronrod_15_from_values(
+          chord(trig.sin[side][0], trig.cos[side][0]), left, right, 0.5 * (kPi / 2));
+      value += piece.value;
+      error += piece.error;
+    }
+    if (error <= kCircleTolerance * std::abs(value) || error == 0.0)
+      return ok_result(std::clamp(value, 0.0, 1.0), q);
+  }
   // Break points where the integrand changes character: the centre (two rules over the halves meet the
   // tolerance for a smooth integrand in 30 evaluations, one rule then needs 45), the outer Gaussian's
   // peak and shoulders when it is narrower than the disk, and the chords where the inner probability
@@ -313,7 +383,8 @@ PcResult pc_circle(const EncounterPlane& plane) {
     breaks.push_back(edge);
     breaks.push_back(-edge);
   }
-  const detail::QuadratureResult r = detail::integrate_adaptive(integrand, -kPi / 2, kPi / 2, breaks, 1e-13);
+  const detail::QuadratureResult r =
+      detail::integrate_adaptive(integrand, -kPi / 2, kPi / 2, breaks, kCircleTolerance);
   PcResult out = ok_result(std::clamp(r.value, 0.0, 1.0), q);
   if (!r.converged) {
     out.message += (out.message.empty() ? "" : "; ") +

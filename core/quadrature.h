@@ -32,20 +32,14 @@ inline constexpr double kGaussWeights[4] = {
     0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
     0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
 
-// One 15-point Kronrod rule with its 7-point Gauss error estimate.
-template <class F>
-QuadratureResult gauss_kronrod_15(const F& f, double a, double b) {
-  const double centre = 0.5 * (a + b);
-  const double half = 0.5 * (b - a);
-  const double f_centre = f(centre);
+// The 15-point Kronrod rule with its 7-point Gauss error estimate from the integrand's values on an
+// interval of half-width `half`: at its centre, and at centre -/+ half x_j in left[j] / right[j].
+inline QuadratureResult gauss_kronrod_15_from_values(double f_centre, const double (&left)[7],
+                                                     const double (&right)[7], double half) {
   double kronrod = f_centre * kKronrodWeights[7];
   double gauss = f_centre * kGaussWeights[3];
   double abs_sum = std::abs(kronrod);
-  double left[7], right[7];
   for (int j = 0; j < 7; ++j) {
-    const double dx = half * kKronrodNodes[j];
-    left[j] = f(centre - dx);
-    right[j] = f(centre + dx);
     kronrod += kKronrodWeights[j] * (left[j] + right[j]);
     abs_sum += kKronrodWeights[j] * (std::abs(left[j]) + std::abs(right[j]));
     if (j % 2 == 1) gauss += kGaussWeights[j / 2] * (left[j] + right[j]);
@@ -63,13 +57,39 @@ QuadratureResult gauss_kronrod_15(const F& f, double a, double b) {
   const double res_variation = variation * std::abs(half);
   const double res_abs = abs_sum * std::abs(half);
   if (res_variation != 0.0 && error != 0.0) {
-    error = res_variation * std::min(1.0, std::pow(200.0 * error / res_variation, 1.5));
+    const double ratio = 200.0 * error / res_variation;
+    error = res_variation * std::min(1.0, ratio * std::sqrt(ratio));  // ratio^1.5 without std::pow
   }
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   if (res_abs > std::numeric_limits<double>::min() / (50.0 * kEps))
     error = std::max(50.0 * kEps * res_abs, error);
   r.error = error;
   return r;
+}
+
+// The nodes of gauss_kronrod_15 on [a, b], centre first, then centre -/+ half x_j.
+inline void gauss_kronrod_15_nodes(double a, double b, double* centre, double (&left)[7],
+                                   double (&right)[7]) {
+  *centre = 0.5 * (a + b);
+  const double half = 0.5 * (b - a);
+  for (int j = 0; j < 7; ++j) {
+    const double dx = half * kKronrodNodes[j];
+    left[j] = *centre - dx;
+    right[j] = *centre + dx;
+  }
+}
+
+// One 15-point Kronrod rule with its 7-point Gauss error estimate.
+template <class F>
+QuadratureResult gauss_kronrod_15(const F& f, double a, double b) {
+  double centre, left[7], right[7];
+  gauss_kronrod_15_nodes(a, b, &centre, left, right);
+  const double f_centre = f(centre);
+  for (int j = 0; j < 7; ++j) {
+    left[j] = f(left[j]);
+    right[j] = f(right[j]);
+  }
+  return gauss_kronrod_15_from_values(f_centre, left, right, 0.5 * (b - a));
 }
 
 // `breaks` are extra points inside (a, b) where f changes character; they are sorted and clipped here.
