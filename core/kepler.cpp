@@ -221,6 +221,7 @@ KeplerOrbit::KeplerOrbit(const CartesianState& state, double mu) : start_(state)
   sigma0_ = state.position_m.dot(state.velocity_mps) / std::sqrt(mu);
   // e cos E0 = 1 - r0 / a and e sin E0 = sigma0 / sqrt(a).
   e_ = std::hypot(1.0 - r0_m_ / a_m_, sigma0_ / sqrt_a_);
+  if (!(e_ < 1.0)) throw std::invalid_argument("two-body orbit: rectilinear (e = 1), not a closed orbit");
   mean_motion_radps_ = std::sqrt(mu / (a_m_ * a_m_ * a_m_));
   period_s_ = kTwoPi / mean_motion_radps_;
 }

@@ -86,6 +86,31 @@ TEST(PropagatorTest, TwoBodyMatchesKeplerOverOneDay) {
   }
 }
 
+// The closed form and CVODE (tight) find the same minima of distance, in the same order, for near-
+// circular LEO pairs and an eccentric orbit (e = 0.7, sampled densely only near its perigee), over
+// two days: two independent root searches on two independent motions.
+TEST(PropagatorTest, ClosedFormFindsTheMinimaCvodeFinds) {
+  testing::TestRandom rng(5);
+  std::vector<CartesianState> states;
+  for (int k = 0; k < 4; ++k) states.push_back(elements_to_state(testing::random_leo(rng, 0.01), mu()));
+  states.push_back(elements_to_state({2.4e7, 0.7, 0.5, 1.0, 2.0, 3.0}, mu()));  // perigee 7,200 km
+  PropagatorOptions tight = numerical(PropagatorOptions::for_rtol(1e-13));
+  Propagator cvode(ForceModel(egm96()), 0.0, states, tight);
+  Propagator closed(ForceModel(egm96()), 0.0, states);
+  ASSERT_TRUE(closed.analytic());
+  cvode.watch_closest_approaches(0);
+  closed.watch_closest_approaches(0);
+  const std::vector<ClosestApproach> a = cvode.propagate_to(2 * kDay);
+  const std::vector<ClosestApproach> b = closed.propagate_to(2 * kDay);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_GT(a.size(), 100u);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].object, b[k].object) << k;
+    EXPECT_NEAR(a[k].tca_s, b[k].tca_s, 1e-3) << k;
+    EXPECT_NEAR(a[k].miss_m, b[k].miss_m, 0.05) << k;
+  }
+}
+
 // The closed form is chosen for point-mass dynamics only, and never when the STM is wanted or an
 // object is not on a closed orbit.
 TEST(PropagatorTest, ClosedFormIsChosenWhereItIsExact) {

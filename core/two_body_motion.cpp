@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -12,9 +14,12 @@
 namespace cambench::detail {
 namespace {
 
-// Samples per orbit of the fastest object (its period scaled to its perigee passage): a minimum and a
-// maximum of distance are half a relative revolution apart, tens of samples.
+// Samples per revolution: each interval is this fraction of the shortest local orbital time scale,
+// 2 pi sqrt(r^3 / mu) at the objects' radii (the period of a circular orbit through each position), so
+// a circular orbit is sampled 64 times a revolution and an eccentric one densely only near its
+// perigee. A minimum and a maximum of distance are about half a relative revolution apart.
 constexpr double kSamplesPerOrbit = 64.0;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // How often an interval may be halved when the cubic through its ends hints at two roots inside.
 constexpr int kMaxHalvings = 8;
 
@@ -57,12 +62,10 @@ CartesianState TwoBodyMotion::state_at(int object, double t_s) const {
   return o.orbit.state_after(t_s - o.t0_s);
 }
 
-double TwoBodyMotion::sample_interval_s() const {
-  double shortest = std::numeric_limits<double>::infinity();
-  for (const Anchored& o : objects_) {
-    shortest = std::min(shortest, o.orbit.period_s() * std::pow(1.0 - o.orbit.eccentricity(), 1.5));
-  }
-  return shortest / kSamplesPerOrbit;
+double TwoBodyMotion::sample_interval_s(const std::vector<CartesianState>& states) const {
+  double shortest_r = std::numeric_limits<double>::infinity();
+  for (const CartesianState& s : states) shortest_r = std::min(shortest_r, s.position_m.norm());
+  return kTwoPi * std::sqrt(shortest_r * shortest_r * shortest_r / mu_m3ps2_) / kSamplesPerOrbit;
 }
 
 // Functions 0 .. n-1: |r_k|^2 - R^2 (an impact when it falls to 0 along the way); n .. 2n-1, when
@@ -187,19 +190,16 @@ std::vector<ClosestApproach> TwoBodyMotion::advance(double t_out_s, int primary,
   std::vector<ClosestApproach> events;
   if (t_out_s == t_s_) return events;
   const double direction = t_out_s > t_s_ ? 1.0 : -1.0;
-  const double interval = sample_interval_s();
-  const double span = std::abs(t_out_s - t_s_);
-  if (span / interval > static_cast<double>(max_samples)) {
-    throw PropagationError("two-body propagation from t = " + format_double(t_s_) + " s to " +
-                           format_double(t_out_s) + " s needs more than " + std::to_string(max_samples) +
-                           " samples of " + format_double(interval) + " s");
-  }
-  const long count = std::max(1L, static_cast<long>(std::ceil(span / interval)));
   const int n = static_cast<int>(objects_.size());
   Sample from = sample_at(t_s_, primary);
-  for (long j = 1; j <= count; ++j) {
-    const double t =
-        j == count ? t_out_s : t_s_ + direction * span * static_cast<double>(j) / static_cast<double>(count);
+  for (long taken = 0; from.t_s != t_out_s; ++taken) {
+    if (taken == max_samples) {
+      throw PropagationError("two-body propagation from t = " + format_double(t_s_) + " s to " +
+                             format_double(t_out_s) + " s needs more than " + std::to_string(max_samples) +
+                             " samples (stopped at t = " + format_double(from.t_s) + " s)");
+    }
+    const double interval = sample_interval_s(from.states);
+    const double t = std::abs(t_out_s - from.t_s) <= interval ? t_out_s : from.t_s + direction * interval;
     Sample to = sample_at(t, primary);
     ++samples_;
     std::vector<std::pair<double, int>> roots;

@@ -51,7 +51,7 @@ class TwoBodyMotion {
   double refine(int i, int primary, double t_a, double g_a, double t_b, double g_b) const;
   void scan(const Sample& a, const Sample& b, int primary, int depth,
             std::vector<std::pair<double, int>>* roots);
-  double sample_interval_s() const;
+  double sample_interval_s(const std::vector<CartesianState>& states) const;
 
   std::vector<Anchored> objects_;
   std::vector<CartesianState> states_;
