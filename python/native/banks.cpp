@@ -195,7 +195,15 @@ void bind_banks(py::module_& m) {
         o.hbr_m = hbr_m;
         o.fuel_mps = fuel_mps;
         std::vector<Scenario> s;
-        for (const std::string& p : paths_from(paths)) s.push_back(scenario_from_cdm(read_cdm_file(p), o));
+        for (const std::string& p : paths_from(paths)) {
+          const Cdm cdm = read_cdm_file(p);
+          s.push_back(scenario_from_cdm(cdm, o));
+          // What `cambench import` says on stderr: written as given, but not silently.
+          for (const std::string& note : cdm_covariance_notes(cdm)) {
+            const std::string message = p + ": " + note + "; written as given";
+            if (PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 1) != 0) throw py::error_already_set();
+          }
+        }
         return make_bank(std::move(s), "cdm");
       },
       py::arg("paths"), py::kw_only(), py::arg("lead_days") = 1.0, py::arg("force_model") = "j2",

@@ -3,6 +3,7 @@
 import glob
 import os
 import unittest
+import warnings
 
 import cambench
 from support import DATA, cli, folder
@@ -63,6 +64,28 @@ class BankTest(unittest.TestCase):
         else:  # a CDM without an HBR needs one given, in both
             with self.assertRaises(ValueError):
                 cambench.import_cdm(cdms)
+
+    def test_cdm_covariance_notes_are_warnings(self):
+        # CCSDS's CDMExample1 holds a velocity correlation of -1.44 (written as given, as the CLI says
+        # on stderr); a CDM without such a defect warns of nothing.
+        example = os.path.join(DATA, "cdm", "ccsds-examples", "CDMExample1.txt")
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            cambench.import_cdm(example, hbr_m=20.0)
+        messages = [str(w.message) for w in caught if issubclass(w.category, UserWarning)]
+        self.assertEqual(len(messages), 1, messages)
+        self.assertIn(example, messages[0])
+        self.assertIn("not positive semi-definite", messages[0])
+        self.assertIn("written as given", messages[0])
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            cambench.import_cdm(os.path.join(DATA, "cdm", "ccsds-examples", "AlfanoTestCase01.cdm"), hbr_m=20.0)
+        self.assertEqual([str(w.message) for w in caught], [])
+        # Warnings made errors stop the import with the message.
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            with self.assertRaisesRegex(UserWarning, "not positive semi-definite"):
+                cambench.import_cdm(example, hbr_m=20.0)
 
     def test_a_bank_that_does_not_parse_names_the_line(self):
         path = os.path.join(folder(), "bad.jsonl")
