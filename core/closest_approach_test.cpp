@@ -16,11 +16,14 @@ constexpr double kDay = 86400.0;
 const Constants& egm96() { return constants_by_name("egm96"); }
 double mu() { return egm96().mu_m3ps2; }
 
+// The distance at t between two objects carried by Kepler's solution through the elements.
+double kepler_distance_m(const CartesianState& a0, const CartesianState& b0, double t) {
+  return (kepler_propagate(a0, mu(), t).position_m - kepler_propagate(b0, mu(), t).position_m).norm();
+}
+
 // Time of minimum distance by brute force: a 1 s scan around the guess, then a 1 us scan around the best.
 double brute_force_tca(const CartesianState& a0, const CartesianState& b0, double guess) {
-  const auto distance = [&](double t) {
-    return (kepler_propagate(a0, mu(), t).position_m - kepler_propagate(b0, mu(), t).position_m).norm();
-  };
+  const auto distance = [&](double t) { return kepler_distance_m(a0, b0, t); };
   double best = guess;
   for (int k = -200; k <= 200; ++k) {
     if (distance(guess + k) < distance(best)) best = guess + k;
@@ -55,10 +58,6 @@ INSTANTIATE_TEST_SUITE_P(BothMethods, ClosestApproachTest,
                            return info.param == Method::kNumerical ? "Cvode" : "ClosedForm";
                          });
 
-double brute_force_miss_m(const CartesianState& a0, const CartesianState& b0, double t) {
-  return (kepler_propagate(a0, mu(), t).position_m - kepler_propagate(b0, mu(), t).position_m).norm();
-}
-
 TEST_P(ClosestApproachTest, PlantedConjunctionMatchesBruteForce) {
   const CartesianState p0 = elements_to_state({7.0e6, 0.001, 0.9, 0.2, 0.3, 0.4}, mu());
   const double tc = 31415.9;
@@ -72,7 +71,7 @@ TEST_P(ClosestApproachTest, PlantedConjunctionMatchesBruteForce) {
   EXPECT_NEAR(found[0].tca_s, tc, 1e-3);
   EXPECT_NEAR(found[0].miss_m, 300.0, 1.0);
   // The miss to the millimetre (CVODE) or to round-off (the closed form).
-  EXPECT_NEAR(found[0].miss_m, brute_force_miss_m(p0, d0, reference), analytic() ? 1e-5 : 1e-3);
+  EXPECT_NEAR(found[0].miss_m, kepler_distance_m(p0, d0, reference), analytic() ? 1e-5 : 1e-3);
   EXPECT_GT(found[0].relative_speed_mps, 1e4);
 }
 
@@ -94,7 +93,7 @@ TEST_P(ClosestApproachTest, SeveralDebrisAreFoundInTimeOrder) {
     const double reference = brute_force_tca(p0, d0, tc);
     EXPECT_NEAR(ca.tca_s, reference, tca_tolerance_s());
     EXPECT_NEAR(ca.miss_m, 50.0 * ca.object, 1.0);
-    EXPECT_NEAR(ca.miss_m, brute_force_miss_m(p0, d0, reference), analytic() ? 1e-5 : 1e-3);
+    EXPECT_NEAR(ca.miss_m, kepler_distance_m(p0, d0, reference), analytic() ? 1e-5 : 1e-3);
   }
 }
 
@@ -149,9 +148,7 @@ TEST_P(ClosestApproachTest, EventsAfterABurn) {
   const CartesianState p_maneuvered0 = kepler_propagate(p_burn, mu(), -30000.0);
   const double reference = brute_force_tca(p_maneuvered0, d0, tc);
   EXPECT_NEAR(hit->tca_s, reference, tca_tolerance_s());
-  const double expected_miss = (kepler_propagate(p_maneuvered0, mu(), reference).position_m -
-                                kepler_propagate(d0, mu(), reference).position_m)
-                                   .norm();
+  const double expected_miss = kepler_distance_m(p_maneuvered0, d0, reference);
   EXPECT_NEAR(hit->miss_m, expected_miss, analytic() ? 1e-5 : 0.5);
   EXPECT_GT(hit->miss_m, 100.0);  // 0.1 m/s along-track 10,000 s earlier moves the protected object away
 }

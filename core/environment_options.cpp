@@ -61,19 +61,27 @@ OptionKey threshold_key(const char* name, RewardComponent c) {
           [=](const EnvironmentOptions& o) { return format_double(o.thresholds.values[i]); }};
 }
 
+// A key that takes one of two names, each standing for a value of the field.
+template <typename T>
+OptionKey choice_key(const char* name, T EnvironmentOptions::*field, const char* first, T first_value,
+                     const char* second, T second_value) {
+  return {name,
+          [=](EnvironmentOptions& o, std::string_view v) {
+            if (v == first)
+              o.*field = first_value;
+            else if (v == second)
+              o.*field = second_value;
+            else
+              throw std::invalid_argument(std::string(name) + ": expected " + first + " or " + second +
+                                          ", got " + quoted_value(v));
+          },
+          [=](const EnvironmentOptions& o) { return std::string(o.*field == first_value ? first : second); }};
+}
+
 const std::vector<OptionKey>& option_keys() {
   using O = EnvironmentOptions;
   static const std::vector<OptionKey> keys = {
-      {"dv_frame",
-       [](O& o, std::string_view v) {
-         if (v == "rtn")
-           o.dv_frame = O::DvFrame::kRtn;
-         else if (v == "inertial")
-           o.dv_frame = O::DvFrame::kInertial;
-         else
-           throw std::invalid_argument("dv_frame: expected rtn or inertial, got " + quoted_value(v));
-       },
-       [](const O& o) { return std::string(o.dv_frame == O::DvFrame::kRtn ? "rtn" : "inertial"); }},
+      choice_key("dv_frame", &O::dv_frame, "rtn", O::DvFrame::kRtn, "inertial", O::DvFrame::kInertial),
       {"pc_method", [](O& o, std::string_view v) { o.pc.method = pc_method_by_name(v); },
        [](const O& o) { return std::string(to_string(o.pc.method)); }},
       {"sigma_protected_m",
@@ -94,16 +102,7 @@ const std::vector<OptionKey>& option_keys() {
       number_key("base_step_s", &O::base_step_s),
       number_key("screening_distance_m", &O::screening_distance_m),
       number_key("end_margin_s", &O::end_margin_s),
-      {"obs",
-       [](O& o, std::string_view v) {
-         if (v == "relative")
-           o.features = O::FeatureSet::kRelative;
-         else if (v == "raw")
-           o.features = O::FeatureSet::kRaw;
-         else
-           throw std::invalid_argument("obs: expected relative or raw, got " + quoted_value(v));
-       },
-       [](const O& o) { return std::string(o.features == O::FeatureSet::kRelative ? "relative" : "raw"); }},
+      choice_key("obs", &O::features, "relative", O::FeatureSet::kRelative, "raw", O::FeatureSet::kRaw),
       {"feature_slots",
        [](O& o, std::string_view v) {
          o.feature_slots = static_cast<int>(parse_integer(v, "feature_slots"));
@@ -138,18 +137,8 @@ const std::vector<OptionKey>& option_keys() {
        }},
       number_key("rtol", &O::rtol),
       number_key("prediction_rtol", &O::prediction_rtol),
-      {"two_body",
-       [](O& o, std::string_view v) {
-         if (v == "closed-form")
-           o.two_body = PropagatorOptions::Method::kAutomatic;
-         else if (v == "cvode")
-           o.two_body = PropagatorOptions::Method::kNumerical;
-         else
-           throw std::invalid_argument("two_body: expected closed-form or cvode, got " + quoted_value(v));
-       },
-       [](const O& o) {
-         return std::string(o.two_body == PropagatorOptions::Method::kAutomatic ? "closed-form" : "cvode");
-       }},
+      choice_key("two_body", &O::two_body, "closed-form", PropagatorOptions::Method::kAutomatic, "cvode",
+                 PropagatorOptions::Method::kNumerical),
   };
   return keys;
 }

@@ -33,11 +33,11 @@ TwoBodyMotion::TwoBodyMotion(const std::vector<CartesianState>& states, double t
       surface_radius_m_(surface_radius_m),
       detect_surface_impact_(detect_surface_impact) {
   objects_.reserve(states.size());
-  for (const CartesianState& s : states) {
-    const KeplerOrbit orbit(s, mu_m3ps2);
-    objects_.push_back(
-        {orbit, t_s, orbit.semi_major_axis_m() * (1.0 - orbit.eccentricity()) <= surface_radius_m});
-  }
+  for (const CartesianState& s : states) objects_.push_back(anchored(KeplerOrbit(s, mu_m3ps2), t_s));
+}
+
+TwoBodyMotion::Anchored TwoBodyMotion::anchored(const KeplerOrbit& orbit, double t0_s) const {
+  return {orbit, t0_s, orbit.semi_major_axis_m() * (1.0 - orbit.eccentricity()) <= surface_radius_m_};
 }
 
 void TwoBodyMotion::apply_burn(int object, const Vec3& dv_inertial_mps) {
@@ -52,8 +52,7 @@ void TwoBodyMotion::apply_burn(int object, const Vec3& dv_inertial_mps) {
     }
   }();
   s = after;
-  objects_[static_cast<std::size_t>(object)] = {
-      orbit, t_s_, orbit.semi_major_axis_m() * (1.0 - orbit.eccentricity()) <= surface_radius_m_};
+  objects_[static_cast<std::size_t>(object)] = anchored(orbit, t_s_);
 }
 
 CartesianState TwoBodyMotion::state_at(int object, double t_s) const {

@@ -23,7 +23,6 @@ class TwoBodyMotion {
   // A burn now: the object's orbit starts again from its new state.
   void apply_burn(int object, const Vec3& dv_inertial_mps);
 
-  double time_s() const { return t_s_; }
   const std::vector<CartesianState>& states() const { return states_; }
   long samples() const { return samples_; }
   long evaluations() const { return evaluations_; }
@@ -41,6 +40,7 @@ class TwoBodyMotion {
     std::vector<double> g, g_dot;
   };
 
+  Anchored anchored(const KeplerOrbit& orbit, double t0_s) const;  // an orbit starting at t0_s
   CartesianState state_at(int object, double t_s) const;
   Sample sample_at(double t_s, int primary) const;
   int switching_count(int primary) const;
