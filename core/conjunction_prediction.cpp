@@ -90,28 +90,34 @@ std::vector<PredictedConjunction> ConjunctionPredictor::predict(double time_s,
   for (const ObservedObject& d : debris) states.push_back(d.state);
   Propagator propagator(model_, time_s, std::move(states), options_);
   propagator.watch_closest_approaches(0);
-  // The closest of each debris' approaches ahead.
+  // The closest of each debris' approaches ahead; what follows from it (covariances, Pc) only once a
+  // debris' closest is known: approaches often come closer orbit after orbit towards the conjunction.
   for (const ClosestApproach& ca : propagator.propagate_to(horizon, Propagator::Landing::kInterpolated)) {
     PredictedConjunction& p = out[static_cast<std::size_t>(ca.object - 1)];
     if (p.found && p.miss_m <= ca.miss_m) continue;
     p.found = true;
     p.tca_s = ca.tca_s;
     p.miss_m = ca.miss_m;
-    const Mat3 rtn = rtn_basis(ca.primary.position_m, ca.primary.velocity_mps);
-    p.miss_rtn_m = rtn.transpose() * (ca.secondary.position_m - ca.primary.position_m);
-    p.relative_velocity_rtn_mps = rtn.transpose() * (ca.secondary.velocity_mps - ca.primary.velocity_mps);
-    const ObservedObject& d = debris[static_cast<std::size_t>(ca.object - 1)];
     p.protected_at_tca = ca.primary;
     p.debris_at_tca = ca.secondary;
+  }
+  for (PredictedConjunction& p : out) {
+    if (!p.found) continue;
+    const CartesianState& primary = p.protected_at_tca;
+    const CartesianState& secondary = p.debris_at_tca;
+    const Mat3 rtn = rtn_basis(primary.position_m, primary.velocity_mps);
+    p.miss_rtn_m = rtn.transpose() * (secondary.position_m - primary.position_m);
+    p.relative_velocity_rtn_mps = rtn.transpose() * (secondary.velocity_mps - primary.velocity_mps);
+    const ObservedObject& d = debris[static_cast<std::size_t>(p.debris)];
     // What is uncertain now, carried to the TCA: a velocity error of 0.5 m/s is kilometres a few
     // hours on. The two-body STM (by differences of the analytic solution) maps the errors well
     // enough for this over a day and costs microseconds, where variational equations would triple the
     // prediction's cost.
-    p.cov_protected_m2 = covariance_at(protected_object, ca.tca_s - time_s);
-    p.cov_debris_m2 = covariance_at(d, ca.tca_s - time_s);
+    p.cov_protected_m2 = covariance_at(protected_object, p.tca_s - time_s);
+    p.cov_debris_m2 = covariance_at(d, p.tca_s - time_s);
     p.radius_protected_m = protected_object.radius_m;
     p.radius_debris_m = d.radius_m;
-    p.hbr_m = hbr_m[static_cast<std::size_t>(ca.object - 1)];
+    p.hbr_m = hbr_m[static_cast<std::size_t>(p.debris)];
     p.pc = score(p.protected_at_tca, p.cov_protected_m2, p.radius_protected_m, p.debris_at_tca,
                  p.cov_debris_m2, p.radius_debris_m, p.hbr_m, &p.pc_status);
   }
