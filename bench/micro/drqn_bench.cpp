@@ -71,6 +71,42 @@ BENCHMARK(BM_DrqnTrainStep)
     ->Args({100, 32, 0})
     ->Unit(benchmark::kMillisecond);
 
+// The same step with its batch in slices (drqn's `slices`) on one or more threads (train --threads).
+// Wall time: the calling thread waits while the workers compute.
+void BM_DrqnTrainStepSliced(benchmark::State& state) {
+  const int batch = static_cast<int>(state.range(0));
+  const int slices = static_cast<int>(state.range(1));
+  const int threads = static_cast<int>(state.range(2));
+  constexpr int kSteps = 32;
+  auto online = drqn::LstmQParameters<float>::initial(kInputs, kHidden, kDiscreteActionCount, 1);
+  auto target = drqn::LstmQParameters<float>::initial(kInputs, kHidden, kDiscreteActionCount, 2);
+  auto grads = drqn::LstmQParameters<float>::zeros(kInputs, kHidden, kDiscreteActionCount);
+  drqn::Adam<float> adam(online, {});
+  const drqn::SequenceBatch<float> b = random_batch(batch, kSteps);
+  const drqn::TdOptions td;
+  drqn::SlicedTdWorkspace<float> workspace;
+  for (auto _ : state) {
+    grads.set_zero();
+    const drqn::TdResult r =
+        drqn::td_loss_and_gradient_sliced(online, target, b, td, slices, threads, &grads, &workspace);
+    drqn::clip_gradient_norm(10.0, &grads);
+    adam.step(grads, &online);
+    drqn::soft_update(online, 0.1, &target);
+    benchmark::DoNotOptimize(r.loss);
+  }
+  state.SetItemsProcessed(state.iterations() * batch * kSteps);
+}
+BENCHMARK(BM_DrqnTrainStepSliced)
+    ->ArgNames({"batch", "slices", "threads"})
+    ->Args({64, 1, 1})
+    ->Args({64, 2, 1})
+    ->Args({64, 2, 2})
+    ->Args({100, 1, 1})
+    ->Args({100, 2, 2})
+    ->Args({100, 4, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 // A greedy decision of a loaded model: one LSTM step and the head, argmax.
 void BM_DrqnAct(benchmark::State& state) {
   const auto p = drqn::LstmQParameters<float>::initial(kInputs, kHidden, kDiscreteActionCount, 4);

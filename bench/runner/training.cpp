@@ -49,6 +49,7 @@ struct Shared {
   const EnvironmentOptions& environment;
   std::string bank_hash;
   std::vector<Scenario> eval_bank;  // empty: no evaluation
+  int learning_threads = 1;         // each trainer's, for its learning step's slices
 };
 
 // A CSV written row by row as NAME.partial and renamed when complete.
@@ -132,6 +133,7 @@ std::string provenance_text(const Shared& s, const Job& job) {
 std::vector<DrqnEpisodeRecord> train_one(const Shared& s, const Job& job, Progress* progress,
                                          std::mutex* progress_mutex, long* progress_done) {
   DrqnTrainer trainer(s.bank, s.environment, job.options, job.seed, s.o.episodes);
+  trainer.set_threads(s.learning_threads);
   const std::string provenance = provenance_text(s, job);
   PartialCsv csv(job.dir() / "training.csv", drqn_training_header());
   std::optional<PartialCsv> eval, actions;
@@ -376,6 +378,9 @@ TrainReport run_training(const TrainOptions& o) {
   const std::vector<Scenario> bank = parse_bank(bank_bytes, o.bank_path);
   if (bank.empty()) throw UsageError("--bank: " + o.bank_path + " holds no scenario");
   Shared shared{o, bank, environment, hex64(fnv1a64(bank_bytes)), {}};
+  // The threads that the jobs running at once leave over go to each one's learning step.
+  shared.learning_threads = std::max(1, o.threads / static_cast<int>(std::min<std::size_t>(
+                                                        static_cast<std::size_t>(o.threads), jobs.size())));
   if (!o.eval_bank_path.empty()) {
     shared.eval_bank = read_bank(o.path(o.eval_bank_path).string());
     if (shared.eval_bank.empty()) throw UsageError("--eval-bank: " + o.eval_bank_path + " holds no scenario");

@@ -44,6 +44,10 @@ std::vector<PolicyParameter> DrqnOptions::parameters() {
       {"q_max", T::kString, "none",
        "none, or a number: the TD target bootstraps from min(max Q_target, q_max) (scaled reward; 0 bounds a "
        "penalty-only reward)"},
+      {"slices", T::kInteger, "1",
+       "a learning step's batch in this many slices, one thread each (train --threads); the result depends "
+       "on "
+       "it, never on the threads"},
   };
 }
 
@@ -78,6 +82,7 @@ nlohmann::json drqn::hyperparameters_json(const DrqnOptions& o) {
   // Written only when set, so that a model trained without a bound has the bytes it had before the
   // option existed.
   if (o.q_max) j["q_max"] = *o.q_max;
+  if (o.slices != 1) j["slices"] = o.slices;
   return j;
 }
 
@@ -87,6 +92,7 @@ namespace {
 constexpr int kMaxHidden = 4096;
 constexpr int kMaxSequence = 100000;   // batch, unroll, burn_in
 constexpr int kMaxCount = 1000000000;  // replay, train_every, learning_starts
+constexpr int kMaxSlices = 256;
 
 // A parameter of two values: false for `off`, true for `on`; anything else is an error naming both.
 bool choice(const PolicyConfig& c, const char* name, const char* off, const char* on) {
@@ -153,6 +159,7 @@ DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
   o.actions = parse_action_set(c.string("actions"), "drqn: parameter 'actions'");
   o.q_init = number_or(c, "q_init", "uniform");
   o.q_max = number_or(c, "q_max", "none");
+  o.slices = bounded(c, "slices", 1, kMaxSlices);
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("drqn: " + error);
   return o;
@@ -187,6 +194,11 @@ bool DrqnOptions::IsValid(std::string* error) const {
     return fail("learning_starts" + range(1, kMaxCount));
   if (q_init && !(std::abs(*q_init) <= 1e6)) return fail("q_init must be uniform or in [-1e6, 1e6]");
   if (q_max && !(std::abs(*q_max) <= 1e6)) return fail("q_max must be none or in [-1e6, 1e6]");
+  if (slices < 1 || slices > kMaxSlices) return fail("slices" + range(1, kMaxSlices));
+  if (batch > 0 && slices > batch) {
+    return fail("slices must be at most the batch (" + std::to_string(batch) + " sequences), got " +
+                std::to_string(slices));
+  }
   return true;
 }
 

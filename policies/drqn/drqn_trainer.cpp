@@ -78,7 +78,8 @@ struct DrqnTrainer::Impl {
   LstmQParameters<float> grads;
   drqn::Adam<float> adam;
   drqn::TdOptions td;  // the TD loss's options, made once from `options`
-  drqn::TdWorkspace<float> workspace;
+  drqn::SlicedTdWorkspace<float> workspace;
+  int threads = 1;  // for the learning step's slices; changes no result
   drqn::EpisodeReplay replay;
   Random replay_random;
   std::vector<std::size_t> order;
@@ -132,7 +133,8 @@ struct DrqnTrainer::Impl {
     const drqn::SequenceBatch<float> b = replay.sample(options.batch, options.unroll, options.burn_in,
                                                        options.stored_state, options.hidden, replay_random);
     grads.set_zero();
-    const drqn::TdResult r = drqn::td_loss_and_gradient(online, target, b, td, &grads, &workspace);
+    const drqn::TdResult r =
+        drqn::td_loss_and_gradient_sliced(online, target, b, td, options.slices, threads, &grads, &workspace);
     drqn::clip_gradient_norm(options.max_grad_norm, &grads);
     adam.step(grads, &online);
     drqn::soft_update(online, options.tau, &target);
@@ -160,6 +162,11 @@ DrqnTrainer::~DrqnTrainer() = default;
 
 int DrqnTrainer::episodes_done() const { return impl_->done; }
 const DrqnOptions& DrqnTrainer::options() const { return impl_->options; }
+
+void DrqnTrainer::set_threads(int threads) {
+  if (threads < 1) throw std::invalid_argument("drqn training: threads must be at least 1");
+  impl_->threads = threads;
+}
 
 namespace {
 

@@ -87,6 +87,16 @@ void LstmQParameters<Scalar>::set_zero() {
 }
 
 template <typename Scalar>
+void LstmQParameters<Scalar>::add(const LstmQParameters& other) {
+  weight_ih += other.weight_ih;
+  weight_hh += other.weight_hh;
+  bias_ih += other.bias_ih;
+  bias_hh += other.bias_hh;
+  head_weight += other.head_weight;
+  head_bias += other.head_bias;
+}
+
+template <typename Scalar>
 void lstm_forward(const LstmQParameters<Scalar>& p, const MatrixX<Scalar>& inputs, int steps,
                   const LstmState<Scalar>& initial, LstmTrace<Scalar>* trace) {
   const Eigen::Index hidden = p.hidden_size();

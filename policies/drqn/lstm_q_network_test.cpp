@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "cambench/core/random.h"
 #include "cambench/drqn/td_learning.h"
@@ -120,6 +122,132 @@ TEST_P(TdGradientTest, EveryParameterMatchesFiniteDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PlainAndDoubleDqn, TdGradientTest, ::testing::Bool());
+
+double largest_difference(LstmQParameters<double> a, LstmQParameters<double> b) {
+  double worst = 0.0;
+  auto av = a.views();
+  auto bv = b.views();
+  for (std::size_t k = 0; k < av.size(); ++k) {
+    const Eigen::Map<const MatrixX<double>> x(av[k].data, av[k].rows, av[k].cols);
+    const Eigen::Map<const MatrixX<double>> y(bv[k].data, bv[k].rows, bv[k].cols);
+    worst = std::max(worst, (x - y).norm() / std::max(1e-300, y.norm()));
+  }
+  return worst;
+}
+
+SequenceBatch<float> as_float(const SequenceBatch<double>& b) {
+  SequenceBatch<float> f;
+  f.batch = b.batch;
+  f.steps = b.steps;
+  f.burn_in = b.burn_in;
+  f.initial = {b.initial.h.cast<float>(), b.initial.c.cast<float>()};
+  f.burn_in_inputs = b.burn_in_inputs.cast<float>();
+  f.burn_in_valid = b.burn_in_valid;
+  f.inputs = b.inputs.cast<float>();
+  f.actions = b.actions;
+  f.rewards.assign(b.rewards.begin(), b.rewards.end());
+  f.terminal = b.terminal;
+  f.valid = b.valid;
+  return f;
+}
+
+bool same_bits(LstmQParameters<double> a, LstmQParameters<double> b) {
+  auto av = a.views();
+  auto bv = b.views();
+  for (std::size_t k = 0; k < av.size(); ++k) {
+    const auto n = static_cast<std::size_t>(av[k].rows * av[k].cols);
+    if (!std::equal(av[k].data, av[k].data + n, bv[k].data)) return false;
+  }
+  return true;
+}
+
+// A learning step cut into slices of sequences (for threads): the slices' gradients and losses add
+// up to the whole batch's (to rounding), one slice is the whole batch bit for bit, and the thread
+// count changes no bit. Sequence 4 is all padding, so that one slice of five has nothing to learn.
+TEST_P(TdGradientTest, SlicedBatchesAddUpToTheWholeBatch) {
+  const LstmQParameters<double> online = random_parameters(1);
+  const LstmQParameters<double> target = random_parameters(2);
+  SequenceBatch<double> batch = random_batch(5, 6, 2, 3);
+  for (int t = 0; t < batch.steps; ++t) batch.valid[static_cast<std::size_t>(t * batch.batch + 4)] = 0;
+  TdOptions options;
+  options.double_dqn = GetParam();
+  options.huber_delta = 1.5;
+  LstmQParameters<double> whole = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
+  const TdResult expected = td_loss_and_gradient(online, target, batch, options, &whole);
+  ASSERT_EQ(expected.transitions, 5 * 6 - 1 - 6);
+  for (int slices : {1, 2, 3, 5}) {
+    LstmQParameters<double> one_thread = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
+    SlicedTdWorkspace<double> workspace;
+    const TdResult r =
+        td_loss_and_gradient_sliced(online, target, batch, options, slices, 1, &one_thread, &workspace);
+    EXPECT_EQ(r.transitions, expected.transitions) << slices;
+    EXPECT_NEAR(r.loss, expected.loss, 1e-14) << slices;
+    EXPECT_LT(largest_difference(one_thread, whole), 1e-14) << slices;
+    if (slices == 1) {
+      EXPECT_EQ(r.loss, expected.loss);
+      EXPECT_TRUE(same_bits(one_thread, whole));
+    }
+    for (int threads : {2, 3, 8}) {
+      LstmQParameters<double> threaded = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
+      // The workspace of the one-thread step is reused: what it kept must change nothing.
+      const TdResult t =
+          td_loss_and_gradient_sliced(online, target, batch, options, slices, threads, &threaded, &workspace);
+      EXPECT_EQ(t.loss, r.loss) << slices << " slices, " << threads << " threads";
+      EXPECT_TRUE(same_bits(threaded, one_thread)) << slices << " slices, " << threads << " threads";
+    }
+  }
+  // In float (what training uses) the slices differ from the whole batch by rounding alone.
+  const SequenceBatch<float> batch_f = as_float(batch);
+  const LstmQParameters<float> online_f = online.cast<float>(), target_f = target.cast<float>();
+  LstmQParameters<float> whole_f = LstmQParameters<float>::zeros(kInput, kHidden, kActions);
+  LstmQParameters<float> sliced_f = whole_f;
+  td_loss_and_gradient(online_f, target_f, batch_f, options, &whole_f);
+  td_loss_and_gradient_sliced(online_f, target_f, batch_f, options, 3, 2, &sliced_f);
+  const double float_difference = largest_difference(sliced_f.cast<double>(), whole_f.cast<double>());
+  EXPECT_LT(float_difference, 1e-5);
+  EXPECT_LT(largest_difference(whole_f.cast<double>(), whole), 1e-5);  // float against double
+  ::testing::Test::RecordProperty("float_slices_relative_difference", ::testing::PrintToString(float_difference));
+  LstmQParameters<double> grads = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
+  EXPECT_THROW(td_loss_and_gradient_sliced(online, target, batch, options, 0, 1, &grads),
+               std::invalid_argument);
+  EXPECT_THROW(td_loss_and_gradient_sliced(online, target, batch, options, 6, 1, &grads),
+               std::invalid_argument);
+}
+
+// A slice is its sequences' columns of every step, and their entries, in order.
+TEST(SequenceSliceTest, KeepsTheColumnsOfItsSequences) {
+  const SequenceBatch<double> b = random_batch(5, 6, 2, 3);
+  SequenceBatch<double> s;
+  sequence_slice(b, 1, 3, &s);
+  ASSERT_EQ(s.batch, 3);
+  EXPECT_EQ(s.steps, b.steps);
+  EXPECT_EQ(s.burn_in, b.burn_in);
+  for (int t = 0; t <= b.steps; ++t) {
+    for (int j = 0; j < 3; ++j) EXPECT_EQ(s.inputs.col(t * 3 + j), b.inputs.col(t * 5 + 1 + j));
+  }
+  for (int k = 0; k < b.burn_in; ++k) {
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_EQ(s.burn_in_inputs.col(k * 3 + j), b.burn_in_inputs.col(k * 5 + 1 + j));
+      EXPECT_EQ(s.burn_in_valid[static_cast<std::size_t>(k * 3 + j)],
+                b.burn_in_valid[static_cast<std::size_t>(k * 5 + 1 + j)]);
+    }
+  }
+  for (int t = 0; t < b.steps; ++t) {
+    for (int j = 0; j < 3; ++j) {
+      const auto a = static_cast<std::size_t>(t * 3 + j);
+      const auto o = static_cast<std::size_t>(t * 5 + 1 + j);
+      EXPECT_EQ(s.actions[a], b.actions[o]);
+      EXPECT_EQ(s.rewards[a], b.rewards[o]);
+      EXPECT_EQ(s.terminal[a], b.terminal[o]);
+      EXPECT_EQ(s.valid[a], b.valid[o]);
+    }
+  }
+  EXPECT_EQ(s.initial.h, b.initial.h.middleCols(1, 3));
+  EXPECT_EQ(s.initial.c, b.initial.c.middleCols(1, 3));
+  EXPECT_THROW(sequence_slice(b, 3, 3, &s), std::invalid_argument);
+  EXPECT_THROW(sequence_slice(b, -1, 2, &s), std::invalid_argument);
+  EXPECT_THROW(sequence_slice(b, 0, 0, &s), std::invalid_argument);
+}
 
 // R2D2's value rescaling: h is odd, increasing and inverted by value_unrescale; on terminal
 // transitions the rescaled loss is the plain loss on rewards h(r); the gradient matches finite

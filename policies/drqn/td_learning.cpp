@@ -8,6 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "cambench/core/parallel.h"
 
 namespace cambench::drqn {
 
@@ -96,7 +100,7 @@ double selected_q(const LstmQParameters<Scalar>& p, const LstmTrace<Scalar>& tra
 // its derivative with respect to each of those Q-values.
 template <typename Scalar>
 double huber_loss(const LstmQParameters<Scalar>& online, const LstmTrace<Scalar>& trace, const Targets& t,
-                  double kappa, VectorX<Scalar>* d_q) {
+                  double kappa, int normaliser, VectorX<Scalar>* d_q) {
   double loss = 0.0;
   for (std::size_t k = 0; k < t.actions.size(); ++k) {
     const int a = t.actions[k];
@@ -106,9 +110,58 @@ double huber_loss(const LstmQParameters<Scalar>& online, const LstmTrace<Scalar>
     loss += abs_delta <= kappa ? 0.5 * delta * delta : kappa * (abs_delta - 0.5 * kappa);
     if (d_q)
       (*d_q)[static_cast<Eigen::Index>(k)] =
-          static_cast<Scalar>(std::clamp(delta, -kappa, kappa) / t.transitions);
+          static_cast<Scalar>(std::clamp(delta, -kappa, kappa) / normaliser);
   }
-  return loss / t.transitions;
+  return loss / normaliser;
+}
+
+// td_loss_and_gradient with the mean taken over `normaliser` transitions (0: the batch's own), so that
+// slices of one batch add up to the whole batch's loss and gradient.
+template <typename Scalar>
+TdResult loss_and_gradient(const LstmQParameters<Scalar>& online, const LstmQParameters<Scalar>& target,
+                           const SequenceBatch<Scalar>& batch, const TdOptions& options, int normaliser,
+                           LstmQParameters<Scalar>* grads, TdWorkspace<Scalar>& w) {
+  const Eigen::Index n = static_cast<Eigen::Index>(batch.steps) * batch.batch;
+  const LstmTrace<Scalar>& trace = w.online;
+  lstm_forward(online, batch.inputs, batch.steps + 1, burned_in_state(online, batch), &w.online);
+  const Targets t = td_targets(online, target, batch, options, &w);
+  TdResult result;
+  result.transitions = t.transitions;
+  if (t.transitions == 0) return result;
+  VectorX<Scalar> d_q = VectorX<Scalar>::Zero(n);
+  result.loss =
+      huber_loss(online, trace, t, options.huber_delta, normaliser > 0 ? normaliser : t.transitions, &d_q);
+  w.d_outputs.resize(online.hidden_size(), n + batch.batch);
+  w.d_outputs.rightCols(batch.batch).setZero();  // the bootstrap step has no loss
+  head_backward_selected<Scalar>(online, trace.h.middleCols(batch.batch, n), t.actions, d_q, grads,
+                                 &w.d_outputs);
+  lstm_backward(online, batch.inputs, trace, w.d_outputs, grads);
+  return result;
+}
+
+// The columns of sequences [first, first + count) of every step block of a batch-major matrix (into
+// `out`, whose memory is reused when the size is the same).
+template <typename Scalar>
+void sequence_columns(const MatrixX<Scalar>& m, int batch, int first, int count, MatrixX<Scalar>* out) {
+  const Eigen::Index blocks = m.cols() / batch;
+  out->resize(m.rows(), blocks * count);
+  for (Eigen::Index k = 0; k < blocks; ++k)
+    out->middleCols(k * count, count) = m.middleCols(k * batch + first, count);
+}
+
+template <typename T>
+void sequence_entries(const std::vector<T>& v, int batch, int first, int count, std::vector<T>* out) {
+  out->clear();
+  for (std::size_t k = 0; k < v.size(); k += static_cast<std::size_t>(batch)) {
+    out->insert(out->end(), v.begin() + static_cast<std::ptrdiff_t>(k) + first,
+                v.begin() + static_cast<std::ptrdiff_t>(k) + first + count);
+  }
+}
+
+template <typename Scalar>
+bool same_shape(const LstmQParameters<Scalar>& a, const LstmQParameters<Scalar>& b) {
+  return a.input_size() == b.input_size() && a.hidden_size() == b.hidden_size() &&
+         a.action_count() == b.action_count();
 }
 
 }  // namespace
@@ -129,23 +182,76 @@ template <typename Scalar>
 TdResult td_loss_and_gradient(const LstmQParameters<Scalar>& online, const LstmQParameters<Scalar>& target,
                               const SequenceBatch<Scalar>& batch, const TdOptions& options,
                               LstmQParameters<Scalar>* grads, TdWorkspace<Scalar>* workspace) {
-  const Eigen::Index n = static_cast<Eigen::Index>(batch.steps) * batch.batch;
   TdWorkspace<Scalar> local;
-  TdWorkspace<Scalar>& w = workspace ? *workspace : local;
-  const LstmTrace<Scalar>& trace = w.online;
-  lstm_forward(online, batch.inputs, batch.steps + 1, burned_in_state(online, batch), &w.online);
-  const Targets t = td_targets(online, target, batch, options, &w);
-  TdResult result;
-  result.transitions = t.transitions;
-  if (t.transitions == 0) return result;
-  VectorX<Scalar> d_q = VectorX<Scalar>::Zero(n);
-  result.loss = huber_loss(online, trace, t, options.huber_delta, &d_q);
-  w.d_outputs.resize(online.hidden_size(), n + batch.batch);
-  w.d_outputs.rightCols(batch.batch).setZero();  // the bootstrap step has no loss
-  head_backward_selected<Scalar>(online, trace.h.middleCols(batch.batch, n), t.actions, d_q, grads,
-                                 &w.d_outputs);
-  lstm_backward(online, batch.inputs, trace, w.d_outputs, grads);
-  return result;
+  return loss_and_gradient(online, target, batch, options, 0, grads, workspace ? *workspace : local);
+}
+
+template <typename Scalar>
+void sequence_slice(const SequenceBatch<Scalar>& b, int first, int count, SequenceBatch<Scalar>* s) {
+  if (first < 0 || count < 1 || first + count > b.batch) {
+    throw std::invalid_argument("sequence_slice: sequences " + std::to_string(first) + ".." +
+                                std::to_string(first + count - 1) + " are not in a batch of " +
+                                std::to_string(b.batch));
+  }
+  s->batch = count;
+  s->steps = b.steps;
+  s->burn_in = b.burn_in;
+  s->initial.h = b.initial.h.middleCols(first, count);
+  s->initial.c = b.initial.c.middleCols(first, count);
+  sequence_columns(b.burn_in_inputs, b.batch, first, count, &s->burn_in_inputs);
+  sequence_entries(b.burn_in_valid, b.batch, first, count, &s->burn_in_valid);
+  sequence_columns(b.inputs, b.batch, first, count, &s->inputs);
+  sequence_entries(b.actions, b.batch, first, count, &s->actions);
+  sequence_entries(b.rewards, b.batch, first, count, &s->rewards);
+  sequence_entries(b.terminal, b.batch, first, count, &s->terminal);
+  sequence_entries(b.valid, b.batch, first, count, &s->valid);
+}
+
+template <typename Scalar>
+TdResult td_loss_and_gradient_sliced(const LstmQParameters<Scalar>& online,
+                                     const LstmQParameters<Scalar>& target,
+                                     const SequenceBatch<Scalar>& batch, const TdOptions& options, int slices,
+                                     int threads, LstmQParameters<Scalar>* grads,
+                                     SlicedTdWorkspace<Scalar>* workspace) {
+  if (slices < 1 || slices > batch.batch) throw std::invalid_argument("td loss: slices must be in 1..batch");
+  SlicedTdWorkspace<Scalar> local;
+  SlicedTdWorkspace<Scalar>& w = workspace ? *workspace : local;
+  w.parts.resize(static_cast<std::size_t>(slices));
+  if (slices == 1) return loss_and_gradient(online, target, batch, options, 0, grads, w.parts[0].workspace);
+  int normaliser = 0;
+  for (char v : batch.valid) normaliser += v ? 1 : 0;
+  TdResult total;
+  if (normaliser == 0) return total;
+  // Slice k holds sequences [first_k, first_k + count_k): the first (B mod S) one sequence more.
+  const int base = batch.batch / slices;
+  const int extra = batch.batch % slices;
+  const auto work = [&](std::size_t k) {
+    const int index = static_cast<int>(k);
+    const int first = index * base + std::min(index, extra);
+    const int count = base + (index < extra ? 1 : 0);
+    auto& part = w.parts[k];
+    sequence_slice(batch, first, count, &part.batch);
+    if (same_shape(part.grads, online)) {
+      part.grads.set_zero();  // the memory of the last step (allocating it anew costs page faults)
+    } else {
+      part.grads =
+          LstmQParameters<Scalar>::zeros(online.input_size(), online.hidden_size(), online.action_count());
+    }
+    part.result =
+        loss_and_gradient(online, target, part.batch, options, normaliser, &part.grads, part.workspace);
+  };
+  if (threads <= 1) {
+    for (std::size_t k = 0; k < w.parts.size(); ++k) work(k);
+  } else {
+    parallel_for(w.parts.size(), std::min(threads, slices), work);
+  }
+  // In slice order, whatever thread computed which.
+  for (const auto& part : w.parts) {
+    grads->add(part.grads);
+    total.loss += part.result.loss;
+    total.transitions += part.result.transitions;
+  }
+  return total;
 }
 
 template <typename Scalar>
@@ -157,7 +263,7 @@ double td_loss(const LstmQParameters<Scalar>& online, const LstmQParameters<Scal
                burned_in_state(burn_in_online ? *burn_in_online : online, batch), &w.online);
   const Targets t = td_targets(online, target, batch, options, &w);
   if (t.transitions == 0) return 0.0;
-  return huber_loss<Scalar>(online, w.online, t, options.huber_delta, nullptr);
+  return huber_loss<Scalar>(online, w.online, t, options.huber_delta, t.transitions, nullptr);
 }
 
 template TdResult td_loss_and_gradient<float>(const LstmQParameters<float>&, const LstmQParameters<float>&,
@@ -166,6 +272,17 @@ template TdResult td_loss_and_gradient<float>(const LstmQParameters<float>&, con
 template TdResult td_loss_and_gradient<double>(const LstmQParameters<double>&, const LstmQParameters<double>&,
                                                const SequenceBatch<double>&, const TdOptions&,
                                                LstmQParameters<double>*, TdWorkspace<double>*);
+template TdResult td_loss_and_gradient_sliced<float>(const LstmQParameters<float>&,
+                                                     const LstmQParameters<float>&,
+                                                     const SequenceBatch<float>&, const TdOptions&, int, int,
+                                                     LstmQParameters<float>*, SlicedTdWorkspace<float>*);
+template TdResult td_loss_and_gradient_sliced<double>(const LstmQParameters<double>&,
+                                                      const LstmQParameters<double>&,
+                                                      const SequenceBatch<double>&, const TdOptions&, int,
+                                                      int, LstmQParameters<double>*,
+                                                      SlicedTdWorkspace<double>*);
+template void sequence_slice<float>(const SequenceBatch<float>&, int, int, SequenceBatch<float>*);
+template void sequence_slice<double>(const SequenceBatch<double>&, int, int, SequenceBatch<double>*);
 template double td_loss<float>(const LstmQParameters<float>&, const LstmQParameters<float>&,
                                const SequenceBatch<float>&, const TdOptions&, const LstmQParameters<float>*);
 template double td_loss<double>(const LstmQParameters<double>&, const LstmQParameters<double>&,

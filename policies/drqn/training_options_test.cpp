@@ -106,8 +106,10 @@ DrqnOptions small_options(const std::string& extra) {
   return DrqnOptions::from_config(c);
 }
 
-std::vector<DrqnEpisodeRecord> train(const std::string& extra, int episodes, std::string* model = nullptr) {
+std::vector<DrqnEpisodeRecord> train(const std::string& extra, int episodes, std::string* model = nullptr,
+                                     int threads = 1) {
   DrqnTrainer t(small_bank(), EnvironmentOptions::preset_by_name("paper"), small_options(extra), 4, episodes);
+  t.set_threads(threads);
   std::vector<DrqnEpisodeRecord> rows;
   for (int e = 0; e < episodes; ++e) rows.push_back(t.run_episode());
   if (model) *model = t.model_json("");
@@ -123,9 +125,9 @@ std::string weights_of(const std::string& model) {
 TEST(DrqnOptionsTest, EveryOptionTrainsDeterministicallyIsRecordedAndMatters) {
   std::string defaults;
   train("", 4, &defaults);
-  for (const char* extra : {",explore=factored", ",time_limit=bootstrap", ",prev_action=1",
-                            ",replay_unit=transitions,replay=1", ",q_init=-1", ",value_rescale=1",
-                            ",q_max=0"}) {
+  for (const char* extra :
+       {",explore=factored", ",time_limit=bootstrap", ",prev_action=1", ",replay_unit=transitions,replay=1",
+        ",q_init=-1", ",value_rescale=1", ",q_max=0", ",slices=2"}) {
     std::string model_a, model_b;
     const auto a = train(extra, 4, &model_a);
     const auto b = train(extra, 4, &model_b);
@@ -146,8 +148,36 @@ TEST(DrqnOptionsTest, EveryOptionTrainsDeterministicallyIsRecordedAndMatters) {
   EXPECT_THROW(small_options(",q_max=high"), std::invalid_argument);
   EXPECT_THROW(small_options(",q_max=1e9"), std::invalid_argument);
   EXPECT_THROW(small_options(",q_max=nan"), std::invalid_argument);
-  // Unset, q_max is not written: such a model has the bytes it had before the option existed.
+  EXPECT_THROW(small_options(",slices=0"), std::invalid_argument);
+  EXPECT_THROW(small_options(",slices=5"), std::invalid_argument);  // more slices than the batch's 4
+  EXPECT_THROW(small_options(",slices=300"), std::invalid_argument);
+  // Unset, q_max and slices are not written: such a model has the bytes it had before they existed.
   EXPECT_EQ(defaults.find("\"q_max\""), std::string::npos);
+  EXPECT_EQ(defaults.find("\"slices\""), std::string::npos);
+}
+
+// The learning step's threads change no bit of a training: the same rows and model file with one,
+// two or more threads than slices; and with the default one slice, threads are simply unused.
+TEST(DrqnOptionsTest, ThreadsChangeNoBitOfATraining) {
+  for (const char* extra : {",slices=2", ",slices=3", ""}) {
+    std::string one, two, eight;
+    const auto a = train(extra, 4, &one, 1);
+    const auto b = train(extra, 4, &two, 2);
+    train(extra, 4, &eight, 8);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].episode_return, b[k].episode_return) << extra;
+      // NaN before learning starts; every other loss the same bits.
+      EXPECT_TRUE(a[k].mean_loss == b[k].mean_loss ||
+                  (std::isnan(a[k].mean_loss) && std::isnan(b[k].mean_loss)))
+          << extra << " episode " << k;
+    }
+    EXPECT_GT(a.back().learning_steps, 0);
+    EXPECT_EQ(one, two) << extra;
+    EXPECT_EQ(one, eight) << extra;
+  }
+  DrqnTrainer t(small_bank(), EnvironmentOptions::preset_by_name("paper"), small_options(""), 4, 1);
+  EXPECT_THROW(t.set_threads(0), std::invalid_argument);
 }
 
 // q_init=Q: before any learning every action's Q-value is Q, whatever the input (the head's weights

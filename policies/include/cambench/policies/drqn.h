@@ -66,6 +66,11 @@ struct DrqnOptions {
   // q_max = 0 keeps the maximum over 625 estimates from lifting the targets above what any return can
   // be. Unset: no bound (the paper's).
   std::optional<double> q_max;
+  // A learning step's batch cut into this many slices of sequences whose gradients are computed apart
+  // (one thread each where the trainer has them) and added in slice order: results depend on it, in
+  // float rounding, and never on the thread count. 1: the whole batch at once (the arithmetic before
+  // the option existed).
+  int slices = 1;
 
   // The drqn policy's parameters besides `model`, in spec syntax (names as in `drqn(...)`).
   static std::vector<PolicyParameter> parameters();
@@ -109,6 +114,9 @@ class DrqnTrainer {
   DrqnEpisodeRecord run_episode();
   int episodes_done() const;
   const DrqnOptions& options() const;  // with batch resolved
+  // Threads for the slices of each learning step (DrqnOptions::slices; at most that many are used):
+  // they change how long training takes, never a bit of what it writes. Default 1.
+  void set_threads(int threads);
 
   // The model file (design §11) of the online network now: weights, hyperparameters, the feature
   // definition (every environment key) and `provenance` (a JSON object text) under "training".

@@ -12,7 +12,8 @@
 
 namespace cambench {
 
-// JobOptions::threads: sweep points trained at once (each is deterministic on its own); timings:
+// JobOptions::threads: sweep points and seeds trained at once (each is deterministic on its own); what
+// the jobs running at once leave over goes to each one's learning step (drqn's `slices`); timings:
 // training.csv's wall_s.
 struct TrainOptions : JobOptions {
   std::string policy = "drqn";  // a drqn spec with training parameters

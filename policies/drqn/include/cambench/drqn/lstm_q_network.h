@@ -57,6 +57,7 @@ struct LstmQParameters {
             head_weight.template cast<Other>(), head_bias.template cast<Other>()};
   }
   void set_zero();
+  void add(const LstmQParameters& other);  // element by element; the shapes must be the same
 };
 
 // The recurrent state of a batch: H x B each.

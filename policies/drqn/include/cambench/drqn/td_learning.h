@@ -70,6 +70,35 @@ TdResult td_loss_and_gradient(const LstmQParameters<Scalar>& online, const LstmQ
                               const SequenceBatch<Scalar>& batch, const TdOptions& options,
                               LstmQParameters<Scalar>* grads, TdWorkspace<Scalar>* workspace = nullptr);
 
+// Sequences [first, first + count) of `batch` as a batch of their own, into `slice` (its memory
+// reused). Throws std::invalid_argument for a range outside the batch.
+template <typename Scalar>
+void sequence_slice(const SequenceBatch<Scalar>& batch, int first, int count, SequenceBatch<Scalar>* slice);
+
+// The buffers of each slice of a sliced learning step.
+template <typename Scalar>
+struct SlicedTdWorkspace {
+  struct Part {
+    SequenceBatch<Scalar> batch;
+    TdWorkspace<Scalar> workspace;
+    LstmQParameters<Scalar> grads;
+    TdResult result;
+  };
+  std::vector<Part> parts;
+};
+
+// td_loss_and_gradient with the batch's sequences cut into `slices` consecutive groups (sizes
+// differing by at most one; slices in 1..batch): each group's forward and backward pass runs on its
+// own, up to `threads` at a time, and the groups' gradients and losses are added to `grads` and the
+// result in group order. The sum differs from the whole batch's in float rounding only; it depends on
+// `slices` and never on `threads`. With one slice it is td_loss_and_gradient, bit for bit.
+template <typename Scalar>
+TdResult td_loss_and_gradient_sliced(const LstmQParameters<Scalar>& online,
+                                     const LstmQParameters<Scalar>& target,
+                                     const SequenceBatch<Scalar>& batch, const TdOptions& options, int slices,
+                                     int threads, LstmQParameters<Scalar>* grads,
+                                     SlicedTdWorkspace<Scalar>* workspace = nullptr);
+
 // The same loss without the gradient (finite-difference tests). The gradient stops at the burn-in
 // (its state is an input, as in R2D2), so the burn-in runs with `burn_in_online` (default: online).
 template <typename Scalar>
