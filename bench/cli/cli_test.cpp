@@ -27,8 +27,8 @@ struct Result {
 Result run(const std::string& args) {
   // One file per process and call: ctest runs these tests in parallel processes.
   static int calls = 0;
-  const std::string err_file = ::testing::TempDir() + "cambench_cli_test_stderr_" + std::to_string(getpid()) +
-                               "_" + std::to_string(calls++) + ".txt";
+  const std::string err_file = cambench::testing::scratch_folder() + "cambench_cli_test_stderr_" +
+                               std::to_string(getpid()) + "_" + std::to_string(calls++) + ".txt";
   const std::string command = std::string(CAMBENCH_EXE) + " " + args + " 2>" + err_file;
   Result r;
   FILE* pipe = popen(command.c_str(), "r");
@@ -167,8 +167,8 @@ TEST(CliTest, PcOfAnEncounterPlaneAndOfCdms) {
 }
 
 TEST(CliTest, GenerateIsDeterministicAndChecksItsParameters) {
-  const std::string a = ::testing::TempDir() + "cambench_gen_a.jsonl",
-                    b = ::testing::TempDir() + "cambench_gen_b.jsonl";
+  const std::string a = cambench::testing::scratch_folder() + "cambench_gen_a.jsonl",
+                    b = cambench::testing::scratch_folder() + "cambench_gen_b.jsonl";
   ASSERT_EQ(run("generate --count 6 --seed 9 --param n_debris=2 --out " + a).exit_code, 0);
   ASSERT_EQ(run("generate --count 6 --seed 9 --param n_debris=2 --threads 2 --out " + b).exit_code, 0);
   std::ifstream fa(a), fb(b);
@@ -196,7 +196,7 @@ TEST(CliTest, GenerateIsDeterministicAndChecksItsParameters) {
 
 TEST(CliTest, ImportSpaceNavigatorFiles) {
   const std::string dir = std::string(CAMBENCH_DATA_DIR) + "/space-navigator/";
-  const std::string out = ::testing::TempDir() + "cambench_import_test.jsonl";
+  const std::string out = cambench::testing::scratch_folder() + "cambench_import_test.jsonl";
   std::remove(out.c_str());
   const Result r =
       run("import --format space-navigator " + dir + "collision.env " + dir + "collision_0.env --out " + out);
@@ -209,12 +209,12 @@ TEST(CliTest, ImportSpaceNavigatorFiles) {
   EXPECT_NE(first.find("\"id\":\"collision\""), std::string::npos) << first.substr(0, 80);
   EXPECT_NE(second.find("\"id\":\"collision_0\""), std::string::npos);
   // A malformed file: failure naming it, and no bank written.
-  const std::string bad = ::testing::TempDir() + "cambench_bad.env";
+  const std::string bad = cambench::testing::scratch_folder() + "cambench_bad.env";
   {
     std::ofstream b(bad);
     b << "6599.95, 6600.05\nosc\nPROTECTED\n6600\n7800000, 0.001, nan, 0, 0, 0\n1, 0.1, 100, 100\n10\n";
   }
-  const std::string out2 = ::testing::TempDir() + "cambench_import_bad.jsonl";
+  const std::string out2 = cambench::testing::scratch_folder() + "cambench_import_bad.jsonl";
   std::remove(out2.c_str());
   const Result f = run("import --format space-navigator " + bad + " --out " + out2);
   EXPECT_EQ(f.exit_code, 1);
@@ -226,7 +226,7 @@ TEST(CliTest, ImportSpaceNavigatorFiles) {
       << u.err;
   // CDMs: a scenario per message; one without any HBR fails unless --hbr is given.
   const std::string cdm_dir = std::string(CAMBENCH_DATA_DIR) + "/cdm/";
-  const std::string out3 = ::testing::TempDir() + "cambench_import_cdm.jsonl";
+  const std::string out3 = cambench::testing::scratch_folder() + "cambench_import_cdm.jsonl";
   const Result c =
       run("import --format cdm " + cdm_dir +
           "cara/000025994_conj_000037558_20210324_151047_20210323_154356.cdm --lead-days 0.5 --out " + out3);
@@ -279,7 +279,7 @@ TEST(CliTest, ImportSpaceNavigatorFiles) {
   EXPECT_NE(twice.err.find("scenario id 'collision' comes from two files"), std::string::npos) << twice.err;
   EXPECT_FALSE(std::ifstream(out3).good());
   // A UTF-8 byte-order mark is refused alike by the three readers.
-  const std::string bom = ::testing::TempDir() + "cambench_bom";
+  const std::string bom = cambench::testing::scratch_folder() + "cambench_bom";
   for (const auto& [source, command] : std::vector<std::pair<std::string, std::string>>{
            {dir + "collision.env", "import --format space-navigator " + bom + " --out " + out3},
            {cdm_dir + "ccsds-examples/AlfanoTestCase01.cdm", "pc --cdm " + bom},
@@ -339,7 +339,8 @@ std::string slurp(const std::string& path) { return cambench::testing::read_file
 
 // A fresh folder name under the test's temporary directory, unique to this process.
 std::string temp_path(const std::string& name) {
-  const std::string p = ::testing::TempDir() + "cambench_cli_" + name + "_" + std::to_string(getpid());
+  const std::string p =
+      cambench::testing::scratch_folder() + "cambench_cli_" + name + "_" + std::to_string(getpid());
   std::filesystem::remove_all(p);
   return p;
 }

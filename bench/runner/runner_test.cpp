@@ -22,7 +22,7 @@ std::string slurp(const fs::path& p) { return testing::read_file_bytes(p.string(
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir =
-      fs::path(::testing::TempDir()) / ("cambench_runner_test_" + name + "_" + std::to_string(getpid()));
+      fs::path(testing::scratch_folder()) / ("cambench_runner_test_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   return dir;
 }
@@ -33,7 +33,7 @@ const std::string& small_bank() {
     GeneratorOptions o;
     o.set("window_days", "0.1");
     o.set("n_debris", "2");
-    const std::string p = (fs::path(::testing::TempDir()) /
+    const std::string p = (fs::path(testing::scratch_folder()) /
                            ("cambench_runner_test_bank_" + std::to_string(getpid()) + ".jsonl"))
                               .string();
     write_bank(p, generate_bank(o, 5, 4, 1));
@@ -211,8 +211,8 @@ TEST(RunnerTest, BadInputWritesNothing) {
   o.preset = "gym";
   EXPECT_THROW(run_benchmark(o), UsageError);
   o.preset = "paper";
-  const fs::path bank =
-      fs::path(::testing::TempDir()) / ("cambench_runner_test_bad_" + std::to_string(getpid()) + ".jsonl");
+  const fs::path bank = fs::path(testing::scratch_folder()) /
+                        ("cambench_runner_test_bad_" + std::to_string(getpid()) + ".jsonl");
   std::ofstream(bank) << slurp(small_bank()).substr(0, 200) << "\n";
   o.bank_path = bank.string();
   EXPECT_THROW(run_benchmark(o), BankError);

@@ -1,7 +1,11 @@
 #include "cambench/testing/test_support.h"
 
+#include <unistd.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <numbers>
 
 #include "cambench/core/files.h"
@@ -62,6 +66,37 @@ CartesianState planted_debris(const CartesianState& protected_t0, double tc_s, d
   const Vec3 r_hat = p.position_m.normalized();
   const Vec3 v = speed_ratio * (Eigen::AngleAxisd(theta_rad, r_hat) * p.velocity_mps);
   return kepler_propagate({p.position_m + miss_m * r_hat, v}, mu, -tc_s);
+}
+
+namespace {
+
+class ScratchFolder {
+ public:
+  ScratchFolder()
+      : path_(std::filesystem::temp_directory_path() / ("cambench_test_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);  // a folder left by an earlier process with this pid
+    std::filesystem::create_directories(path_);
+    text_ = path_.string() + "/";
+  }
+  ~ScratchFolder() {
+    if (std::getenv("CAMBENCH_KEEP_TEST_FILES") != nullptr) return;
+    std::error_code ignored;  // a destructor at exit has no one to report to
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  const std::string& text() const { return text_; }
+
+ private:
+  std::filesystem::path path_;
+  std::string text_;
+};
+
+}  // namespace
+
+const std::string& scratch_folder() {
+  static const ScratchFolder folder;
+  return folder.text();
 }
 
 std::string read_file_bytes(const std::string& path) { return read_text_file(path).value_or(""); }

@@ -2,7 +2,9 @@
 """The examples as a user runs them: train the small DQN for a few episodes, then benchmark it against
 nlopt. Skips (exit 77) without python3-torch."""
 
+import atexit
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -15,6 +17,8 @@ except ImportError:
 
 examples = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples")
 work = tempfile.mkdtemp(prefix="cambench-examples-")
+if not os.environ.get("CAMBENCH_KEEP_TEST_FILES"):
+    atexit.register(shutil.rmtree, work, True)
 model = os.path.join(work, "dqn.pt")
 train = subprocess.run([sys.executable, os.path.join(examples, "dqn_train.py"), "--episodes", "3", "--scenarios", "4",
                         "--out", model], capture_output=True, text=True)

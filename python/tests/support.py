@@ -1,8 +1,10 @@
 """What the package's tests share: the cambench binary and data folder of this build (set by ctest),
 small banks, and temporary folders."""
 
+import atexit
 import csv
 import os
+import shutil
 import subprocess
 import tempfile
 
@@ -21,8 +23,18 @@ def short_bank(count=3, seed=1, **params):
     return cambench.generate(count, seed, **params)
 
 
+_root = None
+
+
 def folder():
-    return tempfile.mkdtemp(prefix="cambench-python-test-")
+    """A new empty folder inside one of this process's own, which is removed when the process exits
+    (unless CAMBENCH_KEEP_TEST_FILES is set, to look at the files after a failure)."""
+    global _root
+    if _root is None:
+        _root = tempfile.mkdtemp(prefix="cambench-python-test-")
+        if not os.environ.get("CAMBENCH_KEEP_TEST_FILES"):
+            atexit.register(shutil.rmtree, _root, True)
+    return tempfile.mkdtemp(dir=_root)
 
 
 def cli(*args, check=True):

@@ -44,4 +44,10 @@ CartesianState planted_debris(const CartesianState& protected_t0, double tc_s, d
 // The whole content of a file ("" when it cannot be read: the comparison that follows fails).
 std::string read_file_bytes(const std::string& path);
 
+// A folder of this process's own for the files its tests write, ending in '/': cambench_test_<pid>
+// under the system's temporary folder (ctest runs each test in a process of its own, several at once),
+// created on the first call and removed with everything in it when the process exits, unless the
+// environment sets CAMBENCH_KEEP_TEST_FILES (to look at them after a failure).
+const std::string& scratch_folder();
+
 }  // namespace cambench::testing
