@@ -17,6 +17,7 @@ option(CAMBENCH_BUILD_TESTS "Build the test suite" ON)
 option(CAMBENCH_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(CAMBENCH_BUILD_PYTHON "Build the Python module (python/) when pybind11 and Python's headers are found" ON)
 option(CAMBENCH_FUZZ "Build the libFuzzer harnesses (fuzz/; clang only, the fuzz preset)" OFF)
+option(CAMBENCH_WITH_MPI "Spread `cambench run` over the processes of mpirun when Open MPI is found (docs/cluster.md)" ON)
 
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _cambench_build_type)
@@ -48,6 +49,15 @@ find_package(NLopt REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Optional: without it (or with CAMBENCH_WITH_MPI=OFF) the build is the same, one process.
+if(CAMBENCH_WITH_MPI)
+  # MPI's C interface from C++ (the project enables no C compiler); not the deprecated C++ bindings.
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "cambench: built without MPI (install libopenmpi-dev and openmpi-bin for mpirun)")
+  endif()
+endif()
 
 # The Python module (python/, docs/python.md): built when pybind11 (pybind11-dev) and Python's headers
 # (python3-dev) are found.

@@ -10,6 +10,7 @@ configure_file(cli/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cambench_v
 
 # The runner and reporter: episodes, statistics, CSV tables, provenance.
 add_library(cambench_runner STATIC
+  runner/cluster.cpp
   runner/episode_table.cpp
   runner/progress.cpp
   runner/provenance.cpp
@@ -23,6 +24,10 @@ target_include_directories(cambench_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ru
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/runner)
 target_link_libraries(cambench_runner PUBLIC cambench_policies cambench_scenarios PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 set_target_properties(cambench_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(MPI_CXX_FOUND)
+  target_link_libraries(cambench_runner PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(cambench_runner PRIVATE CAMBENCH_HAVE_MPI)
+endif()
 
 # The command line: one subcommand a file (cli/), each built on the libraries' public headers; a
 # library, so that the Python module runs the same commands (python/).
@@ -103,6 +108,12 @@ if(CAMBENCH_BUILD_TESTS)
            COMMAND bash ${PROJECT_SOURCE_DIR}/bench/results_test.sh $<TARGET_FILE:cambench> ${Python3_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR}/results ${PROJECT_SOURCE_DIR}/analysis)
   set_tests_properties(results_study PROPERTIES TIMEOUT 300 LABELS end-to-end)
+  # An MPI job writes the bytes of one process (docs/cluster.md); only with MPI built in.
+  if(MPI_CXX_FOUND)
+    add_test(NAME cluster_run_mpi
+             COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cluster_test.sh $<TARGET_FILE:cambench> ${MPIEXEC_EXECUTABLE})
+    set_tests_properties(cluster_run_mpi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+  endif()
   add_test(NAME analysis_training_diagnostics
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/training_diagnostics_test.sh $<TARGET_FILE:cambench>
                    ${Python3_EXECUTABLE})

@@ -10,6 +10,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   python3 python3-matplotlib python3-numpy
   pybind11-dev python3-dev
+  libopenmpi-dev openmpi-bin
 )
 # Optional oracles are not installed here; tests that use them skip when absent.
 if [ "${CAMBENCH_WITH_ORACLES:-0}" = 1 ]; then

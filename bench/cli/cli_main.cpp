@@ -12,6 +12,7 @@
 #include <map>
 
 #include "cambench/core/format.h"
+#include "cambench/runner/cluster.h"
 #include "cambench_version.h"
 #include "cli_common.h"
 #include "generate_command.h"
@@ -40,7 +41,8 @@ int run(int argc, char** argv) {
                "cambench"};
   app.set_version_flag("--version", std::string("cambench ") + CAMBENCH_VERSION + " (commit " +
                                         CAMBENCH_GIT_COMMIT + ", " + CAMBENCH_COMPILER + ", " +
-                                        CAMBENCH_BUILD_TYPE + ")");
+                                        CAMBENCH_BUILD_TYPE +
+                                        (cambench::built_with_mpi() ? ", MPI" : ", no MPI") + ")");
   app.require_subcommand(1);
 
   std::map<std::string, std::function<int()>> commands;
@@ -69,6 +71,12 @@ int run(int argc, char** argv) {
     return kExitUsage;
   }
   for (CLI::App* sub : app.get_subcommands()) {
+    // In an MPI job only `run` spreads over the processes; any other command runs once, on rank 0.
+    if (cambench::process_count() > 1 && sub->get_name() != "run") {
+      if (cambench::process_rank() != 0) return kExitOk;
+      std::cerr << "cambench " << sub->get_name() << ": runs in one of the job's "
+                << cambench::process_count() << " processes (only `run` spreads over mpirun's processes)\n";
+    }
     try {
       return output_checked(sub->get_name(), commands.at(sub->get_name())());
     } catch (const cambench::UsageError& e) {

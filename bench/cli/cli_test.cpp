@@ -65,6 +65,9 @@ TEST(CliTest, VersionAndHelp) {
   const Result version = run("--version");
   EXPECT_EQ(version.exit_code, 0);
   EXPECT_NE(version.out.find("cambench 0."), std::string::npos);
+  EXPECT_TRUE(version.out.find(", MPI)") != std::string::npos ||
+              version.out.find(", no MPI)") != std::string::npos)
+      << version.out;
   const Result help = run("--help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("propagate"), std::string::npos);

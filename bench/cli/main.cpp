@@ -1,4 +1,9 @@
-// cambench: the command-line entry point (design §12): the commands are cli_main's.
+// cambench: the command-line entry point (design §12): the commands are cli_main's. Started by mpirun,
+// the process joins the job first (docs/cluster.md).
+#include "cambench/runner/cluster.h"
 #include "cli_main.h"
 
-int main(int argc, char** argv) { return cambench::cli::main_with_args(argc, argv); }
+int main(int argc, char** argv) {
+  const cambench::MpiSession mpi(&argc, &argv);
+  return cambench::cli::main_with_args(argc, argv);
+}

@@ -15,6 +15,7 @@
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/policies/registry.h"
+#include "cambench/runner/cluster.h"
 #include "cambench/runner/runner.h"
 #include "cli_common.h"
 #include "cli_main.h"
@@ -57,6 +58,8 @@ struct RunArgs {
 int run_run(const RunArgs& args, const std::string& command_line) {
   if (args.policies.empty() && args.python_policies.empty())
     throw UsageError("--policy: at least one policy is needed (--policy or --python-policy)");
+  if (!args.python_policies.empty() && process_count() > 1)
+    throw UsageError("--python-policy: not in an MPI job (run Python policies in one process)");
   if (!args.python_policies.empty() && !python_policy_loader()) hand_over_to_python();
   RunOptions o;
   static_cast<JobOptions&>(o) = job_options(args.episode, command_line);
@@ -67,6 +70,7 @@ int run_run(const RunArgs& args, const std::string& command_line) {
   o.out_dir = args.out;
   if (!args.python_policies.empty()) python_policy_loader()(args.python_policies, &o);
   const RunReport report = run_benchmark(o);
+  if (report.served) return kExitOk;  // a worker of an MPI job: rank 0 reports
   std::cerr << "cambench run: " << report.episodes << " episode(s) in " << args.out << "/episodes.csv";
   if (report.resumed > 0) std::cerr << " (" << report.resumed << " found finished)";
   if (report.errors > 0) std::cerr << ", " << report.errors << " failed (status=error)";

@@ -14,11 +14,13 @@
 #include "cambench/core/random.h"
 #include "cambench/policies/episode.h"
 #include "cambench/policies/plugin.h"
+#include "cambench/runner/cluster.h"
 #include "cambench/scenarios/scenario.h"
 #include "progress.h"
 #include "provenance.h"
 #include "reports.h"
 #include "resumable_table.h"
+#include "task_farm.h"
 
 namespace cambench {
 
@@ -157,49 +159,96 @@ RunPlan plan_run(const RunOptions& o) {
   return plan;
 }
 
-// The episodes not in the table yet, appended in task order: each worker thread plays the remaining
-// episodes of one (scenario, seed), every policy in turn with one PredictionMemo, and the groups are
-// appended in order as they finish.
-void run_remaining(const RunOptions& o, const RunPlan& plan, ResumableTable* table) {
-  const std::size_t first = table->rows().size();
-  // Groups of consecutive tasks of one (scenario, seed); the first may have lost its head to an
-  // earlier, interrupted run.
-  std::vector<std::size_t> group_start;
+// Tasks [first, last) of one (scenario, seed): every policy in turn with one PredictionMemo.
+std::vector<EpisodeRow> play_group(const RunOptions& o, const RunPlan& plan, std::size_t first,
+                                   std::size_t last) {
+  PredictionMemo memo;
+  std::vector<EpisodeRow> rows;
+  for (std::size_t k = first; k < last; ++k) {
+    const Task& t = plan.tasks[k];
+    Environment env(plan.environment);
+    rows.push_back(run_episode(env, registry_of(o), plan.configs[t.policy], plan.bank[t.scenario], t.seed,
+                               o.timings, nullptr, &memo));
+  }
+  return rows;
+}
+
+// Groups of consecutive tasks of one (scenario, seed) from task `first` on, as [begin, end) ranges; the
+// first group may have lost its head to an earlier, interrupted run.
+std::vector<std::pair<std::uint64_t, std::uint64_t>> remaining_groups(const RunPlan& plan,
+                                                                      std::size_t first) {
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> groups;
   for (std::size_t k = first; k < plan.tasks.size(); ++k) {
     if (k == first || plan.tasks[k].scenario != plan.tasks[k - 1].scenario ||
-        plan.tasks[k].seed != plan.tasks[k - 1].seed)
-      group_start.push_back(k);
+        plan.tasks[k].seed != plan.tasks[k - 1].seed) {
+      if (!groups.empty()) groups.back().second = k;
+      groups.emplace_back(k, plan.tasks.size());
+    }
   }
-  group_start.push_back(plan.tasks.size());
-  std::vector<std::optional<EpisodeRow>> done(plan.tasks.size());
+  return groups;
+}
+
+// The episodes not in the table yet, appended in task order: the groups of remaining_groups are played
+// by worker threads (or, in an MPI job, by the other processes' threads) and appended in order as they
+// finish.
+void run_remaining(const RunOptions& o, const RunPlan& plan, ResumableTable* table, bool* released) {
+  const std::size_t first = table->rows().size();
+  const auto groups = remaining_groups(plan, first);
   Progress progress("cambench run", static_cast<long>(plan.tasks.size()), static_cast<long>(first),
                     o.progress);
-  const auto work = [&](std::size_t g) {
-    PredictionMemo memo;
-    for (std::size_t k = group_start[g]; k < group_start[g + 1]; ++k) {
-      const Task& t = plan.tasks[k];
-      Environment env(plan.environment);
-      done[k] = run_episode(env, registry_of(o), plan.configs[t.policy], plan.bank[t.scenario], t.seed,
-                            o.timings, nullptr, &memo);
-    }
-  };
   bool stopped = false;
-  const auto consume = [&](std::size_t g) {
-    for (std::size_t k = group_start[g]; k < group_start[g + 1]; ++k) {
-      table->append(std::move(*done[k]));
-      done[k].reset();
-    }
+  const auto append = [&](std::vector<EpisodeRow>&& rows) {
+    for (EpisodeRow& row : rows) table->append(std::move(row));
     progress.update(static_cast<long>(table->rows().size()));
     stopped = o.keep_going && !o.keep_going();
     return !stopped;
   };
-  parallel_for_ordered(0, group_start.size() - 1, o.threads, work, consume);
+  if (process_count() > 1) {
+    // The rows travel as the lines episodes.csv holds, which read back exactly (as on resume).
+    *released = true;
+    farm_items(groups, [&](std::size_t, std::string&& lines) {
+      std::vector<EpisodeRow> rows;
+      for (std::size_t at = 0; at < lines.size();) {
+        const std::size_t end = lines.find('\n', at);
+        rows.push_back(parse_episode_line(std::string_view(lines).substr(at, end - at)));
+        at = end + 1;
+      }
+      return append(std::move(rows));
+    });
+  } else {
+    std::vector<std::vector<EpisodeRow>> done(groups.size());
+    parallel_for_ordered(
+        0, groups.size(), o.threads,
+        [&](std::size_t g) { done[g] = play_group(o, plan, groups[g].first, groups[g].second); },
+        [&](std::size_t g) { return append(std::move(done[g])); });
+  }
   progress.finish();
   if (stopped) {
     throw RunInterrupted("interrupted after " + std::to_string(table->rows().size()) + " of " +
                          std::to_string(plan.tasks.size()) + " episodes; the same run resumes from there");
   }
   table->finish();
+}
+
+// A process of an MPI job other than rank 0: plays the groups rank 0 hands it and writes nothing.
+RunReport serve_run(const RunOptions& o) {
+  std::optional<RunPlan> plan;
+  std::string failure;
+  try {
+    plan.emplace(plan_run(o));
+  } catch (const std::exception& e) {
+    failure = e.what();
+    if (failure.empty()) failure = "the run could not be prepared";
+  }
+  serve_items(o.threads, failure, [&](std::pair<std::uint64_t, std::uint64_t> group) {
+    std::string lines;
+    for (const EpisodeRow& row : play_group(o, *plan, group.first, group.second))
+      lines += episode_line(row) + "\n";
+    return lines;
+  });
+  RunReport report;
+  report.served = true;
+  return report;
 }
 
 void write_reports(const RunOptions& o, const RunPlan& plan, const fs::path& dir, const RunReport& report,
@@ -214,6 +263,7 @@ void write_reports(const RunOptions& o, const RunPlan& plan, const fs::path& dir
   j["run"] = plan.fingerprint;
   j["registered_policies"] = registry_of(o).names();
   j["threads"] = o.threads;
+  j["processes"] = process_count();
   j["episodes"] = report.episodes;
   j["episodes_resumed"] = report.resumed;
   j["episodes_failed"] = report.errors;
@@ -284,7 +334,11 @@ EnvironmentOptions environment_options(const std::string& preset,
   return options;
 }
 
-RunReport run_benchmark(const RunOptions& o) {
+namespace {
+
+// The run in this process, or as rank 0 of an MPI job; *released: the job's workers were told what to
+// do (or that there is nothing), so they no longer wait.
+RunReport run_here(const RunOptions& o, bool* released) {
   const RunPlan plan = plan_run(o);
   const fs::path dir = o.path(o.out_dir);
   const FolderLock lock(dir);  // a second run on the folder would interleave its rows with ours
@@ -300,11 +354,37 @@ RunReport run_benchmark(const RunOptions& o) {
               << plan.tasks.size()
               << " rows (cut short after the run finished?): computing the missing ones\n";
   }
-  if (!table.finished()) run_remaining(o, plan, &table);
+  if (!table.finished()) {
+    run_remaining(o, plan, &table, released);
+  } else if (process_count() > 1) {
+    *released = true;
+    farm_items({}, nullptr);
+  }
   report.episodes = static_cast<long>(table.rows().size());
   for (const EpisodeRow& r : table.rows()) report.errors += !r.ok;
   write_reports(o, plan, dir, report, table.rows());
   return report;
+}
+
+}  // namespace
+
+RunReport run_benchmark(const RunOptions& o) {
+  bool released = false;
+  if (process_count() == 1) return run_here(o, &released);
+  if (process_rank() != 0) return serve_run(o);
+  // Rank 0 of an MPI job: the workers wait for it, so a run that stops before handing out its first
+  // episode must release them.
+  try {
+    return run_here(o, &released);
+  } catch (...) {
+    if (!released) {
+      try {
+        farm_items({}, nullptr);
+      } catch (...) {  // a worker's own failure says less than ours
+      }
+    }
+    throw;
+  }
 }
 
 }  // namespace cambench

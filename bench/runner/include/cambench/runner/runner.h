@@ -55,6 +55,9 @@ struct RunReport {
   long episodes = 0;  // in the table
   long resumed = 0;   // found finished in the output folder
   long errors = 0;    // rows with status=error
+  // This process was a worker of an MPI job (docs/cluster.md): it played episodes for rank 0, which
+  // wrote every file; nothing above is counted here.
+  bool served = false;
 };
 
 // Throws UsageError for input that cannot run (exit 2), other exceptions for failures; nothing is

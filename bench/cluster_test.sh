@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# ctest: `cambench run` spread over an MPI job writes the bytes of one process with one thread, for
+# 3 processes with 1 and 2 threads each; a folder cut short is completed by such a job; a run that
+# fails before its first episode (bad input on rank 0) ends the job with rank 0's message and exit
+# code instead of leaving the workers waiting; another command runs once. Skips (77) without mpirun.
+#
+# Usage: cluster_test.sh CAMBENCH MPIEXEC
+set -euo pipefail
+cambench=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+mpiexec=${2:-mpirun}
+command -v "$mpiexec" >/dev/null || { echo "no $mpiexec: skipped"; exit 77; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+fail() { echo "FAILED: $*"; exit 1; }
+# CI runs as root on 2 cores; containers often forbid the cross-memory attach of Open MPI's vader.
+export OMPI_MCA_btl_vader_single_copy_mechanism=none
+job() { timeout 300 "$mpiexec" --allow-run-as-root --oversubscribe -np "$@"; }
+same() {
+  for f in episodes.csv summary.csv pairwise.csv; do
+    cmp -s "$1/$f" "$2/$f" || fail "$2/$f differs from $1/$f"
+  done
+}
+
+"$cambench" generate --count 8 --seed 5 --param randomised=1 --param window_days=0.3 --out bank.jsonl
+policies=(--policy noop --policy threshold --policy "cem(samples=16,iterations=2)")
+"$cambench" run --bank bank.jsonl "${policies[@]}" --seeds 0:1 --threads 1 --no-timings --quiet --out one
+
+for threads in 1 2; do
+  job 3 "$cambench" run --bank bank.jsonl "${policies[@]}" --seeds 0:1 --threads "$threads" --no-timings \
+    --quiet --out "job-$threads"
+  same one "job-$threads"
+  grep -q '"processes": 3' "job-$threads/provenance.json" || fail "provenance.json does not record 3 processes"
+done
+
+# Rows lost from the end (a run killed after writing them): the job computes the missing ones.
+cp -r one cut
+head -c 4000 one/episodes.csv > cut/episodes.csv
+rm cut/summary.csv
+job 3 "$cambench" run --bank bank.jsonl "${policies[@]}" --seeds 0:1 --threads 2 --no-timings --quiet --out cut
+same one cut
+
+# Bad input: rank 0's message and exit code, nothing written, no worker left waiting (the timeout).
+set +e
+job 3 "$cambench" run --bank bank.jsonl --policy 'noop(wait=1)' --out bad 2> bad.err
+code=$?
+set -e
+[ "$code" = 2 ] || fail "a bad policy spec in a job exited $code, not 2"
+grep -q "unknown parameter 'wait'" bad.err || fail "the job did not say what was wrong: $(cat bad.err)"
+[ ! -e bad ] || fail "a refused run left a folder"
+
+# Another command runs on rank 0 alone.
+job 3 "$cambench" generate --count 2 --seed 1 --out two.jsonl 2> generate.err
+[ "$(wc -l < two.jsonl)" = 2 ] || fail "generate under mpirun wrote $(wc -l < two.jsonl) lines"
+grep -q "runs in one of the job's 3 processes" generate.err || fail "generate did not say it runs once"
+echo "ok"

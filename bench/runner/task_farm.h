@@ -1,0 +1,31 @@
+// A task farm over the processes of an MPI job (private to the runner): rank 0 hands out items one at
+// a time to whichever worker thread of ranks 1..N-1 asks next (dynamic load balancing: an episode of a
+// planner costs 25x one of noop), gathers each item's result as bytes and consumes them in item
+// order, so that what it writes does not depend on N or on the threads per rank.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cambench {
+
+// Rank 0's side. items[k] is handed to a worker as it is; consume(k, result) runs in order of k on this
+// thread as results arrive; consume returning false stops the farm (nothing more handed out, results
+// still running are dropped). With no items, releases the workers at once (a run that fails before its
+// first episode, or that has nothing left to do, must still tell them). Throws std::runtime_error
+// naming the rank when a worker reports a failure, after every worker has stopped. Returns the number
+// of items consumed.
+std::size_t farm_items(const std::vector<std::pair<std::uint64_t, std::uint64_t>>& items,
+                       const std::function<bool(std::size_t, std::string&&)>& consume);
+
+// A worker rank's side: `threads` threads, each asking rank 0 for an item, computing work(item) and
+// sending back its bytes, until rank 0 says stop. `failure` non-empty: this rank could not prepare
+// (its message goes to rank 0) and serves nothing. An exception from work is sent to rank 0 as the
+// failure of this rank; the call then returns once its threads have stopped.
+void serve_items(int threads, const std::string& failure,
+                 const std::function<std::string(std::pair<std::uint64_t, std::uint64_t>)>& work);
+
+}  // namespace cambench
