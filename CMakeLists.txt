@@ -41,10 +41,20 @@ if(CAMBENCH_FUZZ)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunnonlinsolfixedpoint sunnonlinsolnewton
+# 6 (Debian bookworm) or 7 (core/sundials_compat.h): no version in the call, since 6.4's config refuses
+# version ranges.
+find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunnonlinsolfixedpoint sunnonlinsolnewton
              sunlinsoldense sunmatrixdense)
-# Two NLopt configs are installed; the C one lacks some algorithms (design §3): pin the C++ one.
-set(NLopt_DIR "/usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx" CACHE PATH "NLopt's C++ CMake config")
+if(SUNDIALS_VERSION VERSION_LESS 6 OR NOT SUNDIALS_VERSION VERSION_LESS 8)
+  message(FATAL_ERROR "cambench: SUNDIALS 6 or 7 is needed, found ${SUNDIALS_VERSION}")
+endif()
+# Debian installs two NLopt configs; the C one lacks some algorithms (design §3): prefer the C++ one,
+# under the multiarch folder of this machine (x86_64-linux-gnu, aarch64-linux-gnu, ...). Elsewhere
+# find_package searches as usual (or give -DNLopt_DIR=...).
+if(NOT NLopt_DIR AND CMAKE_LIBRARY_ARCHITECTURE
+   AND EXISTS "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx/NLoptConfig.cmake")
+  set(NLopt_DIR "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx" CACHE PATH "NLopt's C++ CMake config")
+endif()
 find_package(NLopt REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)

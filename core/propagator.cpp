@@ -20,6 +20,7 @@
 #include "cambench/core/format.h"
 #include "force_model_eval.h"
 #include "short_vector_kernels.h"
+#include "sundials_compat.h"
 #include "two_body_motion.h"
 
 namespace cambench {
@@ -187,15 +188,29 @@ struct Propagator::Impl {
     return 0;
   }
 
+  // CVODE's messages are kept for the exception that reports the failure, not printed.
+#if SUNDIALS_VERSION_MAJOR >= 7
+  static void error_handler(int /*line*/, const char* function, const char* /*file*/, const char* msg,
+                            SUNErrCode /*code*/, void* data, SUNContext /*ctx*/) {
+    static_cast<Impl*>(data)->last_error = std::string(function) + ": " + msg;
+  }
+#else
   static void error_handler(int /*code*/, const char* /*module*/, const char* function, char* msg,
                             void* data) {
     static_cast<Impl*>(data)->last_error = std::string(function) + ": " + msg;
   }
+#endif
 
   void create() {
     SUNContext raw_ctx = nullptr;
-    if (SUNContext_Create(nullptr, &raw_ctx) != 0) throw PropagationError("SUNContext_Create failed");
+    if (detail::create_sundials_context(&raw_ctx) != 0) throw PropagationError("SUNContext_Create failed");
     ctx.reset(raw_ctx);
+#if SUNDIALS_VERSION_MAJOR >= 7
+    // Ours instead of the default handler, which prints to stderr.
+    if (SUNContext_ClearErrHandlers(raw_ctx) != 0 ||
+        SUNContext_PushErrHandler(raw_ctx, &Impl::error_handler, this) != 0)
+      throw PropagationError("SUNContext_PushErrHandler failed");
+#endif
     y.reset(N_VNew_Serial(size(), ctx.get()));
     abstol.reset(N_VNew_Serial(size(), ctx.get()));
     if (!y || !abstol) throw PropagationError("cannot allocate CVODE vectors");
@@ -219,7 +234,9 @@ struct Propagator::Impl {
     cvode.reset(CVodeCreate(CV_ADAMS, ctx.get()));
     if (!cvode) throw PropagationError("CVodeCreate failed");
     void* mem = cvode.get();
+#if SUNDIALS_VERSION_MAJOR < 7
     check(CVodeSetErrHandlerFn(mem, &Impl::error_handler, this), "SetErrHandlerFn");
+#endif
     check(CVodeInit(mem, &Impl::rhs, t, y.get()), "Init");
     check(CVodeSetUserData(mem, this), "SetUserData");
     check(CVodeSVtolerances(mem, options.rtol, abstol.get()), "SVtolerances");

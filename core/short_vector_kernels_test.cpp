@@ -10,13 +10,14 @@
 #include <cstdint>
 
 #include "cambench/testing/test_support.h"
+#include "sundials_compat.h"
 
 namespace cambench {
 namespace {
 
 class ShortVectorKernelsTest : public ::testing::Test {
  protected:
-  void SetUp() override { ASSERT_EQ(SUNContext_Create(nullptr, &ctx_), 0); }
+  void SetUp() override { ASSERT_EQ(detail::create_sundials_context(&ctx_), 0); }
   void TearDown() override {
     for (N_Vector v : vectors_) N_VDestroy(v);
     SUNContext_Free(&ctx_);
