@@ -12,6 +12,7 @@ configure_file(cli/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cambench_v
 add_library(cambench_runner STATIC
   runner/cluster.cpp
   runner/episode_table.cpp
+  runner/merge.cpp
   runner/progress.cpp
   runner/provenance.cpp
   runner/reports.cpp

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # ctest: `cambench run` spread over an MPI job writes the bytes of one process with one thread, for
-# 3 processes with 1 and 2 threads each; a folder cut short is completed by such a job; a run that
-# fails before its first episode (bad input on rank 0) ends the job with rank 0's message and exit
-# code instead of leaving the workers waiting; another command runs once. Skips (77) without mpirun.
+# 3 processes with 1 and 2 threads each, and as shards merged; a folder cut short is completed by such
+# a job; a run that fails before its first episode (bad input on rank 0) ends the job with rank 0's
+# message and exit code instead of leaving the workers waiting; another command runs once. Skips (77)
+# without mpirun.
 #
 # Usage: cluster_test.sh CAMBENCH MPIEXEC
 set -euo pipefail
@@ -39,6 +40,14 @@ head -c 4000 one/episodes.csv > cut/episodes.csv
 rm cut/summary.csv
 job 3 "$cambench" run --bank bank.jsonl "${policies[@]}" --seeds 0:1 --threads 2 --no-timings --quiet --out cut
 same one cut
+
+# Shards (each an MPI job here) merge into the same bytes.
+for k in 0 1; do
+  job 3 "$cambench" run --bank bank.jsonl "${policies[@]}" --seeds 0:1 --threads 1 --no-timings --quiet \
+    --shard "$k/2" --out "shard-$k"
+done
+"$cambench" merge shard-0 shard-1 --out merged
+same one merged
 
 # Bad input: rank 0's message and exit code, nothing written, no worker left waiting (the timeout).
 set +e

@@ -53,6 +53,7 @@ int run(int argc, char** argv) {
   std::string command_line;
   for (int k = 0; k < argc; ++k) command_line += (k ? " " : "") + std::string(argv[k]);
   commands["run"] = add_run_command(app, command_line);
+  commands["merge"] = add_merge_command(app, command_line);
   commands["policies"] = add_policies_command(app);
   commands["train"] = add_train_command(app, command_line);
   commands["q-values"] = add_q_values_command(app);

@@ -341,9 +341,13 @@ TEST(CliTest, PcBadInputNamesTheProblem) {
 std::string slurp(const std::string& path) { return cambench::testing::read_file_bytes(path); }
 
 // A fresh folder name under the test's temporary directory, unique to this process.
+// The path temp_path(name) gave, without clearing it.
+std::string temp_path_kept(const std::string& name) {
+  return cambench::testing::scratch_folder() + "cambench_cli_" + name + "_" + std::to_string(getpid());
+}
+
 std::string temp_path(const std::string& name) {
-  const std::string p =
-      cambench::testing::scratch_folder() + "cambench_cli_" + name + "_" + std::to_string(getpid());
+  const std::string p = temp_path_kept(name);
   std::filesystem::remove_all(p);
   return p;
 }
@@ -517,6 +521,72 @@ TEST(CliTest, AFinishedTableCutShortIsCompleted) {
       EXPECT_EQ(slurp(whole + "/" + f), slurp(dir + "/" + f)) << f << ", cut at byte " << cut;
     EXPECT_FALSE(std::filesystem::exists(dir + "/episodes.csv.partial"));
   }
+}
+
+// A run in shards (job arrays without MPI) merges into the bytes of the whole run; merge refuses
+// shards of another run, a missing or repeated shard, an unfinished one and a whole run.
+TEST(CliTest, ShardsMergeIntoTheWholeRun) {
+  const std::string bank = temp_path("shard_bank") + ".jsonl";
+  ASSERT_EQ(run("generate --count 7 --seed 4 --param window_days=0.2 --out " + bank).exit_code, 0);
+  const std::string args = "run --bank " + bank + " --policy noop --policy threshold --seeds 0:1 " +
+                           "--no-timings --quiet --threads 2 --out ";
+  const std::string whole = temp_path("shard_whole");
+  ASSERT_EQ(run(args + whole).exit_code, 0);
+  std::string shards;
+  for (int k = 0; k < 3; ++k) {
+    const std::string dir = temp_path("shard_" + std::to_string(k));
+    const Result r = run(args + dir + " --shard " + std::to_string(k) + "/3");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    shards += " " + dir;
+  }
+  // 14 (scenario, seed) pairs: shards of 5, 5 and 4, two policies each.
+  const std::string last = slurp(temp_path_kept("shard_2") + "/episodes.csv");
+  EXPECT_EQ(std::count(last.begin(), last.end(), '\n'), 1 + 8);
+  const std::string merged = temp_path("shard_merged");
+  const Result m = run("merge" + shards + " --out " + merged);
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_NE(m.err.find("28 episode(s) from 3 shard(s)"), std::string::npos) << m.err;
+  for (const char* f : {"episodes.csv", "summary.csv", "pairwise.csv"})
+    EXPECT_EQ(slurp(whole + "/" + f), slurp(merged + "/" + f)) << f;
+  // The merged folder is the whole run's: running it again finds every row.
+  const Result again = run(args + merged);
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  const std::string s0 = temp_path_kept("shard_0"), s1 = temp_path_kept("shard_1"),
+                    s2 = temp_path_kept("shard_2");
+  const std::string fresh = temp_path("shard_refused");
+  Result r = run("merge " + s0 + " " + s1 + " --out " + fresh);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("shard(s) 2 of 3 are missing"), std::string::npos) << r.err;
+  r = run("merge " + s0 + " " + s0 + " " + s1 + " --out " + fresh);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("are both shard 0/3"), std::string::npos) << r.err;
+  r = run("merge " + s0 + " " + s1 + " " + whole + " --out " + fresh);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a whole run, not a shard"), std::string::npos) << r.err;
+  const std::string other = temp_path("shard_other");
+  ASSERT_EQ(
+      run("run --bank " + bank + " --policy noop --policy threshold --seeds 0:2 --no-timings --quiet --out " +
+          other + " --shard 2/3")
+          .exit_code,
+      0);
+  r = run("merge " + s0 + " " + s1 + " " + other + " --out " + fresh);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a shard of another run than"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(seeds differ)"), std::string::npos) << r.err;
+  std::filesystem::rename(s2 + "/episodes.csv", s2 + "/episodes.csv.partial");
+  r = run("merge " + s0 + " " + s1 + " " + s2 + " --out " + fresh);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("the shard is not finished"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(fresh));
+  r = run("merge " + s0 + " " + s1 + " " + s2 + " --out " + merged);  // not empty
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("exists and is not empty"), std::string::npos) << r.err;
+  r = run(args + temp_path("shard_bad") + " --shard 3/3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--shard: K/N with 0 <= K < N"), std::string::npos) << r.err;
+  r = run(args + temp_path("shard_bad") + " --shard 0/15");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("15 shards for 14 (scenario, seed) pairs"), std::string::npos) << r.err;
 }
 
 // While `first` runs (started in the background, and seen busy once `busy_file` exists), `second` on

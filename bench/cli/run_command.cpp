@@ -30,8 +30,21 @@ struct RunArgs {
   std::vector<std::string> plugins;
   std::vector<std::string> python_policies;
   std::string out;
+  std::string shard;
   EpisodeArgs episode;
 };
+
+// "K/N" with 0 <= K < N (the runner checks the range).
+std::pair<int, int> parse_shard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos)
+    throw UsageError("--shard: expected K/N (shard K of N, from 0), got '" + text + "'");
+  const long long k = parse_whole_number(text.substr(0, slash), "--shard");
+  const long long n = parse_whole_number(text.substr(slash + 1), "--shard");
+  if (n < 1 || n > 100000 || k < 0 || k >= n)
+    throw UsageError("--shard: K/N with 0 <= K < N <= 100000, got '" + text + "'");
+  return {static_cast<int>(k), static_cast<int>(n)};
+}
 
 // The cambench binary does not embed Python: a run with Python policies becomes `python3 -m cambench`
 // with the same arguments, the module of this build first on the path. Returns only on failure.
@@ -68,6 +81,7 @@ int run_run(const RunArgs& args, const std::string& command_line) {
   o.plugins = args.plugins;
   std::tie(o.first_seed, o.last_seed) = parse_seed_range(args.seeds, "--seeds");
   o.out_dir = args.out;
+  if (!args.shard.empty()) std::tie(o.shard_index, o.shard_count) = parse_shard(args.shard);
   if (!args.python_policies.empty()) python_policy_loader()(args.python_policies, &o);
   const RunReport report = run_benchmark(o);
   if (report.served) return kExitOk;  // a worker of an MPI job: rank 0 reports
@@ -114,7 +128,25 @@ std::function<int()> add_run_command(CLI::App& app, const std::string& command_l
   cmd->add_option("--out", args->out, "Results folder (an interrupted run resumes with the same command)")
       ->required();
   cmd->add_option("--plugin", args->plugins, "Shared library registering more policies (repeatable)");
+  cmd->add_option("--shard", args->shard,
+                  "K/N: only shard K (from 0) of N of the run, for job arrays; `cambench merge` joins the N");
   return [args, command_line] { return run_run(*args, command_line); };
+}
+
+std::function<int()> add_merge_command(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<MergeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "merge", "Join the folders of a run's shards (run --shard K/N) into the folder of the whole run");
+  cmd->add_option("shards", args->shard_dirs, "The shards' results folders, one of each K")->required();
+  cmd->add_option("--out", args->out_dir, "The merged results folder (new or empty)")->required();
+  return [args, command_line] {
+    args->command_line = command_line;
+    args->build = this_build();
+    const RunReport report = merge_runs(*args);
+    std::cerr << "cambench merge: " << report.episodes << " episode(s) from " << args->shard_dirs.size()
+              << " shard(s) in " << args->out_dir << "/episodes.csv\n";
+    return kExitOk;
+  };
 }
 
 std::function<int()> add_policies_command(CLI::App& app) {

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <regex>
 #include <utility>
 
+#include "cambench/core/files.h"
 #include "cambench/core/format.h"
 
 namespace cambench {
@@ -282,6 +284,16 @@ std::string configurations_csv(const std::vector<EpisodeRow>& rows, const std::v
          "return_iqm_ci_low,return_iqm_ci_high,collision_rate,thresholds_met_rate,no_burn_rate,dv_mean_mps,"
          "abs_da_mean_m,model_return_sd\n" +
          out;
+}
+
+void write_result_tables(const std::string& dir, const std::vector<EpisodeRow>& rows,
+                         const std::vector<std::string>& policies, const BootstrapOptions& bootstrap) {
+  const std::filesystem::path d(dir);
+  write_file_atomically(d / "summary.csv", summary_csv(rows, policies, bootstrap));
+  write_file_atomically(d / "pairwise.csv", pairwise_csv(rows, policies, bootstrap));
+  // Configurations trained with several seeds, when the policies hold any (seed-N in their specs).
+  const std::string configurations = configurations_csv(rows, policies, bootstrap);
+  if (!configurations.empty()) write_file_atomically(d / "configurations.csv", configurations);
 }
 
 }  // namespace cambench

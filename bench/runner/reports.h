@@ -33,4 +33,8 @@ std::string configurations_csv(const std::vector<EpisodeRow>& rows, const std::v
 // The configuration label of a policy spec (`seed-*` for `seed-N`), or the spec itself.
 std::string configuration_of(const std::string& policy);
 
+// summary.csv, pairwise.csv and (when it has rows) configurations.csv into `dir`, each atomically.
+void write_result_tables(const std::string& dir, const std::vector<EpisodeRow>& rows,
+                         const std::vector<std::string>& policies, const BootstrapOptions& bootstrap);
+
 }  // namespace cambench

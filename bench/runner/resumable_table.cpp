@@ -12,23 +12,36 @@ namespace {
 
 constexpr const char* kRecordFile = ".cambench-run.json";
 
-// Refuses a folder that holds another run (naming the fingerprint fields that differ) or results
-// without a record; records a new run.
-void check_or_write_record(const fs::path& dir, const Json& fingerprint, bool results_present) {
+}  // namespace
+
+std::optional<Json> read_run_record(const fs::path& dir) {
   const fs::path record = dir / kRecordFile;
-  if (!fs::exists(record)) {
-    if (results_present)
-      throw UsageError(dir.string() + " holds results without a run record: give another --out");
-    fs::create_directories(dir);
-    write_file_atomically(record, fingerprint.dump(2) + "\n");
-    return;
-  }
-  Json previous;
+  if (!fs::exists(record)) return std::nullopt;
   try {
-    previous = Json::parse(read_file(record));
+    return Json::parse(read_file(record));
   } catch (const Json::exception&) {
     throw UsageError(record.string() + ": not a cambench run record");
   }
+}
+
+void write_run_record(const fs::path& dir, const Json& fingerprint) {
+  write_file_atomically(dir / kRecordFile, fingerprint.dump(2) + "\n");
+}
+
+namespace {
+
+// Refuses a folder that holds another run (naming the fingerprint fields that differ) or results
+// without a record; records a new run.
+void check_or_write_record(const fs::path& dir, const Json& fingerprint, bool results_present) {
+  const std::optional<Json> recorded = read_run_record(dir);
+  if (!recorded) {
+    if (results_present)
+      throw UsageError(dir.string() + " holds results without a run record: give another --out");
+    fs::create_directories(dir);
+    write_run_record(dir, fingerprint);
+    return;
+  }
+  const Json& previous = *recorded;
   if (previous == fingerprint) return;
   std::string differs;
   for (const auto& [key, value] : fingerprint.items()) {

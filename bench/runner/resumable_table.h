@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,11 @@ struct RowKey {
   std::string scenario_id;
   std::uint64_t seed = 0;
 };
+
+// The record of the run a results folder holds (its fingerprint, `.cambench-run.json`); none when the
+// folder has none. Throws UsageError for a record that is not JSON.
+std::optional<nlohmann::ordered_json> read_run_record(const std::filesystem::path& dir);
+void write_run_record(const std::filesystem::path& dir, const nlohmann::ordered_json& fingerprint);
 
 class ResumableTable {
  public:

@@ -51,11 +51,15 @@ struct RunPlan {
   Json fingerprint;
 };
 
+constexpr int kMaxShards = 100000;
+
 void check_options(const RunOptions& o) {
   if (o.policies.empty()) throw UsageError("--policy: at least one policy is needed");
   if (o.threads < 1) throw UsageError("--threads: must be at least 1");
   if (o.last_seed < o.first_seed) throw UsageError("--seeds: the last seed is before the first");
   if (o.out_dir.empty()) throw UsageError("--out: a folder is needed");
+  if (o.shard_count < 1 || o.shard_count > kMaxShards || o.shard_index < 0 || o.shard_index >= o.shard_count)
+    throw UsageError("--shard: K/N with 0 <= K < N <= " + std::to_string(kMaxShards));
 }
 
 void configure_policies(const RunOptions& o, PolicyRegistry& registry, RunPlan* plan) {
@@ -132,6 +136,8 @@ Json run_fingerprint(const RunOptions& o, const RunPlan& plan) {
   j["timings"] = o.timings;
   j["bootstrap"] = {
       {"resamples", o.bootstrap.resamples}, {"seed", o.bootstrap.seed}, {"level", o.bootstrap.level}};
+  // Only for shards, so that an unsharded run's record is the one it always was.
+  if (o.shard_count > 1) j["shard"] = {{"index", o.shard_index}, {"count", o.shard_count}};
   return j;
 }
 
@@ -150,9 +156,22 @@ RunPlan plan_run(const RunOptions& o) {
   check_policies_start(plan, registry_of(o));
   // Scenario, seed, then policy: the policies of one (scenario, seed) run together and share their
   // predictions (PredictionMemo).
+  // A shard keeps the pairs whose index in that order is its own modulo the shard count: round robin,
+  // so that costly scenarios spread over the shards.
+  const auto pairs = static_cast<long double>(plan.bank.size()) *
+                     (static_cast<long double>(o.last_seed - o.first_seed) + 1.0L);
+  if (o.shard_count > pairs)
+    throw UsageError("--shard: " + std::to_string(o.shard_count) + " shards for " +
+                     std::to_string(static_cast<long long>(pairs)) +
+                     " (scenario, seed) pairs: at most one a pair");
+  std::uint64_t pair = 0;
   for (std::size_t s = 0; s < plan.bank.size(); ++s)
     for (std::uint64_t seed = o.first_seed;; ++seed) {
-      for (std::size_t p = 0; p < plan.policies.size(); ++p) plan.tasks.push_back({p, s, seed});
+      const bool ours =
+          pair++ % static_cast<std::uint64_t>(o.shard_count) == static_cast<std::uint64_t>(o.shard_index);
+      if (ours) {
+        for (std::size_t p = 0; p < plan.policies.size(); ++p) plan.tasks.push_back({p, s, seed});
+      }
       if (seed == o.last_seed) break;
     }
   plan.fingerprint = run_fingerprint(o, plan);
@@ -253,11 +272,7 @@ RunReport serve_run(const RunOptions& o) {
 
 void write_reports(const RunOptions& o, const RunPlan& plan, const fs::path& dir, const RunReport& report,
                    const std::vector<EpisodeRow>& rows) {
-  write_file_atomically(dir / "summary.csv", summary_csv(rows, plan.policies, o.bootstrap));
-  write_file_atomically(dir / "pairwise.csv", pairwise_csv(rows, plan.policies, o.bootstrap));
-  // Configurations trained with several seeds, when the policies hold any (seed-N in their specs).
-  const std::string configurations = configurations_csv(rows, plan.policies, o.bootstrap);
-  if (!configurations.empty()) write_file_atomically(dir / "configurations.csv", configurations);
+  write_result_tables(dir.string(), rows, plan.policies, o.bootstrap);
   Json j = provenance_record("cambench.provenance/1", o.build, o.command_line);
   j["bank_path"] = o.bank_path;
   j["run"] = plan.fingerprint;

@@ -32,6 +32,10 @@ struct RunOptions : JobOptions {
   std::uint64_t first_seed = 0;       // seeds first..last, both included
   std::uint64_t last_seed = 0;
   std::string out_dir;
+  // One shard of the run (`--shard K/N`, for job arrays without MPI): the (scenario, seed) pairs
+  // whose place in the run's order is K modulo N; merge_runs joins the N folders.
+  int shard_index = 0;
+  int shard_count = 1;
   BootstrapOptions bootstrap;
   // Where the policies' specs are looked up (plug-ins are loaded into it); null: the global registry.
   // Python's cambench.run passes one holding its Python policies as well.
@@ -63,6 +67,16 @@ struct RunReport {
 // Throws UsageError for input that cannot run (exit 2), other exceptions for failures; nothing is
 // written before every check has passed.
 RunReport run_benchmark(const RunOptions& options);
+
+// `cambench merge`: the folders of the N shards of one run (run with --shard K/N, every one finished)
+// joined into `out_dir` with the episodes.csv, summary.csv and pairwise.csv of the same run unsharded,
+// byte for byte. Throws UsageError for folders that are not the shards of one run (naming what
+// differs), a missing, repeated or unfinished shard, or an `out_dir` that exists and is not empty.
+struct MergeOptions : JobOptions {
+  std::vector<std::string> shard_dirs;
+  std::string out_dir;
+};
+RunReport merge_runs(const MergeOptions& options);
 
 // Called at each decision with what the policy saw and what it answered, before the step.
 using DecisionObserver = std::function<void(const Observation&, const Action&, const Environment&)>;

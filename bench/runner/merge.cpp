@@ -1,0 +1,182 @@
+// `cambench merge`: the shards of one run (run --shard K/N) joined into the folder that run would have
+// written unsharded. Shard K holds the (scenario, seed) pairs whose index in the run's order is K
+// modulo N, each pair's rows consecutive and in order; so the run's order is the shards' pairs taken
+// in turn, one from each shard.
+#include <filesystem>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cambench/core/files.h"
+#include "cambench/core/format.h"
+#include "cambench/runner/runner.h"
+#include "provenance.h"
+#include "reports.h"
+#include "resumable_table.h"
+
+namespace cambench {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+struct Shard {
+  fs::path dir;
+  int index = 0;
+  std::vector<std::vector<EpisodeRow>> pairs;  // the rows of each (scenario, seed), in order
+};
+
+// The finished episodes.csv of a shard, its rows grouped by (scenario, seed).
+std::vector<std::vector<EpisodeRow>> read_pairs(const fs::path& dir) {
+  const fs::path file = dir / "episodes.csv";
+  if (!fs::exists(file)) {
+    throw UsageError(dir.string() +
+                     ": the shard is not finished (no episodes.csv): run it again with its "
+                     "command, which resumes it");
+  }
+  const std::string text = read_file(file);
+  std::vector<std::vector<EpisodeRow>> pairs;
+  std::size_t at = 0;
+  int line = 0;
+  while (at < text.size()) {
+    const std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) throw UsageError(file.string() + ": the last line is cut short");
+    const std::string_view content = std::string_view(text).substr(at, end - at);
+    at = end + 1;
+    if (++line == 1) {
+      if (content != episode_header()) throw UsageError(file.string() + ":1: not an episodes.csv header");
+      continue;
+    }
+    EpisodeRow row;
+    try {
+      row = parse_episode_line(content);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(file.string() + ":" + std::to_string(line) + ": " + e.what());
+    }
+    if (pairs.empty() || pairs.back().front().scenario_id != row.scenario_id ||
+        pairs.back().front().seed != row.seed)
+      pairs.emplace_back();
+    pairs.back().push_back(std::move(row));
+  }
+  return pairs;
+}
+
+// The fields of two records that differ, for the message.
+std::string differing_fields(const Json& a, const Json& b) {
+  std::string out;
+  for (const auto& [key, value] : a.items()) {
+    if (!b.contains(key) || b[key] != value) out += (out.empty() ? "" : ", ") + key;
+  }
+  for (const auto& [key, value] : b.items()) {
+    if (!a.contains(key)) out += (out.empty() ? "" : ", ") + key;
+  }
+  return out;
+}
+
+}  // namespace
+
+RunReport merge_runs(const MergeOptions& o) {
+  if (o.shard_dirs.empty()) throw UsageError("the shards' folders are needed");
+  if (o.out_dir.empty()) throw UsageError("--out: a folder is needed");
+  const fs::path out = o.path(o.out_dir);
+  if (fs::exists(out) && !fs::is_empty(out))
+    throw UsageError("--out: " + out.string() + " exists and is not empty: give a new folder");
+  // The run's record without the shard: the same in every shard, and the merged folder's record.
+  Json run;
+  int count = 0;
+  std::map<int, Shard> shards;
+  for (const std::string& name : o.shard_dirs) {
+    const fs::path dir = o.path(name);
+    const std::optional<Json> record = read_run_record(dir);
+    if (!record) throw UsageError(dir.string() + ": not a cambench run folder (no .cambench-run.json)");
+    if (!record->contains("shard"))
+      throw UsageError(dir.string() + ": a whole run, not a shard (run with --shard K/N)");
+    Json base = *record;
+    const int index = base["shard"].value("index", -1);
+    const int n = base["shard"].value("count", 0);
+    base.erase("shard");
+    if (shards.empty()) {
+      run = base;
+      count = n;
+    } else if (base != run) {
+      throw UsageError(dir.string() + " is a shard of another run than " +
+                       shards.begin()->second.dir.string() + " (" + differing_fields(base, run) + " differ)");
+    } else if (n != count) {
+      throw UsageError(dir.string() + " is shard " + std::to_string(index) + "/" + std::to_string(n) + ", " +
+                       shards.begin()->second.dir.string() + " one of " + std::to_string(count));
+    }
+    if (index < 0 || index >= n) throw UsageError(dir.string() + ": its record has no valid shard index");
+    if (shards.count(index)) {
+      throw UsageError(dir.string() + " and " + shards.at(index).dir.string() + " are both shard " +
+                       std::to_string(index) + "/" + std::to_string(count));
+    }
+    shards[index] = Shard{dir, index, read_pairs(dir)};
+  }
+  std::string missing;
+  for (int k = 0; k < count; ++k) {
+    if (!shards.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+  }
+  if (!missing.empty())
+    throw UsageError("shard(s) " + missing + " of " + std::to_string(count) + " are missing");
+  // Pair p of the run is pair p / N of shard p mod N: every shard has as many as the first ones, or one
+  // fewer from some shard on.
+  std::size_t pairs = 0;
+  for (const auto& [k, shard] : shards) pairs += shard.pairs.size();
+  const auto seeds =
+      run.at("seeds").at("last").get<std::uint64_t>() - run.at("seeds").at("first").get<std::uint64_t>() + 1;
+  const auto expected = run.at("bank").at("scenarios").get<std::uint64_t>() * seeds;
+  if (pairs != expected) {
+    throw UsageError("the shards hold " + std::to_string(pairs) + " (scenario, seed) pairs, the run has " +
+                     std::to_string(expected));
+  }
+  std::vector<std::string> policies;
+  for (const auto& p : run.at("policies")) policies.push_back(p.get<std::string>());
+  std::vector<EpisodeRow> rows;
+  for (std::size_t p = 0; p < pairs; ++p) {
+    const Shard& shard = shards.at(static_cast<int>(p % static_cast<std::size_t>(count)));
+    const std::size_t j = p / static_cast<std::size_t>(count);
+    if (j >= shard.pairs.size()) {
+      throw UsageError(shard.dir.string() + ": shard " + std::to_string(shard.index) + " has " +
+                       std::to_string(shard.pairs.size()) +
+                       " (scenario, seed) pairs where the others imply more");
+    }
+    const std::vector<EpisodeRow>& pair = shard.pairs[j];
+    bool whole = pair.size() == policies.size();
+    for (std::size_t k = 0; whole && k < pair.size(); ++k) whole = pair[k].policy == policies[k];
+    if (!whole) {
+      throw UsageError(shard.dir.string() + "/episodes.csv: the rows of " + pair.front().scenario_id +
+                       ", seed " + std::to_string(pair.front().seed) +
+                       " are not one of each policy in the run's order");
+    }
+    rows.insert(rows.end(), pair.begin(), pair.end());
+  }
+  BootstrapOptions bootstrap;
+  bootstrap.resamples = run.at("bootstrap").at("resamples").get<int>();
+  bootstrap.seed = run.at("bootstrap").at("seed").get<std::uint64_t>();
+  bootstrap.level = run.at("bootstrap").at("level").get<double>();
+  // Written as a run is: the record first, the table, then the reports.
+  fs::create_directories(out);
+  const FolderLock lock(out);
+  write_run_record(out, run);
+  std::string table = episode_header() + "\n";
+  for (const EpisodeRow& row : rows) table += episode_line(row) + "\n";
+  write_file_atomically(out / "episodes.csv", table);
+  write_result_tables(out.string(), rows, policies, bootstrap);
+  RunReport report;
+  report.episodes = static_cast<long>(rows.size());
+  for (const EpisodeRow& r : rows) report.errors += !r.ok;
+  Json j = provenance_record("cambench.provenance/1", o.build, o.command_line);
+  j["run"] = run;
+  Json from = Json::array();
+  for (const auto& [k, shard] : shards) from.push_back(shard.dir.string());
+  j["merged_from"] = std::move(from);
+  j["episodes"] = report.episodes;
+  j["episodes_failed"] = report.errors;
+  stamp_provenance(&j);
+  write_file_atomically(out / "provenance.json", j.dump(2) + "\n");
+  return report;
+}
+
+}  // namespace cambench
