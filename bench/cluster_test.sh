@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ctest: `cambench run` spread over an MPI job writes the bytes of one process with one thread, for
-# 3 processes with 1 and 2 threads each, and as shards merged; a folder cut short is completed by such
-# a job; a run that fails before its first episode (bad input on rank 0) ends the job with rank 0's
+# 3 processes with 1 and 2 threads each, and as shards merged, and a training sweep the bytes of one
+# process; a folder cut short is completed by such a job; a run that fails before its first episode (bad input on rank 0) ends the job with rank 0's
 # message and exit code instead of leaving the workers waiting; another command runs once. Skips (77)
 # without mpirun.
 #
@@ -48,6 +48,15 @@ for k in 0 1; do
 done
 "$cambench" merge shard-0 shard-1 --out merged
 same one merged
+
+# A training sweep over the ranks: the same sweep.csv, and every point's training.csv.
+train=(--policy "drqn(hidden=8,batch=4,unroll=4,learning_starts=1,train_every=2)" --bank bank.jsonl
+       --episodes 4 --sweep "lr=1e-3,1e-4;tau=0.1,0.5" --no-timings --quiet)
+"$cambench" train "${train[@]}" --threads 1 --out train-one/model.json
+job 3 "$cambench" train "${train[@]}" --threads 2 --out train-job/model.json
+for f in sweep.csv training.csv sweep/0/training.csv sweep/1/training.csv sweep/2/training.csv sweep/3/training.csv; do
+  cmp -s "train-one/$f" "train-job/$f" || fail "train-job/$f differs from train-one/$f"
+done
 
 # Bad input: rank 0's message and exit code, nothing written, no worker left waiting (the timeout).
 set +e

@@ -72,11 +72,12 @@ int run(int argc, char** argv) {
     return kExitUsage;
   }
   for (CLI::App* sub : app.get_subcommands()) {
-    // In an MPI job only `run` spreads over the processes; any other command runs once, on rank 0.
-    if (cambench::process_count() > 1 && sub->get_name() != "run") {
+    // In an MPI job `run` and `train` spread over the processes; any other command runs once, on rank 0.
+    if (cambench::process_count() > 1 && sub->get_name() != "run" && sub->get_name() != "train") {
       if (cambench::process_rank() != 0) return kExitOk;
       std::cerr << "cambench " << sub->get_name() << ": runs in one of the job's "
-                << cambench::process_count() << " processes (only `run` spreads over mpirun's processes)\n";
+                << cambench::process_count()
+                << " processes (only `run` and `train` spread over mpirun's processes)\n";
     }
     try {
       return output_checked(sub->get_name(), commands.at(sub->get_name())());

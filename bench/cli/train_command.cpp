@@ -60,6 +60,7 @@ int run_train(const TrainArgs& args, const std::string& command_line) {
   o.checkpoint_every = static_cast<int>(every);
   o.sweep = args.sweep;
   const TrainReport report = run_training(o);
+  if (report.served) return kExitOk;  // a worker of an MPI job: rank 0 reports
   std::cerr << "cambench train: " << report.episodes << " episode(s), mean return of the last fifth "
             << format_double(report.final_return);
   if (o.seeds > 1) {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -18,9 +19,11 @@
 #include "cambench/core/spec_string.h"
 #include "cambench/policies/drqn.h"
 #include "cambench/policies/episode.h"
+#include "cambench/runner/cluster.h"
 #include "cambench/scenarios/scenario.h"
 #include "progress.h"
 #include "provenance.h"
+#include "task_farm.h"
 
 namespace cambench {
 
@@ -129,6 +132,30 @@ std::string provenance_text(const Shared& s, const Job& job) {
   return j.dump();
 }
 
+// Mean return and loss over the last fifth of the episodes (at least one).
+std::pair<double, double> final_means(const std::vector<DrqnEpisodeRecord>& rows) {
+  const std::size_t n = std::max<std::size_t>(1, rows.size() / 5);
+  double ret = 0.0;
+  double loss = 0.0;
+  int losses = 0;
+  for (std::size_t k = rows.size() - n; k < rows.size(); ++k) {
+    ret += rows[k].episode_return;
+    if (!std::isnan(rows[k].mean_loss)) {
+      loss += rows[k].mean_loss;
+      ++losses;
+    }
+  }
+  return {ret / static_cast<double>(n), losses ? loss / losses : std::numeric_limits<double>::quiet_NaN()};
+}
+
+// What the reports need of one training: its final means and wall time. Under MPI it travels from the
+// rank that trained it as the three doubles' bytes.
+struct JobResult {
+  double final_return = 0.0;
+  double final_loss = std::numeric_limits<double>::quiet_NaN();
+  double wall_s = 0.0;
+};
+
 // Trains one configuration with one seed; returns its rows.
 std::vector<DrqnEpisodeRecord> train_one(const Shared& s, const Job& job, Progress* progress,
                                          std::mutex* progress_mutex, long* progress_done) {
@@ -168,22 +195,6 @@ std::vector<DrqnEpisodeRecord> train_one(const Shared& s, const Job& job, Progre
   csv.finish();
   write_file_atomically(job.model_path, trainer.model_json(provenance));
   return rows;
-}
-
-// Mean return and loss over the last fifth of the episodes (at least one).
-std::pair<double, double> final_means(const std::vector<DrqnEpisodeRecord>& rows) {
-  const std::size_t n = std::max<std::size_t>(1, rows.size() / 5);
-  double ret = 0.0;
-  double loss = 0.0;
-  int losses = 0;
-  for (std::size_t k = rows.size() - n; k < rows.size(); ++k) {
-    ret += rows[k].episode_return;
-    if (!std::isnan(rows[k].mean_loss)) {
-      loss += rows[k].mean_loss;
-      ++losses;
-    }
-  }
-  return {ret / static_cast<double>(n), losses ? loss / losses : std::numeric_limits<double>::quiet_NaN()};
 }
 
 Spec with_overrides(Spec spec, const std::vector<std::pair<std::string, std::string>>& overrides) {
@@ -268,18 +279,34 @@ std::vector<Job> plan_jobs(const TrainOptions& o, const fs::path& model, const G
   return jobs;
 }
 
-// Every job, `threads` at once; each one's rows and wall time.
-std::vector<std::vector<DrqnEpisodeRecord>> train_all(const Shared& shared, const std::vector<Job>& jobs,
-                                                      std::vector<double>* walls) {
+// One job trained here, timed.
+JobResult train_and_time(const Shared& shared, const Job& job, Progress* progress, std::mutex* progress_mutex,
+                         long* progress_done) {
+  const auto started = std::chrono::steady_clock::now();
+  const auto [ret, loss] = final_means(train_one(shared, job, progress, progress_mutex, progress_done));
+  return {ret, loss, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()};
+}
+
+// Every job, `threads` at once here, or, in an MPI job, on the other ranks one at a time each.
+std::vector<JobResult> train_all(const Shared& shared, const std::vector<Job>& jobs, bool* released) {
+  std::vector<JobResult> results(jobs.size());
+  if (process_count() > 1) {
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> items;
+    for (std::size_t k = 0; k < jobs.size(); ++k) items.emplace_back(k, k + 1);
+    *released = true;
+    farm_items(items, [&](std::size_t k, std::string&& bytes) {
+      if (bytes.size() != sizeof(JobResult))
+        throw std::runtime_error("train: a worker's result is malformed");
+      std::memcpy(&results[k], bytes.data(), sizeof(JobResult));
+      return true;
+    });
+    return results;
+  }
   Progress progress("train", static_cast<long>(jobs.size()) * shared.o.episodes, 0, shared.o.progress);
   std::mutex progress_mutex;
   long progress_done = 0;
-  std::vector<std::vector<DrqnEpisodeRecord>> results(jobs.size());
-  walls->assign(jobs.size(), 0.0);
   parallel_for(jobs.size(), shared.o.threads, [&](std::size_t k) {
-    const auto started = std::chrono::steady_clock::now();
-    results[k] = train_one(shared, jobs[k], &progress, &progress_mutex, &progress_done);
-    (*walls)[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    results[k] = train_and_time(shared, jobs[k], &progress, &progress_mutex, &progress_done);
   });
   progress.finish();
   return results;
@@ -294,16 +321,15 @@ std::string wall_text(bool timings, double wall_s) {
 }
 
 // seeds.csv beside the model with several seeds: one row per job of one grid point.
-void report_seeds(const TrainOptions& o, const std::vector<Job>& jobs,
-                  const std::vector<std::vector<DrqnEpisodeRecord>>& results,
-                  const std::vector<double>& walls, const fs::path& dir) {
+void report_seeds(const TrainOptions& o, const std::vector<Job>& jobs, const std::vector<JobResult>& results,
+                  const fs::path& dir) {
   std::string csv = "point,seed,model,final_return,final_loss,wall_s\n";
   for (std::size_t k = 0; k < jobs.size(); ++k) {
-    const auto [ret, loss] = final_means(results[k]);
+    const double ret = results[k].final_return, loss = results[k].final_loss;
     csv += std::to_string(jobs[k].point) + "," + std::to_string(jobs[k].seed) + "," +
            csv_field(fs::relative(jobs[k].model_path, dir).string()) + "," + format_double(ret) + "," +
-           (std::isnan(loss) ? std::string() : format_double(loss)) + "," + wall_text(o.timings, walls[k]) +
-           "\n";
+           (std::isnan(loss) ? std::string() : format_double(loss)) + "," +
+           wall_text(o.timings, results[k].wall_s) + "\n";
   }
   write_file_atomically(dir / "seeds.csv", csv);
 }
@@ -312,8 +338,7 @@ void report_seeds(const TrainOptions& o, const std::vector<Job>& jobs,
 // with one seed the best point's model and training.csv become the result (the best final return
 // wins, the first among ties).
 void report_sweep(const TrainOptions& o, const Grid& grid, const std::vector<Job>& jobs,
-                  const std::vector<std::vector<DrqnEpisodeRecord>>& results,
-                  const std::vector<double>& walls, const fs::path& model, TrainReport* report) {
+                  const std::vector<JobResult>& results, const fs::path& model, TrainReport* report) {
   std::string csv = "point";
   for (const auto& [key, value] : grid[0]) csv += "," + key;
   csv += ",policy,final_return,final_loss,wall_s\n";
@@ -330,13 +355,13 @@ void report_sweep(const TrainOptions& o, const Grid& grid, const std::vector<Job
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       if (jobs[j].point != k) continue;
       p.policy = jobs[j].spec.to_string();
-      const auto [ret, loss] = final_means(results[j]);
+      const double ret = results[j].final_return, loss = results[j].final_loss;
       p.final_return += ret / o.seeds;
       if (!std::isnan(loss)) {
         loss_sum += loss;
         ++losses;
       }
-      p.wall_s += walls[j];
+      p.wall_s += results[j].wall_s;
     }
     p.final_loss = losses ? loss_sum / losses : std::numeric_limits<double>::quiet_NaN();
     if (report->best < 0 ||
@@ -360,9 +385,7 @@ void report_sweep(const TrainOptions& o, const Grid& grid, const std::vector<Job
   write_file_atomically(dir / "training.csv", read_file(best.dir() / "training.csv"));
 }
 
-}  // namespace
-
-TrainReport run_training(const TrainOptions& o) {
+void check_train_options(const TrainOptions& o) {
   if (o.episodes < 1) throw UsageError("--episodes: must be at least 1");
   if (o.model_path.empty()) throw UsageError("--out: a model file is needed");
   if (o.threads < 1) throw UsageError("--threads: must be at least 1");
@@ -370,14 +393,27 @@ TrainReport run_training(const TrainOptions& o) {
   if (o.eval_bank_path.empty() != (o.eval_every == 0))
     throw UsageError("--eval-bank and --eval-every go together (every K >= 1 episodes)");
   if (o.eval_every < 0) throw UsageError("--eval-every: must be positive");
-  const fs::path model = o.path(o.model_path);
-  const Grid grid = o.sweep.empty() ? Grid{} : parse_sweep(o.sweep);
-  const std::vector<Job> jobs = plan_jobs(o, model, grid);
-  const EnvironmentOptions environment = environment_options(o.preset, o.environment);
-  const std::string bank_bytes = read_file(o.path(o.bank_path));
-  const std::vector<Scenario> bank = parse_bank(bank_bytes, o.bank_path);
-  if (bank.empty()) throw UsageError("--bank: " + o.bank_path + " holds no scenario");
-  Shared shared{o, bank, environment, hex64(fnv1a64(bank_bytes)), {}};
+}
+
+// What every rank reads: the environment and the bank.
+struct Inputs {
+  EnvironmentOptions environment;
+  std::vector<Scenario> bank;
+  std::string bank_bytes;
+};
+
+Inputs read_inputs(const TrainOptions& o) {
+  Inputs in;
+  in.environment = environment_options(o.preset, o.environment);
+  in.bank_bytes = read_file(o.path(o.bank_path));
+  in.bank = parse_bank(in.bank_bytes, o.bank_path);
+  if (in.bank.empty()) throw UsageError("--bank: " + o.bank_path + " holds no scenario");
+  return in;
+}
+
+// What every job shares; `inputs` must outlive it.
+Shared shared_of(const TrainOptions& o, const Inputs& inputs, const std::vector<Job>& jobs) {
+  Shared shared{o, inputs.bank, inputs.environment, hex64(fnv1a64(inputs.bank_bytes)), {}};
   // The threads that the jobs running at once leave over go to each one's learning step.
   shared.learning_threads = std::max(1, o.threads / static_cast<int>(std::min<std::size_t>(
                                                         static_cast<std::size_t>(o.threads), jobs.size())));
@@ -385,21 +421,77 @@ TrainReport run_training(const TrainOptions& o) {
     shared.eval_bank = read_bank(o.path(o.eval_bank_path).string());
     if (shared.eval_bank.empty()) throw UsageError("--eval-bank: " + o.eval_bank_path + " holds no scenario");
   }
+  // In an MPI job every other rank trains what rank 0 hands it, one job at a time on all its threads.
+  if (process_rank() != 0) shared.learning_threads = o.threads;
+  return shared;
+}
+
+TrainReport train_here(const TrainOptions& o, bool* released) {
+  check_train_options(o);
+  const fs::path model = o.path(o.model_path);
+  const Grid grid = o.sweep.empty() ? Grid{} : parse_sweep(o.sweep);
+  const std::vector<Job> jobs = plan_jobs(o, model, grid);
+  const Inputs inputs = read_inputs(o);
+  const Shared shared = shared_of(o, inputs, jobs);
   // Everything is read and checked; now the folders, claimed (two trainings into one would race).
   const FolderLock lock(folder_of(model));
   for (const Job& job : jobs) fs::create_directories(job.dir());
-  std::vector<double> walls;
-  const std::vector<std::vector<DrqnEpisodeRecord>> results = train_all(shared, jobs, &walls);
+  const std::vector<JobResult> results = train_all(shared, jobs, released);
   TrainReport report;
   report.episodes = o.episodes;
   const fs::path dir = folder_of(model);
-  if (o.seeds > 1) report_seeds(o, jobs, results, walls, dir);
+  if (o.seeds > 1) report_seeds(o, jobs, results, dir);
   if (!grid.empty()) {
-    report_sweep(o, grid, jobs, results, walls, model, &report);
+    report_sweep(o, grid, jobs, results, model, &report);
   } else {
-    for (const auto& rows : results) report.final_return += final_means(rows).first / o.seeds;
+    for (const JobResult& r : results) report.final_return += r.final_return / o.seeds;
   }
   return report;
+}
+
+// A rank other than 0 of an MPI job: trains the jobs rank 0 hands it (into their folders, which rank 0
+// made) and writes no report.
+TrainReport serve_training(const TrainOptions& o) {
+  std::string failure;
+  std::optional<Inputs> inputs;
+  std::optional<Shared> shared;
+  std::vector<Job> jobs;
+  try {
+    check_train_options(o);
+    jobs = plan_jobs(o, o.path(o.model_path), o.sweep.empty() ? Grid{} : parse_sweep(o.sweep));
+    inputs.emplace(read_inputs(o));
+    shared.emplace(shared_of(o, *inputs, jobs));
+  } catch (const std::exception& e) {
+    failure = e.what();
+    if (failure.empty()) failure = "the training could not be prepared";
+  }
+  serve_items(1, failure, [&](std::pair<std::uint64_t, std::uint64_t> item) {
+    const JobResult r =
+        train_and_time(*shared, jobs.at(static_cast<std::size_t>(item.first)), nullptr, nullptr, nullptr);
+    return std::string(reinterpret_cast<const char*>(&r), sizeof r);
+  });
+  TrainReport report;
+  report.served = true;
+  return report;
+}
+
+}  // namespace
+
+TrainReport run_training(const TrainOptions& o) {
+  bool released = false;
+  if (process_count() == 1) return train_here(o, &released);
+  if (process_rank() != 0) return serve_training(o);
+  try {
+    return train_here(o, &released);
+  } catch (...) {
+    if (!released) {
+      try {
+        farm_items({}, nullptr);
+      } catch (...) {  // a worker's own failure says less than ours
+      }
+    }
+    throw;
+  }
 }
 
 }  // namespace cambench

@@ -47,6 +47,9 @@ struct TrainReport {
   double final_return = 0.0;
   std::vector<SweepPoint> sweep;  // empty without --sweep
   int best = -1;                  // index into sweep
+  // This process was a worker of an MPI job (docs/cluster.md): it trained what rank 0 handed it, and
+  // rank 0 wrote the reports; nothing above is filled.
+  bool served = false;
 };
 
 // Throws UsageError for bad options (exit 2), std::runtime_error for failures.
