@@ -72,21 +72,26 @@ int run(int argc, char** argv) {
     return kExitUsage;
   }
   for (CLI::App* sub : app.get_subcommands()) {
-    // In an MPI job `run` and `train` spread over the processes; any other command runs once, on rank 0.
-    if (cambench::process_count() > 1 && sub->get_name() != "run" && sub->get_name() != "train") {
+    // In an MPI job `run`, `train` and `reproduce` spread over the processes; any other command runs
+    // once, on rank 0.
+    const std::string& name = sub->get_name();
+    if (cambench::process_count() > 1 && name != "run" && name != "train" && name != "reproduce") {
       if (cambench::process_rank() != 0) return kExitOk;
       std::cerr << "cambench " << sub->get_name() << ": runs in one of the job's "
                 << cambench::process_count()
-                << " processes (only `run` and `train` spread over mpirun's processes)\n";
+                << " processes (only `run`, `train` and `reproduce` spread over mpirun's processes)\n";
     }
     try {
       return output_checked(sub->get_name(), commands.at(sub->get_name())());
     } catch (const cambench::UsageError& e) {
-      std::cerr << "cambench " << sub->get_name() << ": " << cambench::printable_message(e.what()) << "\n";
+      // In an MPI job rank 0 says what went wrong, the other ranks' failures included.
+      if (cambench::process_rank() == 0)
+        std::cerr << "cambench " << sub->get_name() << ": " << cambench::printable_message(e.what()) << "\n";
       return kExitUsage;
     } catch (const std::exception& e) {
-      std::cerr << "cambench " << sub->get_name() << ": error: " << cambench::printable_message(e.what())
-                << "\n";
+      if (cambench::process_rank() == 0)
+        std::cerr << "cambench " << sub->get_name() << ": error: " << cambench::printable_message(e.what())
+                  << "\n";
       return kExitFailure;
     }
   }

@@ -4,6 +4,7 @@
 #include <memory>
 #include <thread>
 
+#include "cambench/runner/cluster.h"
 #include "cambench/runner/reproduce.h"
 #include "cli_common.h"
 
@@ -35,6 +36,7 @@ int run_reproduce(const ReproduceArgs& args, const std::string& command_line) {
   o.command_line = command_line;
   o.build = this_build();
   run_reproduction(o);
+  if (process_rank() != 0) return kExitOk;  // a worker of an MPI job: rank 0 reports
   std::cerr << "cambench reproduce: done; " << args.out << "/tables/summary.md, " << args.out
             << "/figures/\n";
   return kExitOk;

@@ -68,11 +68,38 @@ MpiSession::~MpiSession() {
   if (g_joined) MPI_Finalize();
 }
 
+bool all_processes_agree(bool ok) {
+  if (!g_joined || g_count == 1) return ok;
+  // Non-blocking, polled with sleeps: the others may wait here for minutes while rank 0 writes a
+  // step's files, and a blocking MPI_Allreduce spins, taking the cores rank 0 needs.
+  int mine = ok ? 1 : 0, all = 0;
+  MPI_Request request;
+  MPI_Iallreduce(&mine, &all, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD, &request);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return all != 0;
+}
+
 namespace {
 
-constexpr int kHelloTag = 1;
-constexpr int kRequestTag = 2;
-constexpr int kAssignTag = 100;  // + the asking thread's index
+// Every farm has tags of its own: a worker that is done with one farm asks for work in the next one
+// while rank 0 may still be gathering the last results of the first, and must not be answered there.
+// Every process enters the farms in the same order (one per run or training), and a worker is at
+// most one farm ahead of rank 0, so a few tag sets used in turn keep them apart.
+struct FarmTags {
+  int hello, request, assign;  // assign + the asking thread's index
+};
+constexpr int kTagSets = 30;      // 30 x 1024 tags: within MPI's guaranteed 32767
+constexpr int kMaxThreads = 900;  // a worker's threads (the CLI allows 256)
+int g_farms = 0;                  // farms this process entered
+
+FarmTags next_farm_tags() {
+  const int base = 1024 * (g_farms++ % kTagSets);
+  return {base + 1, base + 2, base + 100};
+}
 constexpr std::uint64_t kStop = std::numeric_limits<std::uint64_t>::max();
 
 enum class RequestKind : unsigned char { kReady = 0, kResult = 1, kFailure = 2 };
@@ -96,20 +123,20 @@ void send_bytes(const std::string& bytes, int to, int tag) {
   MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
 }
 
-// The next message with `tag` (from anyone when from < 0); its sender in *source. Rank 0 waits by
-// polling with short sleeps: MPI_Probe spins, and a coordinator spinning on a core of its own would
-// take it from the workers whenever the job has as many processes as cores.
+// The next message with `tag` (from anyone when from < 0); its sender in *source. Waiting polls, a
+// few hundred times at once and then with 0.1 ms sleeps: MPI_Probe spins, and a process spinning on
+// a core takes it from those doing the work whenever a job has as many processes as cores.
 std::string receive_bytes(int from, int tag, int* source) {
   MPI_Status status;
   const int whom = from < 0 ? MPI_ANY_SOURCE : from;
-  if (g_rank == 0) {
-    for (int ready = 0;;) {
-      MPI_Iprobe(whom, tag, MPI_COMM_WORLD, &ready, &status);
-      if (ready) break;
+  for (int ready = 0, polls = 0;;) {
+    MPI_Iprobe(whom, tag, MPI_COMM_WORLD, &ready, &status);
+    if (ready) break;
+    if (polls < 256) {
+      ++polls;
+    } else {
       std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
-  } else {
-    MPI_Probe(whom, tag, MPI_COMM_WORLD, &status);
   }
   int size = 0;
   MPI_Get_count(&status, MPI_BYTE, &size);
@@ -129,12 +156,13 @@ constexpr std::size_t kMaxChunk = 32;
 
 std::size_t farm_items(const std::vector<std::pair<std::uint64_t, std::uint64_t>>& items,
                        const std::function<bool(std::size_t, std::string&&)>& consume) {
+  const FarmTags tags = next_farm_tags();
   std::string failure;  // the first worker's, "rank R: ..."
   std::exception_ptr consume_failure;
   long active = 0;  // worker threads that have not been told to stop
   for (int k = 1; k < g_count; ++k) {
     int source = 0;
-    const std::string hello = receive_bytes(-1, kHelloTag, &source);
+    const std::string hello = receive_bytes(-1, tags.hello, &source);
     std::size_t at = 0;
     const auto threads = take<std::int32_t>(hello, &at);
     active += threads;
@@ -146,7 +174,7 @@ std::size_t farm_items(const std::vector<std::pair<std::uint64_t, std::uint64_t>
   std::map<std::size_t, std::string> arrived;
   while (active > 0) {
     int source = 0;
-    const std::string request = receive_bytes(-1, kRequestTag, &source);
+    const std::string request = receive_bytes(-1, tags.request, &source);
     std::size_t at = 0;
     const auto thread = take<std::uint32_t>(request, &at);
     const auto kind = static_cast<RequestKind>(take<unsigned char>(request, &at));
@@ -196,7 +224,7 @@ std::size_t farm_items(const std::vector<std::pair<std::uint64_t, std::uint64_t>
       put<std::uint64_t>(&answer, kStop);
       --active;
     }
-    send_bytes(answer, source, kAssignTag + static_cast<int>(thread));
+    send_bytes(answer, source, tags.assign + static_cast<int>(thread));
   }
   if (consume_failure) std::rethrow_exception(consume_failure);
   if (!failure.empty()) throw std::runtime_error(failure);
@@ -205,11 +233,12 @@ std::size_t farm_items(const std::vector<std::pair<std::uint64_t, std::uint64_t>
 
 void serve_items(int threads, const std::string& failure,
                  const std::function<std::string(std::pair<std::uint64_t, std::uint64_t>)>& work) {
-  const int count = failure.empty() ? (g_threads_allowed ? std::max(1, threads) : 1) : 0;
+  const FarmTags tags = next_farm_tags();
+  const int count = failure.empty() ? (g_threads_allowed ? std::clamp(threads, 1, kMaxThreads) : 1) : 0;
   std::string hello;
   put<std::int32_t>(&hello, count);
   hello += failure;
-  send_bytes(hello, 0, kHelloTag);
+  send_bytes(hello, 0, tags.hello);
   std::mutex mpi;  // MPI_THREAD_SERIALIZED: one thread in MPI at a time
   const auto serve = [&](std::uint32_t thread) {
     std::string request;  // the first asks for work; the next ones also carry the last chunk's results
@@ -219,8 +248,8 @@ void serve_items(int threads, const std::string& failure,
       std::string answer;
       {
         const std::lock_guard<std::mutex> lock(mpi);
-        send_bytes(request, 0, kRequestTag);
-        answer = receive_bytes(0, kAssignTag + static_cast<int>(thread), nullptr);
+        send_bytes(request, 0, tags.request);
+        answer = receive_bytes(0, tags.assign + static_cast<int>(thread), nullptr);
       }
       std::size_t at = 0;
       const auto first = take<std::uint64_t>(answer, &at);
@@ -245,7 +274,7 @@ void serve_items(int threads, const std::string& failure,
         put<unsigned char>(&request, static_cast<unsigned char>(RequestKind::kFailure));
         request += e.what();
         const std::lock_guard<std::mutex> lock(mpi);
-        send_bytes(request, 0, kRequestTag);
+        send_bytes(request, 0, tags.request);
         return;
       }
     }
@@ -260,6 +289,7 @@ void serve_items(int threads, const std::string& failure,
 
 MpiSession::MpiSession(int*, char***) {}
 MpiSession::~MpiSession() = default;
+bool all_processes_agree(bool ok) { return ok; }
 
 std::size_t farm_items(const std::vector<std::pair<std::uint64_t, std::uint64_t>>&,
                        const std::function<bool(std::size_t, std::string&&)>&) {

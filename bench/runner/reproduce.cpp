@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -11,9 +12,11 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "cambench/core/collision_probability.h"
 #include "cambench/core/files.h"
+#include "cambench/runner/cluster.h"
 #include "cambench/runner/training.h"
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
@@ -144,11 +147,23 @@ struct Reproduction {
   Json record_steps = Json::array();
   std::string many;  // the many-environment DRQN's folder (the paper's configuration)
 
-  // Runs step `what` (numbered, timed, recorded).
-  void step(const std::string& what, const std::function<void()>& run) {
+  // Runs step `what` (numbered, timed, recorded). In an MPI job every process runs the steps in
+  // turn: a `spread` one (its runs and trainings) on all of them, any other on rank 0 alone (it
+  // writes files); each ends with all of them agreeing that it went well, so that no process starts
+  // a step on files that another is still writing, and a failure anywhere stops them all.
+  void step(const std::string& what, const std::function<void()>& run, bool spread = false) {
     const auto start = std::chrono::steady_clock::now();
-    step_line(o.progress, static_cast<int>(record_steps.size()) + 1, steps, what);
-    run();
+    step_line(o.progress && process_rank() == 0, static_cast<int>(record_steps.size()) + 1, steps, what);
+    std::exception_ptr failure;
+    try {
+      if (spread || process_rank() == 0) run();
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    if (!all_processes_agree(!failure)) {
+      if (failure) std::rethrow_exception(failure);
+      throw std::runtime_error("reproduce: step '" + what + "' failed in another process of the job");
+    }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     record_steps.push_back({{"step", what}, {"wall_s", std::round(10.0 * wall_s) / 10.0}});
   }
@@ -159,7 +174,7 @@ struct Reproduction {
     j.base_dir = root.string();
     j.threads = o.threads;
     j.timings = false;
-    j.progress = o.progress;
+    j.progress = o.progress && process_rank() == 0;
     j.command_line = o.command_line;
     j.build = o.build;
     return j;
@@ -353,34 +368,49 @@ void run_reproduction(const ReproduceOptions& o) {
                  o.analysis ? 10 : 9,
                  Json::array(),
                  "drqn-" + std::to_string(plan.training_scenarios) + "env"};
-  const FolderLock lock(r.root);  // its steps claim their own folders below it
+  std::optional<FolderLock> lock;  // its steps claim their own folders below it
+  if (process_rank() == 0) lock.emplace(r.root);
+  if (!all_processes_agree(lock.has_value() || process_rank() != 0))
+    throw std::runtime_error("reproduce: " + r.root.string() + " could not be claimed");
   const auto started = std::chrono::steady_clock::now();
   r.step("banks", [&] { write_banks(r); });
   const std::string n_env = std::to_string(plan.training_scenarios) + " environments";
-  r.step("drqn on 1 environment (a planted hit)",
-         [&] { train(r, "drqn", "banks/one.jsonl", "drqn-1env/model.json", plan.episodes, ""); });
-  r.step("drqn on each of " + std::to_string(plan.drawn_environments) +
-             " environments drawn from the training bank",
-         [&] {
-           for (int k = 0; k < plan.drawn_environments; ++k)
-             train(r, "drqn", "banks/" + r.drawn(k) + ".jsonl", "drqn-1env-" + r.drawn(k) + "/model.json",
-                   plan.episodes, "");
-         });
-  r.step("drqn on " + n_env + ", " + std::to_string(plan.training_seeds) + " training seeds", [&] {
-    train(r, "drqn", "banks/train.jsonl", r.many + "/model.json", plan.episodes, "", plan.training_seeds);
-  });
-  r.step(plan.declared + " on " + n_env + ", " + std::to_string(plan.training_seeds) + " training seeds",
-         [&] {
-           train(r, plan.declared, "banks/train.jsonl", r.declared() + "/model.json", plan.episodes, "",
-                 plan.training_seeds);
-         });
-  r.step("hyperparameter grid " + plan.sweep,
-         [&] { train(r, "drqn", "banks/train.jsonl", "sweep/model.json", plan.sweep_episodes, plan.sweep); });
-  r.step("benchmark on the held-out bank",
-         [&] { benchmark(r, "banks/heldout.jsonl", r.policies(), plan.seeds, "run"); });
-  r.step("study: every drqn model and the controls on " + std::to_string(plan.study_scenarios) +
-             " held-out scenarios",
-         [&] { study(r); });
+  r.step(
+      "drqn on 1 environment (a planted hit)",
+      [&] { train(r, "drqn", "banks/one.jsonl", "drqn-1env/model.json", plan.episodes, ""); }, true);
+  r.step(
+      "drqn on each of " + std::to_string(plan.drawn_environments) +
+          " environments drawn from the training bank",
+      [&] {
+        for (int k = 0; k < plan.drawn_environments; ++k)
+          train(r, "drqn", "banks/" + r.drawn(k) + ".jsonl", "drqn-1env-" + r.drawn(k) + "/model.json",
+                plan.episodes, "");
+      },
+      true);
+  r.step(
+      "drqn on " + n_env + ", " + std::to_string(plan.training_seeds) + " training seeds",
+      [&] {
+        train(r, "drqn", "banks/train.jsonl", r.many + "/model.json", plan.episodes, "", plan.training_seeds);
+      },
+      true);
+  r.step(
+      plan.declared + " on " + n_env + ", " + std::to_string(plan.training_seeds) + " training seeds",
+      [&] {
+        train(r, plan.declared, "banks/train.jsonl", r.declared() + "/model.json", plan.episodes, "",
+              plan.training_seeds);
+      },
+      true);
+  r.step(
+      "hyperparameter grid " + plan.sweep,
+      [&] { train(r, "drqn", "banks/train.jsonl", "sweep/model.json", plan.sweep_episodes, plan.sweep); },
+      true);
+  r.step(
+      "benchmark on the held-out bank",
+      [&] { benchmark(r, "banks/heldout.jsonl", r.policies(), plan.seeds, "run"); }, true);
+  r.step(
+      "study: every drqn model and the controls on " + std::to_string(plan.study_scenarios) +
+          " held-out scenarios",
+      [&] { study(r); }, true);
   r.step("encounter geometry", [&] { write_geometry(r); });
   if (o.analysis) {
     r.step("figures and tables (analysis/)", [&] {
@@ -389,7 +419,8 @@ void run_reproduction(const ReproduceOptions& o) {
       run_script(o, r.analysis_dir, "reproduce_study.py", r.root);
     });
   }
-  write_record(r, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  if (process_rank() == 0)
+    write_record(r, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
 }
 
 }  // namespace cambench

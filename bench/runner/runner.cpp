@@ -384,22 +384,9 @@ RunReport run_here(const RunOptions& o, bool* released) {
 }  // namespace
 
 RunReport run_benchmark(const RunOptions& o) {
-  bool released = false;
-  if (process_count() == 1) return run_here(o, &released);
-  if (process_rank() != 0) return serve_run(o);
-  // Rank 0 of an MPI job: the workers wait for it, so a run that stops before handing out its first
-  // episode must release them.
-  try {
-    return run_here(o, &released);
-  } catch (...) {
-    if (!released) {
-      try {
-        farm_items({}, nullptr);
-      } catch (...) {  // a worker's own failure says less than ours
-      }
-    }
-    throw;
-  }
+  return lead_or_serve<RunReport>(
+      process_rank(), process_count(), [&](bool* released) { return run_here(o, released); },
+      [&] { return serve_run(o); });
 }
 
 }  // namespace cambench

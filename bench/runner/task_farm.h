@@ -28,4 +28,25 @@ std::size_t farm_items(const std::vector<std::pair<std::uint64_t, std::uint64_t>
 void serve_items(int threads, const std::string& failure,
                  const std::function<std::string(std::pair<std::uint64_t, std::uint64_t>)>& work);
 
+// A command's two sides: lead(&released) in this process alone or as rank 0 of a job, serve() on the
+// other ranks. The workers wait for rank 0, so when lead fails before it called farm_items (it sets
+// *released just before), they are released before the failure goes on.
+template <typename Report, typename Lead, typename Serve>
+Report lead_or_serve(int rank, int count, const Lead& lead, const Serve& serve) {
+  bool released = false;
+  if (count == 1) return lead(&released);
+  if (rank != 0) return serve();
+  try {
+    return lead(&released);
+  } catch (...) {
+    if (!released) {
+      try {
+        farm_items({}, nullptr);
+      } catch (...) {  // a worker's own failure says less than ours
+      }
+    }
+    throw;
+  }
+}
+
 }  // namespace cambench

@@ -478,20 +478,9 @@ TrainReport serve_training(const TrainOptions& o) {
 }  // namespace
 
 TrainReport run_training(const TrainOptions& o) {
-  bool released = false;
-  if (process_count() == 1) return train_here(o, &released);
-  if (process_rank() != 0) return serve_training(o);
-  try {
-    return train_here(o, &released);
-  } catch (...) {
-    if (!released) {
-      try {
-        farm_items({}, nullptr);
-      } catch (...) {  // a worker's own failure says less than ours
-      }
-    }
-    throw;
-  }
+  return lead_or_serve<TrainReport>(
+      process_rank(), process_count(), [&](bool* released) { return train_here(o, released); },
+      [&] { return serve_training(o); });
 }
 
 }  // namespace cambench

@@ -19,4 +19,8 @@ bool built_with_mpi();
 int process_rank();   // this process's rank in the job: 0 alone
 int process_count();  // the job's processes: 1 alone
 
+// Every process of the job calls it at the same point: true when every one passed `ok` true (a step
+// that one of them failed stops them all). Alone: `ok`.
+bool all_processes_agree(bool ok);
+
 }  // namespace cambench
