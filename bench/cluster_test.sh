@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # ctest: `cambench run` spread over an MPI job writes the bytes of one process with one thread, for
-# 3 processes with 1 and 2 threads each, and as shards merged, and a training sweep the bytes of one
-# process; a folder cut short is completed by such a job; a run that fails before its first episode (bad input on rank 0) ends the job with rank 0's
-# message and exit code instead of leaving the workers waiting; another command runs once. Skips (77)
+# 3 processes with 1 and 2 threads each, and as shards merged; a training sweep writes the bytes of
+# one process; a folder cut short, or left by a job that lost a rank, is completed by such a job; a
+# run that fails before its first episode (bad input on rank 0) ends the job with rank 0's message
+# and exit code instead of leaving the workers waiting; another command runs once. Skips (77)
 # without mpirun.
 #
 # Usage: cluster_test.sh CAMBENCH MPIEXEC
@@ -40,6 +41,34 @@ head -c 4000 one/episodes.csv > cut/episodes.csv
 rm cut/summary.csv
 job 3 "$cambench" run --bank bank.jsonl "${policies[@]}" --seeds 0:1 --threads 2 --no-timings --quiet --out cut
 same one cut
+
+# A worker killed mid-run: mpirun stops the job naming the rank, the folder keeps whole rows and no
+# summary, and the same command (with another N) resumes it to the same bytes.
+"$cambench" generate --count 60 --seed 8 --param randomised=1 --out big.jsonl
+big=(--bank big.jsonl --policy noop --policy threshold --policy nlopt --no-timings --quiet)
+"$cambench" run "${big[@]}" --threads 2 --out big-one
+set +e
+job 3 "$cambench" run "${big[@]}" --threads 1 --out big-killed 2> killed.err &
+launcher=$!
+for _ in $(seq 1 1200); do
+  [ -f big-killed/episodes.csv.partial ] && [ "$(wc -l < big-killed/episodes.csv.partial)" -ge 7 ] && break
+  sleep 0.05
+done
+victim=""
+for p in $(pgrep -f "out big-killed"); do
+  grep -qz '^OMPI_COMM_WORLD_RANK=2$' "/proc/$p/environ" 2> /dev/null && victim=$p
+done
+[ -n "$victim" ] && kill -9 "$victim"
+wait "$launcher"
+code=$?
+set -e
+[ -n "$victim" ] || fail "rank 2 was not found running (the job ended first?)"
+[ "$code" != 0 ] || fail "a job that lost a rank exited 0"
+grep -q "rank 2" killed.err || fail "the job did not name the rank it lost: $(cat killed.err)"
+[ ! -e big-killed/summary.csv ] || fail "a killed job wrote summary.csv"
+[ -e big-killed/episodes.csv.partial ] || fail "a killed job left no partial table"
+job 2 "$cambench" run "${big[@]}" --threads 2 --out big-killed
+same big-one big-killed
 
 # Shards (each an MPI job here) merge into the same bytes.
 for k in 0 1; do
