@@ -4,19 +4,10 @@
 # but for their provenance's host, date and command line). Skips (77) without mpirun.
 #
 # Usage: cluster_reproduce_test.sh CAMBENCH MPIEXEC
-set -euo pipefail
-cambench=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-mpiexec=${2:-mpirun}
-command -v "$mpiexec" >/dev/null || { echo "no $mpiexec: skipped"; exit 77; }
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-fail() { echo "FAILED: $*"; exit 1; }
-export OMPI_MCA_btl_vader_single_copy_mechanism=none
+source "$(dirname "${BASH_SOURCE[0]}")/cluster_test_setup.sh"
 
 "$cambench" reproduce --quick --no-analysis --quiet --threads 2 --out one
-timeout 1200 "$mpiexec" --allow-run-as-root --oversubscribe -np 3 \
-  "$cambench" reproduce --quick --no-analysis --quiet --threads 1 --out job
+job 3 "$cambench" reproduce --quick --no-analysis --quiet --threads 1 --out job
 compared=0
 while IFS= read -r f; do
   cmp -s "one/$f" "job/$f" || fail "job/$f differs from one/$f"

@@ -7,17 +7,7 @@
 # without mpirun.
 #
 # Usage: cluster_test.sh CAMBENCH MPIEXEC
-set -euo pipefail
-cambench=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-mpiexec=${2:-mpirun}
-command -v "$mpiexec" >/dev/null || { echo "no $mpiexec: skipped"; exit 77; }
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-fail() { echo "FAILED: $*"; exit 1; }
-# CI runs as root on 2 cores; containers often forbid the cross-memory attach of Open MPI's vader.
-export OMPI_MCA_btl_vader_single_copy_mechanism=none
-job() { timeout 300 "$mpiexec" --allow-run-as-root --oversubscribe -np "$@"; }
+source "$(dirname "${BASH_SOURCE[0]}")/cluster_test_setup.sh"
 same() {
   for f in episodes.csv summary.csv pairwise.csv; do
     cmp -s "$1/$f" "$2/$f" || fail "$2/$f differs from $1/$f"
