@@ -573,6 +573,14 @@ TEST(CliTest, ShardsMergeIntoTheWholeRun) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("is a shard of another run than"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("(seeds differ)"), std::string::npos) << r.err;
+  // A shard's table copied over another's: its pairs would appear twice.
+  const std::string copied = temp_path("shard_copied");
+  std::filesystem::copy(s1, copied);
+  std::filesystem::copy_file(s0 + "/episodes.csv", copied + "/episodes.csv",
+                             std::filesystem::copy_options::overwrite_existing);
+  r = run("merge " + s0 + " " + copied + " " + s2 + " --out " + fresh);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is in another shard too"), std::string::npos) << r.err;
   std::filesystem::rename(s2 + "/episodes.csv", s2 + "/episodes.csv.partial");
   r = run("merge " + s0 + " " + s1 + " " + s2 + " --out " + fresh);
   EXPECT_EQ(r.exit_code, 2);

@@ -94,8 +94,13 @@ RunReport merge_runs(const MergeOptions& o) {
     if (!record->contains("shard"))
       throw UsageError(dir.string() + ": a whole run, not a shard (run with --shard K/N)");
     Json base = *record;
-    const int index = base["shard"].value("index", -1);
-    const int n = base["shard"].value("count", 0);
+    int index = -1, n = 0;
+    try {
+      index = base.at("shard").value("index", -1);
+      n = base.at("shard").value("count", 0);
+    } catch (const Json::exception&) {
+      throw UsageError(dir.string() + ": its run record's shard is malformed");
+    }
     base.erase("shard");
     if (shards.empty()) {
       run = base;
@@ -122,17 +127,37 @@ RunReport merge_runs(const MergeOptions& o) {
     throw UsageError("shard(s) " + missing + " of " + std::to_string(count) + " are missing");
   // Pair p of the run is pair p / N of shard p mod N: every shard has as many as the first ones, or one
   // fewer from some shard on.
+  // Every pair once (a shard's table copied over another's would repeat them), as many as the run has.
   std::size_t pairs = 0;
-  for (const auto& [k, shard] : shards) pairs += shard.pairs.size();
-  const auto seeds =
-      run.at("seeds").at("last").get<std::uint64_t>() - run.at("seeds").at("first").get<std::uint64_t>() + 1;
-  const auto expected = run.at("bank").at("scenarios").get<std::uint64_t>() * seeds;
+  std::set<std::pair<std::string, std::uint64_t>> seen;
+  for (const auto& [k, shard] : shards) {
+    pairs += shard.pairs.size();
+    for (const auto& pair : shard.pairs) {
+      if (!seen.emplace(pair.front().scenario_id, pair.front().seed).second) {
+        throw UsageError(shard.dir.string() + "/episodes.csv: " + pair.front().scenario_id + ", seed " +
+                         std::to_string(pair.front().seed) + " is in another shard too");
+      }
+    }
+  }
+  std::uint64_t expected = 0;
+  std::vector<std::string> policies;
+  BootstrapOptions bootstrap;
+  try {
+    const auto seeds = run.at("seeds").at("last").get<std::uint64_t>() -
+                       run.at("seeds").at("first").get<std::uint64_t>() + 1;
+    expected = run.at("bank").at("scenarios").get<std::uint64_t>() * seeds;
+    for (const auto& p : run.at("policies")) policies.push_back(p.get<std::string>());
+    bootstrap.resamples = run.at("bootstrap").at("resamples").get<int>();
+    bootstrap.seed = run.at("bootstrap").at("seed").get<std::uint64_t>();
+    bootstrap.level = run.at("bootstrap").at("level").get<double>();
+  } catch (const Json::exception& e) {
+    throw UsageError(shards.begin()->second.dir.string() + ": its run record is malformed (" + e.what() +
+                     ")");
+  }
   if (pairs != expected) {
     throw UsageError("the shards hold " + std::to_string(pairs) + " (scenario, seed) pairs, the run has " +
                      std::to_string(expected));
   }
-  std::vector<std::string> policies;
-  for (const auto& p : run.at("policies")) policies.push_back(p.get<std::string>());
   std::vector<EpisodeRow> rows;
   for (std::size_t p = 0; p < pairs; ++p) {
     const Shard& shard = shards.at(static_cast<int>(p % static_cast<std::size_t>(count)));
@@ -152,10 +177,6 @@ RunReport merge_runs(const MergeOptions& o) {
     }
     rows.insert(rows.end(), pair.begin(), pair.end());
   }
-  BootstrapOptions bootstrap;
-  bootstrap.resamples = run.at("bootstrap").at("resamples").get<int>();
-  bootstrap.seed = run.at("bootstrap").at("seed").get<std::uint64_t>();
-  bootstrap.level = run.at("bootstrap").at("level").get<double>();
   // Written as a run is: the record first, the table, then the reports.
   fs::create_directories(out);
   const FolderLock lock(out);
