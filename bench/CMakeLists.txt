@@ -118,6 +118,9 @@ if(CAMBENCH_BUILD_TESTS)
              COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cluster_reproduce_test.sh $<TARGET_FILE:cambench>
                      ${MPIEXEC_EXECUTABLE})
     set_tests_properties(cluster_reproduce_mpi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800 LABELS end-to-end)
+  else()
+    add_test(NAME cluster_run_mpi COMMAND sh -c "echo 'built without MPI (libopenmpi-dev): skipped'; exit 77")
+    set_tests_properties(cluster_run_mpi PROPERTIES SKIP_RETURN_CODE 77)
   endif()
   add_test(NAME analysis_training_diagnostics
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/training_diagnostics_test.sh $<TARGET_FILE:cambench>
