@@ -25,6 +25,7 @@ namespace {
 
 int g_rank = 0;
 int g_count = 1;
+int g_farms = 0;  // farms this process entered
 
 #ifdef CAMBENCH_HAVE_MPI
 bool g_joined = false;
@@ -51,6 +52,7 @@ bool built_with_mpi() {
 
 int process_rank() { return g_rank; }
 int process_count() { return g_count; }
+int farms_entered() { return g_farms; }
 
 #ifdef CAMBENCH_HAVE_MPI
 
@@ -94,7 +96,6 @@ struct FarmTags {
 };
 constexpr int kTagSets = 30;      // 30 x 1024 tags: within MPI's guaranteed 32767
 constexpr int kMaxThreads = 900;  // a worker's threads (the CLI allows 256)
-int g_farms = 0;                  // farms this process entered
 
 FarmTags next_farm_tags() {
   const int base = 1024 * (g_farms++ % kTagSets);
@@ -231,9 +232,15 @@ std::size_t farm_items(const std::vector<std::pair<std::uint64_t, std::uint64_t>
   return consumed;
 }
 
-void serve_items(int threads, const std::string& failure,
+void serve_items(int threads, const std::function<void()>& prepare,
                  const std::function<std::string(std::pair<std::uint64_t, std::uint64_t>)>& work) {
   const FarmTags tags = next_farm_tags();
+  std::string failure;
+  try {
+    prepare();
+  } catch (const std::exception& e) {
+    failure = *e.what() ? e.what() : "this process could not prepare the work";
+  }
   const int count = failure.empty() ? (g_threads_allowed ? std::clamp(threads, 1, kMaxThreads) : 1) : 0;
   std::string hello;
   put<std::int32_t>(&hello, count);
@@ -296,7 +303,7 @@ std::size_t farm_items(const std::vector<std::pair<std::uint64_t, std::uint64_t>
   throw std::logic_error("task farm: this cambench was built without MPI");
 }
 
-void serve_items(int, const std::string&,
+void serve_items(int, const std::function<void()>&,
                  const std::function<std::string(std::pair<std::uint64_t, std::uint64_t>)>&) {
   throw std::logic_error("task farm: this cambench was built without MPI");
 }

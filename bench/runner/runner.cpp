@@ -210,7 +210,7 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> remaining_groups(const RunP
 // The episodes not in the table yet, appended in task order: the groups of remaining_groups are played
 // by worker threads (or, in an MPI job, by the other processes' threads) and appended in order as they
 // finish.
-void run_remaining(const RunOptions& o, const RunPlan& plan, ResumableTable* table, bool* released) {
+void run_remaining(const RunOptions& o, const RunPlan& plan, ResumableTable* table) {
   const std::size_t first = table->rows().size();
   const auto groups = remaining_groups(plan, first);
   Progress progress("cambench run", static_cast<long>(plan.tasks.size()), static_cast<long>(first),
@@ -224,7 +224,6 @@ void run_remaining(const RunOptions& o, const RunPlan& plan, ResumableTable* tab
   };
   if (process_count() > 1) {
     // The rows travel as the lines episodes.csv holds, which read back exactly (as on resume).
-    *released = true;
     farm_items(groups, [&](std::size_t, std::string&& lines) {
       std::vector<EpisodeRow> rows;
       for (std::size_t at = 0; at < lines.size();) {
@@ -252,19 +251,14 @@ void run_remaining(const RunOptions& o, const RunPlan& plan, ResumableTable* tab
 // A process of an MPI job other than rank 0: plays the groups rank 0 hands it and writes nothing.
 RunReport serve_run(const RunOptions& o) {
   std::optional<RunPlan> plan;
-  std::string failure;
-  try {
-    plan.emplace(plan_run(o));
-  } catch (const std::exception& e) {
-    failure = e.what();
-    if (failure.empty()) failure = "the run could not be prepared";
-  }
-  serve_items(o.threads, failure, [&](std::pair<std::uint64_t, std::uint64_t> group) {
-    std::string lines;
-    for (const EpisodeRow& row : play_group(o, *plan, group.first, group.second))
-      lines += episode_line(row) + "\n";
-    return lines;
-  });
+  serve_items(
+      o.threads, [&] { plan.emplace(plan_run(o)); },
+      [&](std::pair<std::uint64_t, std::uint64_t> group) {
+        std::string lines;
+        for (const EpisodeRow& row : play_group(o, *plan, group.first, group.second))
+          lines += episode_line(row) + "\n";
+        return lines;
+      });
   RunReport report;
   report.served = true;
   return report;
@@ -351,9 +345,8 @@ EnvironmentOptions environment_options(const std::string& preset,
 
 namespace {
 
-// The run in this process, or as rank 0 of an MPI job; *released: the job's workers were told what to
-// do (or that there is nothing), so they no longer wait.
-RunReport run_here(const RunOptions& o, bool* released) {
+// The run in this process, or as rank 0 of an MPI job.
+RunReport run_here(const RunOptions& o) {
   const RunPlan plan = plan_run(o);
   const fs::path dir = o.path(o.out_dir);
   const FolderLock lock(dir);  // a second run on the folder would interleave its rows with ours
@@ -370,10 +363,9 @@ RunReport run_here(const RunOptions& o, bool* released) {
               << " rows (cut short after the run finished?): computing the missing ones\n";
   }
   if (!table.finished()) {
-    run_remaining(o, plan, &table, released);
+    run_remaining(o, plan, &table);
   } else if (process_count() > 1) {
-    *released = true;
-    farm_items({}, nullptr);
+    farm_items({}, nullptr);  // nothing left to do: the workers are told so
   }
   report.episodes = static_cast<long>(table.rows().size());
   for (const EpisodeRow& r : table.rows()) report.errors += !r.ok;
@@ -385,8 +377,7 @@ RunReport run_here(const RunOptions& o, bool* released) {
 
 RunReport run_benchmark(const RunOptions& o) {
   return lead_or_serve<RunReport>(
-      process_rank(), process_count(), [&](bool* released) { return run_here(o, released); },
-      [&] { return serve_run(o); });
+      process_rank(), process_count(), [&] { return run_here(o); }, [&] { return serve_run(o); });
 }
 
 }  // namespace cambench

@@ -288,12 +288,11 @@ JobResult train_and_time(const Shared& shared, const Job& job, Progress* progres
 }
 
 // Every job, `threads` at once here, or, in an MPI job, on the other ranks one at a time each.
-std::vector<JobResult> train_all(const Shared& shared, const std::vector<Job>& jobs, bool* released) {
+std::vector<JobResult> train_all(const Shared& shared, const std::vector<Job>& jobs) {
   std::vector<JobResult> results(jobs.size());
   if (process_count() > 1) {
     std::vector<std::pair<std::uint64_t, std::uint64_t>> items;
     for (std::size_t k = 0; k < jobs.size(); ++k) items.emplace_back(k, k + 1);
-    *released = true;
     farm_items(items, [&](std::size_t k, std::string&& bytes) {
       if (bytes.size() != sizeof(JobResult))
         throw std::runtime_error("train: a worker's result is malformed");
@@ -426,7 +425,7 @@ Shared shared_of(const TrainOptions& o, const Inputs& inputs, const std::vector<
   return shared;
 }
 
-TrainReport train_here(const TrainOptions& o, bool* released) {
+TrainReport train_here(const TrainOptions& o) {
   check_train_options(o);
   const fs::path model = o.path(o.model_path);
   const Grid grid = o.sweep.empty() ? Grid{} : parse_sweep(o.sweep);
@@ -436,7 +435,7 @@ TrainReport train_here(const TrainOptions& o, bool* released) {
   // Everything is read and checked; now the folders, claimed (two trainings into one would race).
   const FolderLock lock(folder_of(model));
   for (const Job& job : jobs) fs::create_directories(job.dir());
-  const std::vector<JobResult> results = train_all(shared, jobs, released);
+  const std::vector<JobResult> results = train_all(shared, jobs);
   TrainReport report;
   report.episodes = o.episodes;
   const fs::path dir = folder_of(model);
@@ -452,20 +451,16 @@ TrainReport train_here(const TrainOptions& o, bool* released) {
 // A rank other than 0 of an MPI job: trains the jobs rank 0 hands it (into their folders, which rank 0
 // made) and writes no report.
 TrainReport serve_training(const TrainOptions& o) {
-  std::string failure;
   std::optional<Inputs> inputs;
   std::optional<Shared> shared;
   std::vector<Job> jobs;
-  try {
+  const auto prepare = [&] {
     check_train_options(o);
     jobs = plan_jobs(o, o.path(o.model_path), o.sweep.empty() ? Grid{} : parse_sweep(o.sweep));
     inputs.emplace(read_inputs(o));
     shared.emplace(shared_of(o, *inputs, jobs));
-  } catch (const std::exception& e) {
-    failure = e.what();
-    if (failure.empty()) failure = "the training could not be prepared";
-  }
-  serve_items(1, failure, [&](std::pair<std::uint64_t, std::uint64_t> item) {
+  };
+  serve_items(1, prepare, [&](std::pair<std::uint64_t, std::uint64_t> item) {
     const JobResult r =
         train_and_time(*shared, jobs.at(static_cast<std::size_t>(item.first)), nullptr, nullptr, nullptr);
     return std::string(reinterpret_cast<const char*>(&r), sizeof r);
@@ -479,8 +474,7 @@ TrainReport serve_training(const TrainOptions& o) {
 
 TrainReport run_training(const TrainOptions& o) {
   return lead_or_serve<TrainReport>(
-      process_rank(), process_count(), [&](bool* released) { return train_here(o, released); },
-      [&] { return serve_training(o); });
+      process_rank(), process_count(), [&] { return train_here(o); }, [&] { return serve_training(o); });
 }
 
 }  // namespace cambench
