@@ -55,6 +55,21 @@ Json plane_json(const ScoredConjunction& c, const Mat3& axes) {
           {"cov_xy_m2", cov(0, 1)}, {"cov_yy_m2", cov(1, 1)}};
 }
 
+// run() where `here`, then every process of the job agrees that it went well: a failure anywhere is
+// rethrown everywhere (its own where it happened), so that none goes on alone.
+void agreed(const std::string& what, bool here, const std::function<void()>& run) {
+  std::exception_ptr failure;
+  try {
+    if (here) run();
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  if (!all_processes_agree(!failure)) {
+    if (failure) std::rethrow_exception(failure);
+    throw std::runtime_error("reproduce: " + what + " failed in another process of the job");
+  }
+}
+
 void step_line(bool progress, int step, int steps, const std::string& what) {
   if (progress) std::cerr << "cambench reproduce: [" << step << "/" << steps << "] " << what << "\n";
 }
@@ -154,16 +169,7 @@ struct Reproduction {
   void step(const std::string& what, const std::function<void()>& run, bool spread = false) {
     const auto start = std::chrono::steady_clock::now();
     step_line(o.progress && process_rank() == 0, static_cast<int>(record_steps.size()) + 1, steps, what);
-    std::exception_ptr failure;
-    try {
-      if (spread || process_rank() == 0) run();
-    } catch (...) {
-      failure = std::current_exception();
-    }
-    if (!all_processes_agree(!failure)) {
-      if (failure) std::rethrow_exception(failure);
-      throw std::runtime_error("reproduce: step '" + what + "' failed in another process of the job");
-    }
+    agreed("step '" + what + "'", spread || process_rank() == 0, run);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     record_steps.push_back({{"step", what}, {"wall_s", std::round(10.0 * wall_s) / 10.0}});
   }
@@ -369,9 +375,7 @@ void run_reproduction(const ReproduceOptions& o) {
                  Json::array(),
                  "drqn-" + std::to_string(plan.training_scenarios) + "env"};
   std::optional<FolderLock> lock;  // its steps claim their own folders below it
-  if (process_rank() == 0) lock.emplace(r.root);
-  if (!all_processes_agree(lock.has_value() || process_rank() != 0))
-    throw std::runtime_error("reproduce: " + r.root.string() + " could not be claimed");
+  agreed("claiming " + r.root.string(), process_rank() == 0, [&] { lock.emplace(r.root); });
   const auto started = std::chrono::steady_clock::now();
   r.step("banks", [&] { write_banks(r); });
   const std::string n_env = std::to_string(plan.training_scenarios) + " environments";
