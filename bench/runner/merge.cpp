@@ -63,18 +63,6 @@ std::vector<std::vector<EpisodeRow>> read_pairs(const fs::path& dir) {
   return pairs;
 }
 
-// The fields of two records that differ, for the message.
-std::string differing_fields(const Json& a, const Json& b) {
-  std::string out;
-  for (const auto& [key, value] : a.items()) {
-    if (!b.contains(key) || b[key] != value) out += (out.empty() ? "" : ", ") + key;
-  }
-  for (const auto& [key, value] : b.items()) {
-    if (!a.contains(key)) out += (out.empty() ? "" : ", ") + key;
-  }
-  return out;
-}
-
 }  // namespace
 
 RunReport merge_runs(const MergeOptions& o) {

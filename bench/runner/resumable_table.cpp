@@ -28,6 +28,17 @@ void write_run_record(const fs::path& dir, const Json& fingerprint) {
   write_file_atomically(dir / kRecordFile, fingerprint.dump(2) + "\n");
 }
 
+std::string differing_fields(const Json& a, const Json& b) {
+  std::string out;
+  for (const auto& [key, value] : a.items()) {
+    if (!b.contains(key) || b.at(key) != value) out += (out.empty() ? "" : ", ") + key;
+  }
+  for (const auto& [key, value] : b.items()) {
+    if (!a.contains(key)) out += (out.empty() ? "" : ", ") + key;
+  }
+  return out;
+}
+
 namespace {
 
 // Refuses a folder that holds another run (naming the fingerprint fields that differ) or results
@@ -41,14 +52,9 @@ void check_or_write_record(const fs::path& dir, const Json& fingerprint, bool re
     write_run_record(dir, fingerprint);
     return;
   }
-  const Json& previous = *recorded;
-  if (previous == fingerprint) return;
-  std::string differs;
-  for (const auto& [key, value] : fingerprint.items()) {
-    if (!previous.contains(key) || previous[key] != value) differs += (differs.empty() ? "" : ", ") + key;
-  }
-  throw UsageError(dir.string() + " holds a run with another configuration (" + differs +
-                   " differ): give another --out, or delete it");
+  if (*recorded == fingerprint) return;
+  throw UsageError(dir.string() + " holds a run with another configuration (" +
+                   differing_fields(fingerprint, *recorded) + " differ): give another --out, or delete it");
 }
 
 }  // namespace

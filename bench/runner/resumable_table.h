@@ -26,6 +26,9 @@ struct RowKey {
 // folder has none. Throws UsageError for a record that is not JSON.
 std::optional<nlohmann::ordered_json> read_run_record(const std::filesystem::path& dir);
 void write_run_record(const std::filesystem::path& dir, const nlohmann::ordered_json& fingerprint);
+// The top-level fields in which two run records differ (or that one of them lacks), joined by ", ":
+// what a message refusing one for the other names.
+std::string differing_fields(const nlohmann::ordered_json& a, const nlohmann::ordered_json& b);
 
 class ResumableTable {
  public:
