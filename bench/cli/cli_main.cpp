@@ -77,8 +77,7 @@ int run(int argc, char** argv) {
     const std::string& name = sub->get_name();
     if (cambench::process_count() > 1 && name != "run" && name != "train" && name != "reproduce") {
       if (cambench::process_rank() != 0) return kExitOk;
-      std::cerr << "cambench " << sub->get_name() << ": runs in one of the job's "
-                << cambench::process_count()
+      std::cerr << "cambench " << name << ": runs in one of the job's " << cambench::process_count()
                 << " processes (only `run`, `train` and `reproduce` spread over mpirun's processes)\n";
     }
     try {

@@ -340,12 +340,12 @@ TEST(CliTest, PcBadInputNamesTheProblem) {
 
 std::string slurp(const std::string& path) { return cambench::testing::read_file_bytes(path); }
 
-// A fresh folder name under the test's temporary directory, unique to this process.
-// The path temp_path(name) gave, without clearing it.
+// The path temp_path(name) gives, without clearing it.
 std::string temp_path_kept(const std::string& name) {
   return cambench::testing::scratch_folder() + "cambench_cli_" + name + "_" + std::to_string(getpid());
 }
 
+// A fresh folder name in the test's scratch folder, unique to this process.
 std::string temp_path(const std::string& name) {
   const std::string p = temp_path_kept(name);
   std::filesystem::remove_all(p);

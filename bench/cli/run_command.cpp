@@ -34,15 +34,16 @@ struct RunArgs {
   EpisodeArgs episode;
 };
 
-// "K/N" with 0 <= K < N (the runner checks the range).
+// "K/N" with 0 <= K < N <= kMaxRunShards, checked here before the numbers are narrowed to int.
 std::pair<int, int> parse_shard(const std::string& text) {
   const std::size_t slash = text.find('/');
   if (slash == std::string::npos)
     throw UsageError("--shard: expected K/N (shard K of N, from 0), got '" + text + "'");
   const long long k = parse_whole_number(text.substr(0, slash), "--shard");
   const long long n = parse_whole_number(text.substr(slash + 1), "--shard");
-  if (n < 1 || n > 100000 || k < 0 || k >= n)
-    throw UsageError("--shard: K/N with 0 <= K < N <= 100000, got '" + text + "'");
+  if (n < 1 || n > kMaxRunShards || k < 0 || k >= n)
+    throw UsageError("--shard: K/N with 0 <= K < N <= " + std::to_string(kMaxRunShards) + ", got '" + text +
+                     "'");
   return {static_cast<int>(k), static_cast<int>(n)};
 }
 

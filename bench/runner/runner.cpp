@@ -51,15 +51,14 @@ struct RunPlan {
   Json fingerprint;
 };
 
-constexpr int kMaxShards = 100000;
-
 void check_options(const RunOptions& o) {
   if (o.policies.empty()) throw UsageError("--policy: at least one policy is needed");
   if (o.threads < 1) throw UsageError("--threads: must be at least 1");
   if (o.last_seed < o.first_seed) throw UsageError("--seeds: the last seed is before the first");
   if (o.out_dir.empty()) throw UsageError("--out: a folder is needed");
-  if (o.shard_count < 1 || o.shard_count > kMaxShards || o.shard_index < 0 || o.shard_index >= o.shard_count)
-    throw UsageError("--shard: K/N with 0 <= K < N <= " + std::to_string(kMaxShards));
+  if (o.shard_count < 1 || o.shard_count > kMaxRunShards || o.shard_index < 0 ||
+      o.shard_index >= o.shard_count)
+    throw UsageError("--shard: K/N with 0 <= K < N <= " + std::to_string(kMaxRunShards));
 }
 
 void configure_policies(const RunOptions& o, PolicyRegistry& registry, RunPlan* plan) {

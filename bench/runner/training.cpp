@@ -413,15 +413,17 @@ Inputs read_inputs(const TrainOptions& o) {
 // What every job shares; `inputs` must outlive it.
 Shared shared_of(const TrainOptions& o, const Inputs& inputs, const std::vector<Job>& jobs) {
   Shared shared{o, inputs.bank, inputs.environment, hex64(fnv1a64(inputs.bank_bytes)), {}};
-  // The threads that the jobs running at once leave over go to each one's learning step.
-  shared.learning_threads = std::max(1, o.threads / static_cast<int>(std::min<std::size_t>(
-                                                        static_cast<std::size_t>(o.threads), jobs.size())));
+  // The threads that the jobs running at once leave over go to each one's learning step; in an MPI
+  // job every other rank trains one job at a time, on all its threads.
+  const int at_once =
+      process_rank() != 0
+          ? 1
+          : static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(o.threads), jobs.size()));
+  shared.learning_threads = std::max(1, o.threads / std::max(1, at_once));
   if (!o.eval_bank_path.empty()) {
     shared.eval_bank = read_bank(o.path(o.eval_bank_path).string());
     if (shared.eval_bank.empty()) throw UsageError("--eval-bank: " + o.eval_bank_path + " holds no scenario");
   }
-  // In an MPI job every other rank trains what rank 0 hands it, one job at a time on all its threads.
-  if (process_rank() != 0) shared.learning_threads = o.threads;
   return shared;
 }
 

@@ -54,6 +54,8 @@ class RunInterrupted : public std::runtime_error {
 
 // The most episodes one run holds (its rows are kept in memory for the reports).
 inline constexpr long kMaxRunEpisodes = 10'000'000;
+// The most shards a run is cut into (RunOptions::shard_count).
+inline constexpr int kMaxRunShards = 100'000;
 
 struct RunReport {
   long episodes = 0;  // in the table
