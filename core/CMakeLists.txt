@@ -20,9 +20,11 @@ add_library(cambench_core
   random.cpp
   reward.cpp
   scenario.cpp
+  sgp4.cpp
   short_vector_kernels.cpp
   spec_string.cpp
   time.cpp
+  tle.cpp
 )
 add_library(cambench::core ALIAS cambench_core)
 target_include_directories(cambench_core PUBLIC
@@ -68,6 +70,8 @@ if(CAMBENCH_BUILD_TESTS)
       files_test.cpp
       spec_string_test.cpp
       time_test.cpp
+      sgp4_test.cpp
+      tle_test.cpp
     LIBS cambench_core_testing SUNDIALS::cvode SUNDIALS::nvecserial)
   # core's own tests also check its private pieces (kernels, quadrature).
   target_include_directories(cambench_core_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
