@@ -68,6 +68,11 @@ if(CAMBENCH_BUILD_TESTS)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/oracles/poliastro_cross_check.py
                    $<TARGET_FILE:cambench>)
   set_tests_properties(poliastro_cross_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # Optional oracle: python3-sgp4, a port of Vallado's SGP4, on the real TLE snapshots.
+  add_test(NAME sgp4_cross_check
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/oracles/sgp4_cross_check.py
+                   $<TARGET_FILE:cambench> ${CAMBENCH_DATA_DIR})
+  set_tests_properties(sgp4_cross_check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
 if(CAMBENCH_BUILD_BENCHMARKS)

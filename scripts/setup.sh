@@ -14,7 +14,7 @@ packages=(
 )
 # Optional oracles are not installed here; tests that use them skip when absent.
 if [ "${CAMBENCH_WITH_ORACLES:-0}" = 1 ]; then
-  packages+=(python3-poliastro)
+  packages+=(python3-poliastro python3-sgp4)
 fi
 # clang with libFuzzer and the sanitizer runtimes, for scripts/fuzz.sh (CI runs it).
 if [ "${CAMBENCH_WITH_FUZZ:-0}" = 1 ]; then

@@ -9,6 +9,9 @@
 #include "cambench/core/force_model.h"
 #include "cambench/core/format.h"
 #include "cambench/core/propagator.h"
+#include "cambench/core/sgp4.h"
+#include "cambench/core/time.h"
+#include "cambench/core/tle.h"
 #include "cli_common.h"
 
 namespace cambench::cli {
@@ -22,15 +25,124 @@ struct PropagateArgs {
   std::string constants = "egm96";
   std::string mu, radius, j2;
   std::string rtol = format_double(PropagatorOptions{}.rtol);
+  // SGP4 instead: an element set from a file (--tle, --catalog) or given as its two lines.
+  std::string tle_file, catalog, line1, line2;
+  std::string start = "0";
+  std::string sgp4_mode = "i";
 };
 
-int run_propagate(const PropagateArgs& args) {
-  const std::vector<double> x = parse_number_list(args.state, "--state", {"x", "y", "z", "vx", "vy", "vz"});
+// Output rows at 0, step, 2 step, ... and exactly at the duration (either sign); throws UsageError.
+std::vector<double> output_times_s(const PropagateArgs& args) {
   const double duration_s = parse_number(args.duration, "--duration");
   const double step_s = parse_number(args.step, "--step");
   if (!(step_s > 0.0)) throw UsageError("--step: must be positive, got " + args.step);
   if (std::abs(duration_s) / step_s > 1e7)
     throw UsageError("--step: more than 1e7 output rows; use a larger step");
+  std::vector<double> grid;
+  const double sign = duration_s < 0.0 ? -1.0 : 1.0;
+  for (long k = 1; static_cast<double>(k) * step_s < std::abs(duration_s); ++k) {
+    grid.push_back(sign * static_cast<double>(k) * step_s);
+  }
+  if (duration_s != 0.0) grid.push_back(duration_s);
+  return grid;
+}
+
+std::string csv_row(double t_s, const CartesianState& s) {
+  std::string row = format_double(t_s);
+  for (int k = 0; k < 3; ++k) row += "," + format_double(s.position_m[k]);
+  for (int k = 0; k < 3; ++k) row += "," + format_double(s.velocity_mps[k]);
+  return row + "\n";
+}
+
+constexpr const char* kStateCsvHeader = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n";
+
+// The element set the options name: the two lines, or the one of --catalog in the file (the only
+// one when the file holds one).
+TwoLineElementSet chosen_element_set(const PropagateArgs& args) {
+  if (!args.line1.empty() || !args.line2.empty()) {
+    if (args.line1.empty() || args.line2.empty()) throw UsageError("--line1 and --line2 go together");
+    if (!args.tle_file.empty()) throw UsageError("--tle and --line1/--line2 exclude each other");
+    if (!args.catalog.empty())
+      throw UsageError("--catalog selects from a --tle file, not from --line1/--line2");
+    return parse_tle(args.line1, args.line2, {"--line1/--line2", 1});
+  }
+  const std::vector<TwoLineElementSet> sets = read_tle_file(args.tle_file);
+  if (sets.empty()) throw UsageError("--tle: " + args.tle_file + " holds no element set");
+  if (args.catalog.empty()) {
+    if (sets.size() == 1) return sets.front();
+    throw UsageError("--tle: " + args.tle_file + " holds " + std::to_string(sets.size()) +
+                     " element sets: choose one with --catalog NUMBER");
+  }
+  std::int64_t number = 0;
+  try {
+    number = parse_catalog_number(args.catalog);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--catalog: ") + e.what());
+  }
+  const TwoLineElementSet* found = nullptr;
+  for (const TwoLineElementSet& tle : sets) {
+    if (tle.catalog_number != number) continue;
+    // A snapshot holds one set per object; of several, the latest epoch is the one to use.
+    if (found == nullptr || tle.epoch_mjd2000 > found->epoch_mjd2000) found = &tle;
+  }
+  if (found == nullptr) {
+    throw UsageError("--catalog: object " + args.catalog + " is not in " + args.tle_file + " (" +
+                     std::to_string(sets.size()) + " element sets)");
+  }
+  return *found;
+}
+
+// SGP4 states in TEME. The time column counts from the element set's epoch when --start is a number
+// of seconds (default 0), from --start itself when it is a UTC time.
+int run_sgp4_propagate(const PropagateArgs& args) {
+  const TwoLineElementSet tle = chosen_element_set(args);
+  Sgp4Mode mode = Sgp4Mode::kImproved;
+  if (args.sgp4_mode == "a") {
+    mode = Sgp4Mode::kAfspc;
+  } else if (args.sgp4_mode != "i") {
+    throw UsageError("--sgp4-mode: " + quoted_value(args.sgp4_mode) + " is not a mode (valid: i, a)");
+  }
+  double start_s_from_epoch = 0.0;
+  double t_column_offset_s = 0.0;
+  if (args.start.find('T') != std::string::npos) {
+    double start_mjd2000 = 0.0;
+    try {
+      start_mjd2000 = parse_utc_to_mjd2000(args.start);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--start: ") + e.what());
+    }
+    start_s_from_epoch = (start_mjd2000 - tle.epoch_mjd2000) * 86400.0;
+  } else {
+    start_s_from_epoch = parse_number(args.start, "--start");
+    t_column_offset_s = start_s_from_epoch;
+  }
+  std::vector<double> times = output_times_s(args);
+  times.insert(times.begin(), 0.0);
+  // 100 years either side of the epoch: far beyond any use of a mean element set, still finite.
+  constexpr double kMaxSecondsFromEpoch = 100.0 * 365.25 * 86400.0;
+  if (std::abs(start_s_from_epoch) + std::abs(times.back()) > kMaxSecondsFromEpoch) {
+    throw UsageError("--start/--duration: more than 100 years from the element set's epoch");
+  }
+  const Sgp4 sgp4(tle, mode);
+  std::string csv = kStateCsvHeader;
+  for (const double t : times) {
+    const double minutes = (start_s_from_epoch + t) / 60.0;
+    csv += csv_row(t_column_offset_s + t, sgp4.state_at_minutes(minutes));
+  }
+  std::cout << csv;
+  return kExitOk;
+}
+
+int run_propagate(const PropagateArgs& args) {
+  const bool sgp4 = !args.tle_file.empty() || !args.line1.empty() || !args.line2.empty();
+  if (sgp4 && !args.state.empty())
+    throw UsageError("--state and --tle (or --line1/--line2) exclude each other");
+  if (sgp4) return run_sgp4_propagate(args);
+  if (args.state.empty()) throw UsageError("--state is required (or --tle FILE, or --line1 and --line2)");
+  if (!args.catalog.empty()) throw UsageError("--catalog selects an object of a --tle file");
+  if (args.start != "0") throw UsageError("--start applies to --tle: a --state starts at t = 0");
+  const std::vector<double> x = parse_number_list(args.state, "--state", {"x", "y", "z", "vx", "vy", "vz"});
+  const std::vector<double> grid = output_times_s(args);
 
   Constants constants;
   try {
@@ -64,25 +176,11 @@ int run_propagate(const PropagateArgs& args) {
                      " m, constants " + constants.name + ")");
   }
 
-  // Output rows at 0, step, 2 step, ... and exactly at the duration (either sign).
-  std::vector<double> grid;
-  const double sign = duration_s < 0.0 ? -1.0 : 1.0;
-  for (long k = 1; static_cast<double>(k) * step_s < std::abs(duration_s); ++k) {
-    grid.push_back(sign * static_cast<double>(k) * step_s);
-  }
-  if (duration_s != 0.0) grid.push_back(duration_s);
-
   // The CSV is built in memory and written only on success, so a failure leaves no partial table.
-  std::string csv = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n";
-  const auto append = [&csv](double t, const CartesianState& s) {
-    csv += format_double(t);
-    for (int k = 0; k < 3; ++k) csv += "," + format_double(s.position_m[k]);
-    for (int k = 0; k < 3; ++k) csv += "," + format_double(s.velocity_mps[k]);
-    csv += "\n";
-  };
-  append(0.0, start);
+  std::string csv = kStateCsvHeader;
+  csv += csv_row(0.0, start);
   Propagator propagator(*model, 0.0, {start}, options);
-  propagator.sample(grid, [&](double t, const std::vector<CartesianState>& s) { append(t, s[0]); });
+  propagator.sample(grid, [&](double t, const std::vector<CartesianState>& s) { csv += csv_row(t, s[0]); });
   std::cout << csv;
   return kExitOk;  // main checks that the output was written
 }
@@ -91,10 +189,24 @@ int run_propagate(const PropagateArgs& args) {
 
 std::function<int()> add_propagate_command(CLI::App& app) {
   auto args = std::make_shared<PropagateArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "propagate",
-      "Propagate one object from a Cartesian state; CSV t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps on stdout");
-  cmd->add_option("--state", args->state, "Initial inertial state x,y,z,vx,vy,vz (m, m/s)")->required();
+  CLI::App* cmd =
+      app.add_subcommand("propagate",
+                         "Propagate one object from a Cartesian state (CVODE) or an element set (SGP4); CSV "
+                         "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps on stdout");
+  cmd->add_option("--state", args->state, "Initial inertial state x,y,z,vx,vy,vz (m, m/s)");
+  CLI::Option* tle = cmd->add_option(
+      "--tle", args->tle_file,
+      "SGP4 instead: a file of element sets (TEME states; --force-model and the constants do not "
+      "apply)");
+  cmd->add_option("--catalog", args->catalog, "The object of the --tle file (NORAD number, Alpha-5 allowed)");
+  CLI::Option* line1 = cmd->add_option("--line1", args->line1, "SGP4 from these two lines instead of a file");
+  cmd->add_option("--line2", args->line2, "The element set's line 2");
+  cmd->add_option("--start", args->start,
+                  "With --tle: the first row, seconds from the epoch (the time column counts from the epoch) "
+                  "or a UTC time YYYY-MM-DDThh:mm:ss (the time column counts from it)")
+      ->capture_default_str();
+  cmd->add_option("--sgp4-mode", args->sgp4_mode, "SGP4 operation mode: i (improved) or a (AFSPC)")
+      ->capture_default_str();
   cmd->add_option("--duration", args->duration, "Duration in seconds (negative: backwards)")->required();
   cmd->add_option("--force-model", args->force_model,
                   "Force model: two-body, j2, zonal[(degree=N)], optionally +drag[(cd=C,area_to_mass=A)]")
@@ -107,6 +219,11 @@ std::function<int()> add_propagate_command(CLI::App& app) {
   cmd->add_option("--j2", args->j2, "Override J2");
   cmd->add_option("--rtol", args->rtol, "CVODE relative tolerance (absolute tolerances scale with it)")
       ->capture_default_str();
+  // SGP4 has its own model and constants (WGS72): the numerical integration's options do not apply.
+  for (const char* numerical : {"--force-model", "--constants", "--mu", "--radius", "--j2", "--rtol"}) {
+    tle->excludes(numerical);
+    line1->excludes(numerical);
+  }
   return [args] { return run_propagate(*args); };
 }
 
