@@ -78,7 +78,8 @@ endif()
 if(CAMBENCH_BUILD_BENCHMARKS)
   add_executable(cambench_micro_bench micro/bench_main.cpp micro/propagation_bench.cpp
                  micro/collision_probability_bench.cpp micro/generator_bench.cpp
-                 micro/environment_bench.cpp micro/policy_bench.cpp micro/drqn_bench.cpp)
+                 micro/environment_bench.cpp micro/policy_bench.cpp micro/drqn_bench.cpp
+                 micro/sgp4_bench.cpp)
   target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing cambench_scenarios cambench_policies benchmark::benchmark
                         SUNDIALS::cvode)
   if(CAMBENCH_BUILD_TESTS)
