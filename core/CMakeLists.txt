@@ -20,6 +20,7 @@ add_library(cambench_core
   random.cpp
   reward.cpp
   scenario.cpp
+  screening.cpp
   sgp4.cpp
   short_vector_kernels.cpp
   spec_string.cpp
@@ -71,6 +72,7 @@ if(CAMBENCH_BUILD_TESTS)
       spec_string_test.cpp
       time_test.cpp
       sgp4_test.cpp
+      screening_test.cpp
       tle_test.cpp
     LIBS cambench_core_testing SUNDIALS::cvode SUNDIALS::nvecserial)
   # core's own tests also check its private pieces (kernels, quadrature).
