@@ -39,6 +39,7 @@ add_library(cambench_cli STATIC
   cli/import_command.cpp
   cli/pc_command.cpp
   cli/propagate_command.cpp
+  cli/screen_command.cpp
   cli/run_command.cpp
   cli/reproduce_command.cpp
   cli/train_command.cpp)
@@ -82,6 +83,7 @@ if(CAMBENCH_BUILD_BENCHMARKS)
                  micro/sgp4_bench.cpp)
   target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing cambench_scenarios cambench_policies benchmark::benchmark
                         SUNDIALS::cvode)
+  target_compile_definitions(cambench_micro_bench PRIVATE CAMBENCH_DATA_DIR="${CAMBENCH_DATA_DIR}")
   if(CAMBENCH_BUILD_TESTS)
     # Every micro-benchmark once (about 10 s): one that reports an error (SkipWithError) fails it.
     add_test(NAME micro_bench_smoke COMMAND cambench_micro_bench --benchmark_min_time=0.000001)

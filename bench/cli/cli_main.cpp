@@ -19,6 +19,7 @@
 #include "import_command.h"
 #include "pc_command.h"
 #include "propagate_command.h"
+#include "screen_command.h"
 #include "reproduce_command.h"
 #include "run_command.h"
 #include "train_command.h"
@@ -49,6 +50,7 @@ int run(int argc, char** argv) {
   commands["generate"] = add_generate_command(app);
   commands["propagate"] = add_propagate_command(app);
   commands["pc"] = add_pc_command(app);
+  commands["screen"] = add_screen_command(app);
   commands["import"] = add_import_command(app);
   std::string command_line;
   for (int k = 0; k < argc; ++k) command_line += (k ? " " : "") + std::string(argv[k]);

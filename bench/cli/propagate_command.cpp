@@ -13,6 +13,7 @@
 #include "cambench/core/time.h"
 #include "cambench/core/tle.h"
 #include "cli_common.h"
+#include "screen_command.h"
 
 namespace cambench::cli {
 namespace {
@@ -56,46 +57,11 @@ std::string csv_row(double t_s, const CartesianState& s) {
 
 constexpr const char* kStateCsvHeader = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n";
 
-// The element set the options name: the two lines, or the one of --catalog in the file (the only
-// one when the file holds one).
-TwoLineElementSet chosen_element_set(const PropagateArgs& args) {
-  if (!args.line1.empty() || !args.line2.empty()) {
-    if (args.line1.empty() || args.line2.empty()) throw UsageError("--line1 and --line2 go together");
-    if (!args.tle_file.empty()) throw UsageError("--tle and --line1/--line2 exclude each other");
-    if (!args.catalog.empty())
-      throw UsageError("--catalog selects from a --tle file, not from --line1/--line2");
-    return parse_tle(args.line1, args.line2, {"--line1/--line2", 1});
-  }
-  const std::vector<TwoLineElementSet> sets = read_tle_file(args.tle_file);
-  if (sets.empty()) throw UsageError("--tle: " + args.tle_file + " holds no element set");
-  if (args.catalog.empty()) {
-    if (sets.size() == 1) return sets.front();
-    throw UsageError("--tle: " + args.tle_file + " holds " + std::to_string(sets.size()) +
-                     " element sets: choose one with --catalog NUMBER");
-  }
-  std::int64_t number = 0;
-  try {
-    number = parse_catalog_number(args.catalog);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--catalog: ") + e.what());
-  }
-  const TwoLineElementSet* found = nullptr;
-  for (const TwoLineElementSet& tle : sets) {
-    if (tle.catalog_number != number) continue;
-    // A snapshot holds one set per object; of several, the latest epoch is the one to use.
-    if (found == nullptr || tle.epoch_mjd2000 > found->epoch_mjd2000) found = &tle;
-  }
-  if (found == nullptr) {
-    throw UsageError("--catalog: object " + args.catalog + " is not in " + args.tle_file + " (" +
-                     std::to_string(sets.size()) + " element sets)");
-  }
-  return *found;
-}
-
 // SGP4 states in TEME. The time column counts from the element set's epoch when --start is a number
 // of seconds (default 0), from --start itself when it is a UTC time.
 int run_sgp4_propagate(const PropagateArgs& args) {
-  const TwoLineElementSet tle = chosen_element_set(args);
+  const TwoLineElementSet tle =
+      select_element_set(args.tle_file, args.catalog, args.line1, args.line2, "--tle");
   Sgp4Mode mode = Sgp4Mode::kImproved;
   if (args.sgp4_mode == "a") {
     mode = Sgp4Mode::kAfspc;

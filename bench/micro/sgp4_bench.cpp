@@ -1,7 +1,11 @@
 // SGP4 micro-benchmarks (issue "Real catalog objects"): evaluations per second for a near-earth and
-// a resonant deep-space element set of Vallado's verification set, and the initialisation.
+// a resonant deep-space element set of Vallado's verification set, the initialisation, and screening
+// one object against the whole Fengyun-1C debris cloud over a day.
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+
+#include "cambench/core/screening.h"
 #include "cambench/core/sgp4.h"
 
 namespace cambench {
@@ -45,6 +49,33 @@ void BM_Sgp4Initialise(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_Sgp4Initialise)->Arg(0)->Arg(1);
+
+// NOAA 19 (its 2023 set carried back to the cloud's epoch) against the 2,686 sets of the Fengyun-1C
+// snapshot over one day from 2021-10-02, threshold 10 km, one thread. Reading the file is not timed.
+void BM_ScreenFengyunCloudOneDay(benchmark::State& state) {
+  const std::filesystem::path tle = std::filesystem::path(CAMBENCH_DATA_DIR) / "tle";
+  const std::vector<TwoLineElementSet> cloud = read_tle_file(tle / "fengyun-1c-debris.txt");
+  TwoLineElementSet noaa19;
+  for (const TwoLineElementSet& t : read_tle_file(tle / "active-2023-185.txt")) {
+    if (t.catalog_number == 33591) noaa19 = t;
+  }
+  ScreeningOptions options;
+  options.start_mjd2000 = 7945.0;  // 2021-10-02T00:00 UTC
+  options.threshold_m = 10e3;
+  ScreeningSummary summary;
+  for (auto _ : state) {
+    const ScreeningResult result = screen_conjunctions(noaa19, cloud, options);
+    summary = result.summary;
+    benchmark::DoNotOptimize(result);
+  }
+  state.counters["objects"] = static_cast<double>(cloud.size());
+  state.counters["conjunctions"] = static_cast<double>(summary.conjunctions);
+  state.counters["past_shell_filter"] = static_cast<double>(summary.passed_shell_filter);
+  state.counters["sgp4_evaluations"] = static_cast<double>(summary.sgp4_evaluations);
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(cloud.size()));
+}
+// Real time: the screening runs on a worker thread while this one waits.
+BENCHMARK(BM_ScreenFengyunCloudOneDay)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace cambench
