@@ -106,6 +106,17 @@ std::optional<ScenarioProblem> scenario_problem(const Scenario& s) {
                                     {"source.generator", &s.source.generator}}) {
     if (auto why = text_problem(*text, kMaxScenarioTextBytes)) return ScenarioProblem{field, std::move(*why)};
   }
+  if (s.source.kind == "tle" && s.source.element_sets.size() != s.objects.size()) {
+    return ScenarioProblem{"source.element_sets", std::to_string(s.source.element_sets.size()) +
+                                                      " element sets for " +
+                                                      std::to_string(s.objects.size()) + " objects"};
+  }
+  for (const auto& [line1, line2] : s.source.element_sets) {
+    for (const std::string* line : {&line1, &line2}) {
+      if (auto why = text_problem(*line, kMaxScenarioTextBytes))
+        return ScenarioProblem{"source.element_sets", *why};
+    }
+  }
   if (!std::isfinite(s.epoch_mjd2000)) return ScenarioProblem{"epoch_mjd2000", "not finite"};
   if (!(s.duration_s > 0.0) || !std::isfinite(s.duration_s))
     return ScenarioProblem{"window.end_s", "must be after window.start_s"};

@@ -16,5 +16,6 @@ set_target_properties(cambench_scenarios PROPERTIES POSITION_INDEPENDENT_CODE ON
 if(CAMBENCH_BUILD_TESTS)
   cambench_add_test(cambench_scenarios_test
     SOURCES cdm_test.cpp generator_test.cpp scenario_test.cpp space_navigator_test.cpp two_body_scoring_test.cpp
+            tle_import_test.cpp
     LIBS cambench_scenarios)
 endif()

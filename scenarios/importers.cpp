@@ -1,6 +1,10 @@
 #include "cambench/scenarios/importers.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <set>
 
 #include "cambench/core/collision_probability.h"
 #include "cambench/core/constants.h"
@@ -8,6 +12,7 @@
 #include "cambench/core/format.h"
 #include "cambench/core/kepler.h"
 #include "cambench/core/propagator.h"
+#include "cambench/core/time.h"
 
 namespace cambench {
 
@@ -92,6 +97,105 @@ Scenario scenario_from_cdm(const Cdm& cdm, const CdmImportOptions& options) {
   s.source.message_id = cdm.message_id;
   if (const auto p = scenario_problem(s)) throw CdmError(cdm.source + ": " + p->field + ": " + p->what);
   return s;
+}
+
+namespace {
+
+// "25730_31979_20211002T024512": the pair and the TCA to the second.
+std::string screening_id(std::int64_t protected_number, std::int64_t secondary_number, double tca_mjd2000) {
+  std::string time = format_mjd2000_as_utc(tca_mjd2000).substr(0, 19);
+  time.erase(std::remove_if(time.begin(), time.end(), [](char c) { return c == '-' || c == ':'; }),
+             time.end());
+  return std::to_string(protected_number) + "_" + std::to_string(secondary_number) + "_" + time;
+}
+
+std::string object_name(const TwoLineElementSet& tle) {
+  const std::string number = std::to_string(tle.catalog_number);
+  return tle.name.empty() ? "NORAD " + number : tle.name + " (" + number + ")";
+}
+
+}  // namespace
+
+std::vector<Scenario> scenarios_from_screening(const TwoLineElementSet& protected_object,
+                                               const std::string& protected_source,
+                                               const std::vector<TwoLineElementSet>& candidates,
+                                               const std::vector<std::string>& candidate_files,
+                                               const std::vector<ScreenedConjunction>& conjunctions,
+                                               Sgp4Mode mode, const TleImportOptions& options) {
+  if (!(options.lead_days > 0.0 && options.lead_days <= 30.0))
+    throw std::invalid_argument("TLE import: the lead must be in (0, 30] days");
+  if (!(options.hbr_m > 0.0 && options.hbr_m < 1e4))
+    throw std::invalid_argument("TLE import: hbr_m must be in (0, 1e4) m");
+  if (!(options.fuel_mps >= 0.0 && options.fuel_mps <= 1e4))
+    throw std::invalid_argument("TLE import: fuel_mps must be in [0, 1e4] m/s");
+  const Constants& constants = constants_by_name("wgs72");
+  const ForceModel model = ForceModel::parse(options.force_model, constants);
+  const double lead_s = options.lead_days * 86400.0;
+  const Sgp4 protected_sgp4(protected_object, mode);
+
+  std::vector<Scenario> bank;
+  for (const ScreenedConjunction& centre : conjunctions) {
+    Scenario s;
+    s.id = screening_id(protected_object.catalog_number, centre.catalog_number, centre.tca_mjd2000);
+    s.epoch_mjd2000 = centre.tca_mjd2000 - options.lead_days;
+    s.duration_s = 2.0 * lead_s;
+    s.force_model = model.spec();
+    s.constants = constants.name;
+    s.mu_m3ps2 = constants.mu_m3ps2;
+    s.hbr_m = options.hbr_m;
+    // The debris in the window, each for its TCA nearest the middle, in the order of their TCAs.
+    std::map<std::size_t, const ScreenedConjunction*> nearest;
+    for (const ScreenedConjunction& c : conjunctions) {
+      const double offset_s = (c.tca_mjd2000 - s.epoch_mjd2000) * 86400.0;
+      if (offset_s < 0.0 || offset_s > s.duration_s) continue;
+      const auto [it, fresh] = nearest.emplace(c.candidate, &c);
+      if (!fresh && std::fabs(c.tca_mjd2000 - centre.tca_mjd2000) <
+                        std::fabs(it->second->tca_mjd2000 - centre.tca_mjd2000))
+        it->second = &c;
+    }
+    std::vector<const ScreenedConjunction*> members;
+    for (const auto& [candidate, c] : nearest) members.push_back(c);
+    std::sort(members.begin(), members.end(), [](const ScreenedConjunction* a, const ScreenedConjunction* b) {
+      return a->tca_mjd2000 != b->tca_mjd2000 ? a->tca_mjd2000 < b->tca_mjd2000
+                                              : a->catalog_number < b->catalog_number;
+    });
+
+    ScenarioObject own;
+    own.name = object_name(protected_object);
+    own.state = protected_sgp4.state_at_mjd2000(s.epoch_mjd2000);
+    own.radius_m = 0.5 * options.hbr_m;
+    own.fuel_mps = options.fuel_mps;
+    s.objects.push_back(own);
+    s.source.element_sets.emplace_back(protected_object.line1, protected_object.line2);
+    std::set<std::string> files = {protected_source};
+    // The protected object's path under the scenario's dynamics, at each debris' TCA.
+    Propagator own_path(model, 0.0, {own.state});
+    for (const ScreenedConjunction* c : members) {
+      const double tca_s = (c->tca_mjd2000 - s.epoch_mjd2000) * 86400.0;
+      own_path.propagate_to(tca_s);
+      const CartesianState& here = own_path.state(0);
+      const CartesianState at_tca{
+          here.position_m + (c->secondary_teme.position_m - c->protected_teme.position_m),
+          here.velocity_mps + (c->secondary_teme.velocity_mps - c->protected_teme.velocity_mps)};
+      Propagator back(model, tca_s, {at_tca});
+      back.propagate_to(0.0);
+      const TwoLineElementSet& tle = candidates.at(c->candidate);
+      ScenarioObject debris;
+      debris.name = object_name(tle);
+      debris.state = back.state(0);
+      debris.radius_m = 0.5 * options.hbr_m;
+      debris.nominal_tca_s = tca_s;
+      s.objects.push_back(std::move(debris));
+      s.source.element_sets.emplace_back(tle.line1, tle.line2);
+      files.insert(candidate_files.at(c->candidate));
+    }
+    s.source.kind = "tle";
+    for (const std::string& f : files) s.source.file += (s.source.file.empty() ? "" : "; ") + f;
+    if (const auto p = scenario_problem(s))
+      throw std::invalid_argument("scenario " + s.id + ": " + p->field + ": " + p->what);
+    bank.push_back(std::move(s));
+  }
+  return bank;
 }
 
 }  // namespace cambench

@@ -9,6 +9,8 @@
 #include "cambench/core/format.h"
 #include "cambench/core/kepler.h"
 #include "cambench/core/spec_string.h"
+#include "cambench/core/time.h"
+#include "cambench/core/tle.h"
 #include "text_file.h"
 
 namespace cambench {
@@ -123,6 +125,17 @@ std::string scenario_to_json_line(const Scenario& s) {
   } else {
     source["file"] = s.source.file;
     if (s.source.kind == "cdm") source["message_id"] = s.source.message_id;
+    if (s.source.kind == "tle") {
+      // The epoch of each set, for people reading the bank; the reader checks it against the lines.
+      Json sets = Json::array();
+      for (const auto& [line1, line2] : s.source.element_sets) {
+        sets.push_back({{"line1", line1},
+                        {"line2", line2},
+                        {"epoch_utc", format_mjd2000_as_utc(parse_tle(line1, line2).epoch_mjd2000)}});
+      }
+      source["element_sets"] = std::move(sets);
+      source["frame"] = "TEME of the window's start";
+    }
   }
   j["source"] = std::move(source);
   return j.dump();
@@ -223,11 +236,32 @@ ScenarioSource decode_source(const Json& j, const Reader& r) {
     if (!params.is_object()) r.fail("source.parameters", "expected an object");
     for (auto it = params.begin(); it != params.end(); ++it)
       out.parameters.emplace_back(it.key(), r.number(params, "source.parameters", it.key().c_str()));
-  } else if (out.kind == "cdm" || out.kind == "space-navigator") {
+  } else if (out.kind == "cdm" || out.kind == "space-navigator" || out.kind == "tle") {
     out.file = r.text(source, "source", "file");
     if (out.kind == "cdm") out.message_id = r.text(source, "source", "message_id");
+    if (out.kind == "tle") {
+      const Json& sets = r.member(source, "source", "element_sets");
+      if (!sets.is_array()) r.fail("source.element_sets", "expected an array");
+      for (std::size_t k = 0; k < sets.size(); ++k) {
+        const std::string at = "source.element_sets[" + std::to_string(k) + "]";
+        if (!sets[k].is_object()) r.fail(at, "expected an object");
+        const std::string line1 = r.text(sets[k], at, "line1");
+        const std::string line2 = r.text(sets[k], at, "line2");
+        TwoLineElementSet tle;
+        try {
+          tle = parse_tle(line1, line2, {at, 1});
+        } catch (const TleError& e) {
+          r.fail(at, e.what());
+        }
+        if (r.text(sets[k], at, "epoch_utc") != format_mjd2000_as_utc(tle.epoch_mjd2000))
+          r.fail(at + ".epoch_utc", "disagrees with the epoch of the lines");
+        out.element_sets.emplace_back(line1, line2);
+      }
+      if (r.text(source, "source", "frame") != "TEME of the window's start")
+        r.fail("source.frame", "expected \"TEME of the window's start\"");
+    }
   } else {
-    r.fail("source.kind", quoted_value(out.kind) + " is not generated, cdm or space-navigator");
+    r.fail("source.kind", quoted_value(out.kind) + " is not generated, cdm, space-navigator or tle");
   }
   return out;
 }

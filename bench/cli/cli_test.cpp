@@ -283,6 +283,39 @@ TEST(CliTest, ScreenRefusesBadInputAndWritesNothing) {
   }
 }
 
+TEST(CliTest, ImportTleBuildsABankFromAScreening) {
+  const std::string tle = std::string(CAMBENCH_DATA_DIR) + "/tle/";
+  const std::string bank = cambench::testing::scratch_folder() + "cambench_import_tle.jsonl";
+  const std::string screening = "--protected " + tle +
+                                "fengyun-1c-debris.txt --catalog 25730 --duration 21600 " +
+                                "--threshold-m 30000";
+  const Result r = run("import --format tle " + screening + " --lead-days 0.5 --hbr 20 --out " + bank + " " +
+                       tle + "fengyun-1c-debris.txt");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Result s = run("screen " + screening + " --against " + tle + "fengyun-1c-debris.txt");
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const std::size_t conjunctions = static_cast<std::size_t>(std::count(s.out.begin(), s.out.end(), '\n')) - 1;
+  ASSERT_GT(conjunctions, 0u);
+  EXPECT_NE(r.err.find("wrote " + std::to_string(conjunctions) + " scenario(s)"), std::string::npos) << r.err;
+  std::ifstream in(bank);
+  std::string first;
+  std::getline(in, first);
+  EXPECT_NE(first.find("\"kind\":\"tle\""), std::string::npos);
+  EXPECT_NE(first.find("\"hbr_m\":20.0"), std::string::npos);
+  EXPECT_NE(first.find("\"end_s\":86400.0"), std::string::npos);
+  // The bank runs.
+  const std::string out = cambench::testing::scratch_folder() + "cambench_import_tle_run";
+  const Result played = run("run --bank " + bank + " --policy noop --out " + out + " --quiet");
+  EXPECT_EQ(played.exit_code, 0) << played.err;
+  // Nothing within the threshold: nothing written.
+  const Result none =
+      run("import --format tle --protected " + tle + "fengyun-1c-debris.txt --catalog 25730 " +
+          "--duration 600 --threshold-m 1 --out " + bank + ".none " + tle + "iridium-33-debris.txt");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("no conjunction within --threshold-m"), std::string::npos) << none.err;
+  EXPECT_FALSE(std::filesystem::exists(bank + ".none"));
+}
+
 struct BadInput {
   const char* args;
   int exit_code;
@@ -397,10 +430,14 @@ TEST(CliTest, ImportSpaceNavigatorFiles) {
   EXPECT_EQ(f.exit_code, 1);
   EXPECT_NE(f.err.find("cambench_bad.env:5: i: 'nan' is not a finite number"), std::string::npos) << f.err;
   EXPECT_FALSE(std::ifstream(out2).good());
-  const Result u = run("import --format tle " + bad + " --out " + out2);
+  const Result u = run("import --format sgp4 " + bad + " --out " + out2);
   EXPECT_EQ(u.exit_code, 2);
-  EXPECT_NE(u.err.find("'tle' is not an import format (valid: cdm, space-navigator)"), std::string::npos)
+  EXPECT_NE(u.err.find("'sgp4' is not an import format (valid: cdm, space-navigator, tle)"),
+            std::string::npos)
       << u.err;
+  const Result misplaced = run("import --format space-navigator " + bad + " --catalog 5 --out " + out2);
+  EXPECT_EQ(misplaced.exit_code, 2);
+  EXPECT_NE(misplaced.err.find("--catalog applies to --format tle"), std::string::npos) << misplaced.err;
   // CDMs: a scenario per message; one without any HBR fails unless --hbr is given.
   const std::string cdm_dir = std::string(CAMBENCH_DATA_DIR) + "/cdm/";
   const std::string out3 = cambench::testing::scratch_folder() + "cambench_import_cdm.jsonl";

@@ -15,6 +15,7 @@
 #include "cambench/scenarios/scenario.h"
 #include "cambench/scenarios/space_navigator.h"
 #include "cli_common.h"
+#include "screen_command.h"
 
 namespace cambench::cli {
 namespace {
@@ -26,15 +27,54 @@ struct ImportArgs {
   std::string lead_days = "1";
   std::string force_model = "j2";
   std::string hbr;
+  std::string fuel = "10";
+  ScreeningArgs screening;  // tle
 };
 
-int run_import(const ImportArgs& args) {
-  const std::vector<std::string> formats = {"cdm", "space-navigator"};
+// --format tle: screen, then one scenario per conjunction (scenarios_from_screening).
+int run_tle_import(const ImportArgs& args) {
+  TleImportOptions options;
+  options.lead_days = parse_number(args.lead_days, "--lead-days");
+  if (!(options.lead_days > 0.0 && options.lead_days <= 30.0))
+    throw UsageError("--lead-days: must be in (0, 30]");
+  try {
+    (void)ForceModel::parse(args.force_model);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--force-model: ") + e.what());
+  }
+  options.force_model = args.force_model;
+  if (!args.hbr.empty()) options.hbr_m = parse_number(args.hbr, "--hbr");
+  if (!(options.hbr_m > 0.0 && options.hbr_m < 1e4)) throw UsageError("--hbr: must be in (0, 1e4) m");
+  options.fuel_mps = parse_number(args.fuel, "--fuel");
+  if (!(options.fuel_mps >= 0.0 && options.fuel_mps <= 1e4))
+    throw UsageError("--fuel: must be in [0, 1e4] m/s");
+  ScreeningArgs screening = args.screening;
+  screening.against = args.files;
+  const ScreeningJob job = run_screening(screening);
+  report_screening(job, std::cerr);
+  const std::string protected_source =
+      args.screening.protected_file.empty() ? "--line1/--line2" : args.screening.protected_file;
+  const std::vector<Scenario> bank =
+      scenarios_from_screening(job.protected_object, protected_source, job.candidates, job.candidate_files,
+                               job.result.conjunctions, job.options.mode, options);
+  if (bank.empty())
+    throw UsageError("no conjunction within --threshold-m: no scenario to write (nothing written)");
+  write_bank(args.out, bank);
+  std::cerr << "cambench import: wrote " << bank.size() << " scenario(s) to " << args.out << "\n";
+  return kExitOk;
+}
+
+int run_import(const ImportArgs& args, const CLI::App& command) {
+  const std::vector<std::string> formats = {"cdm", "space-navigator", "tle"};
   if (std::find(formats.begin(), formats.end(), args.format) == formats.end()) {
     throw UsageError("--format: " + quoted_value(args.format) +
                      " is not an import format (valid: " + join_names(formats) + ")");
   }
   if (args.files.empty()) throw UsageError("no input files");
+  if (args.format == "tle") return run_tle_import(args);
+  if (const std::vector<std::string> given = screening_options_given(command); !given.empty())
+    throw UsageError(given.front() + " applies to --format tle");
+  if (command.count("--fuel") > 0) throw UsageError("--fuel applies to --format tle");
   CdmImportOptions cdm_options;
   cdm_options.lead_days = parse_number(args.lead_days, "--lead-days");
   if (!(cdm_options.lead_days > 0.0)) throw UsageError("--lead-days: must be positive");
@@ -80,15 +120,19 @@ std::function<int()> add_import_command(CLI::App& app) {
   auto args = std::make_shared<ImportArgs>();
   CLI::App* cmd =
       app.add_subcommand("import", "Import scenarios from other sources' files into a bank (JSON Lines)");
-  cmd->add_option("--format", args->format, "Input format: cdm or space-navigator")->required();
-  cmd->add_option("--lead-days", args->lead_days, "cdm: the TCA falls this long after the epoch")
+  cmd->add_option("--format", args->format, "Input format: cdm, space-navigator or tle")->required();
+  cmd->add_option("--lead-days", args->lead_days, "cdm, tle: the TCA falls this long after the epoch")
       ->capture_default_str();
-  cmd->add_option("--force-model", args->force_model, "cdm: dynamics carrying the objects back from the TCA")
+  cmd->add_option("--force-model", args->force_model,
+                  "cdm, tle: dynamics carrying the objects back from the TCA (tle: with the wgs72 constants)")
       ->capture_default_str();
-  cmd->add_option("--hbr", args->hbr, "cdm: hard-body radius in m (overrides the CDM's)");
-  cmd->add_option("files", args->files, "Input files")->required();
+  cmd->add_option("--hbr", args->hbr, "cdm: hard-body radius in m (overrides the CDM's); tle: default 10");
+  cmd->add_option("--fuel", args->fuel, "tle: the protected object's delta-v budget (m/s)")
+      ->capture_default_str();
+  add_screening_options(cmd, &args->screening, false);
+  cmd->add_option("files", args->files, "Input files (tle: the element sets screened against)")->required();
   cmd->add_option("--out", args->out, "Bank to write (JSON Lines); written whole or not at all")->required();
-  return [args] { return run_import(*args); };
+  return [args, cmd] { return run_import(*args, *cmd); };
 }
 
 }  // namespace cambench::cli

@@ -48,13 +48,28 @@ TwoLineElementSet select_element_set(const std::string& file, const std::string&
   return *found;
 }
 
-void add_screening_options(CLI::App* cmd, ScreeningArgs* args) {
+namespace {
+const std::vector<std::string> kScreeningOptionNames = {"--protected",   "--catalog", "--line1",
+                                                        "--line2",       "--start",   "--duration",
+                                                        "--threshold-m", "--threads", "--sgp4-mode"};
+}  // namespace
+
+std::vector<std::string> screening_options_given(const CLI::App& command) {
+  std::vector<std::string> given;
+  for (const std::string& name : kScreeningOptionNames) {
+    if (command.count(name) > 0) given.push_back(name);
+  }
+  return given;
+}
+
+void add_screening_options(CLI::App* cmd, ScreeningArgs* args, bool against_option) {
   cmd->add_option("--protected", args->protected_file, "The protected object's element sets (a TLE file)");
   cmd->add_option("--catalog", args->catalog,
                   "The protected object in that file (NORAD number, Alpha-5 allowed)");
   cmd->add_option("--line1", args->line1, "The protected object as two lines instead of a file");
   cmd->add_option("--line2", args->line2, "Its line 2");
-  cmd->add_option("--against", args->against, "TLE files of the objects to screen against")->required();
+  if (against_option)
+    cmd->add_option("--against", args->against, "TLE files of the objects to screen against")->required();
   cmd->add_option("--start", args->start,
                   "Window start, UTC YYYY-MM-DDThh:mm:ss (default: the protected set's epoch)");
   cmd->add_option("--duration", args->duration_s, "Window length in seconds, up to 30 days")

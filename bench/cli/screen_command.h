@@ -28,7 +28,10 @@ struct ScreeningArgs {
   std::string threads = "1";
   std::string sgp4_mode = "i";
 };
-void add_screening_options(CLI::App* command, ScreeningArgs* args);
+// With `against_option` false the command fills `against` itself (import: its input files).
+void add_screening_options(CLI::App* command, ScreeningArgs* args, bool against_option = true);
+// The screening options given on the command line, for commands that accept them only sometimes.
+std::vector<std::string> screening_options_given(const CLI::App& command);
 
 struct ScreeningJob {
   TwoLineElementSet protected_object;

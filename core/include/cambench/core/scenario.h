@@ -28,13 +28,15 @@ struct ScenarioObject {
 };
 
 struct ScenarioSource {
-  std::string kind;                                        // "generated", "cdm" or "space-navigator"
-  std::string file;                                        // cdm, space-navigator: the file read
-  std::string message_id;                                  // cdm
-  std::string generator;                                   // generated: generator name and version
-  std::uint64_t seed = 0;                                  // generated
-  std::int64_t index = 0;                                  // generated: index in the bank
+  std::string kind;        // "generated", "cdm", "space-navigator" or "tle"
+  std::string file;        // cdm, space-navigator: the file read; tle: the files of the element sets
+  std::string message_id;  // cdm
+  std::string generator;   // generated: generator name and version
+  std::uint64_t seed = 0;  // generated
+  std::int64_t index = 0;  // generated: index in the bank
   std::vector<std::pair<std::string, double>> parameters;  // generated: the generator's parameters
+  // tle: line 1 and line 2 of each object's element set, in the order of the objects.
+  std::vector<std::pair<std::string, std::string>> element_sets;
 };
 
 struct Scenario {

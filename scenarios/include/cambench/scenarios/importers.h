@@ -1,6 +1,7 @@
 // Scenarios from other sources' files.
 #pragma once
 
+#include "cambench/core/screening.h"
 #include "cambench/scenarios/cdm.h"
 #include "cambench/scenarios/scenario.h"
 #include "cambench/scenarios/space_navigator.h"
@@ -26,5 +27,29 @@ struct CdmImportOptions {
 // CDM gives them, holding at the TCA (covariance_epoch_s = lead), and the HBR is recorded, each
 // object's radius being half of it. Throws CdmError when the CDM has no HBR and none is given.
 Scenario scenario_from_cdm(const Cdm& cdm, const CdmImportOptions& options = {});
+
+struct TleImportOptions {
+  double lead_days = 1.0;          // each scenario's TCA falls this long after its epoch, (0, 30] days
+  std::string force_model = "j2";  // moves the objects in the scenario (constants wgs72, SGP4's)
+  double hbr_m = 10.0;             // element sets carry no size: the combined hard-body radius
+  double fuel_mps = 10.0;          // the protected object's budget
+};
+
+// The scenarios of a screening (cambench/core/screening.h), one per conjunction: its window is
+// [TCA - lead, TCA + lead] and it holds the protected object and every screened debris with a TCA
+// inside the window (a debris twice in a window: for the TCA nearest the middle). The protected object
+// starts at its SGP4 state at the window's start, in TEME of that time (quasi-inertial over days);
+// each debris is placed so that, moved by the scenario's force model, it meets the protected object at
+// its TCA with SGP4's relative position and velocity there, then carried back to the start. So every
+// encounter keeps SGP4's geometry (miss, relative velocity, RTN split) under the scenario's dynamics;
+// its absolute place drifts from SGP4's by what the force model leaves out. Provenance: the element
+// sets' lines and files. `protected_source` names where the protected set came from.
+// Throws std::invalid_argument for invalid options, PropagationError when an object cannot be moved.
+std::vector<Scenario> scenarios_from_screening(const TwoLineElementSet& protected_object,
+                                               const std::string& protected_source,
+                                               const std::vector<TwoLineElementSet>& candidates,
+                                               const std::vector<std::string>& candidate_files,
+                                               const std::vector<ScreenedConjunction>& conjunctions,
+                                               Sgp4Mode mode, const TleImportOptions& options = {});
 
 }  // namespace cambench

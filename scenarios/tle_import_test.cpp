@@ -1,0 +1,158 @@
+// Scenarios built from a screening of real element sets: under the scenario's own dynamics every
+// debris meets the protected object at its screened TCA with SGP4's relative state, and the bank keeps
+// the element sets as provenance.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cambench/core/force_model.h"
+#include "cambench/core/propagator.h"
+#include "cambench/core/screening.h"
+#include "cambench/scenarios/importers.h"
+#include "cambench/scenarios/scenario.h"
+
+namespace cambench {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Screened {
+  TwoLineElementSet parent;
+  std::vector<TwoLineElementSet> cloud;
+  ScreeningResult result;
+};
+
+// Fengyun-1C's parent body against its cloud over 6 h, approaches within 30 km.
+const Screened& screened() {
+  static const Screened s = [] {
+    Screened out;
+    out.cloud = read_tle_file(fs::path(CAMBENCH_DATA_DIR) / "tle" / "fengyun-1c-debris.txt");
+    for (const TwoLineElementSet& tle : out.cloud) {
+      if (tle.catalog_number == 25730) out.parent = tle;
+    }
+    ScreeningOptions options;
+    options.start_mjd2000 = out.parent.epoch_mjd2000;
+    options.duration_s = 6.0 * 3600.0;
+    options.threshold_m = 30e3;
+    out.result = screen_conjunctions(out.parent, out.cloud, options);
+    return out;
+  }();
+  return s;
+}
+
+std::vector<Scenario> imported(const TleImportOptions& options = {}) {
+  const Screened& s = screened();
+  const std::vector<std::string> files(s.cloud.size(), "fengyun-1c-debris.txt");
+  return scenarios_from_screening(s.parent, "fengyun-1c-debris.txt", s.cloud, files, s.result.conjunctions,
+                                  Sgp4Mode::kImproved, options);
+}
+
+TEST(TleImportTest, EveryEncounterKeepsSgp4sGeometryUnderTheScenariosDynamics) {
+  const Screened& s = screened();
+  ASSERT_GE(s.result.conjunctions.size(), 3u);
+  const std::vector<Scenario> bank = imported();
+  ASSERT_EQ(bank.size(), s.result.conjunctions.size());
+  int encounters = 0;
+  for (std::size_t k = 0; k < bank.size(); ++k) {
+    const Scenario& scenario = bank[k];
+    const ScreenedConjunction& centre = s.result.conjunctions[k];
+    SCOPED_TRACE(scenario.id);
+    EXPECT_EQ(scenario.source.kind, "tle");
+    EXPECT_EQ(scenario.source.element_sets.size(), scenario.objects.size());
+    EXPECT_EQ(scenario.source.element_sets[0].first, s.parent.line1);
+    EXPECT_EQ(scenario.constants, "wgs72");
+    EXPECT_DOUBLE_EQ(scenario.duration_s, 2.0 * 86400.0);
+    // The protected object starts where SGP4 puts it at the window's start.
+    const CartesianState start = Sgp4(s.parent).state_at_mjd2000(scenario.epoch_mjd2000);
+    EXPECT_LT((scenario.objects[0].state.position_m - start.position_m).norm(), 1e-6);
+    // Each debris, moved with the protected object by the scenario's force model, has SGP4's relative
+    // state at its TCA, and the propagator's closest approach is that TCA and miss.
+    Constants constants = constants_by_name(scenario.constants);
+    const ForceModel model = ForceModel::parse(scenario.force_model, constants);
+    std::vector<CartesianState> states;
+    for (const ScenarioObject& o : scenario.objects) states.push_back(o.state);
+    for (std::size_t j = 1; j < scenario.objects.size(); ++j) {
+      const double tca_s = *scenario.objects[j].nominal_tca_s;
+      const ScreenedConjunction* c = nullptr;
+      for (const ScreenedConjunction& x : s.result.conjunctions) {
+        if (std::fabs((x.tca_mjd2000 - scenario.epoch_mjd2000) * 86400.0 - tca_s) < 1e-6 &&
+            scenario.source.element_sets[j].first == s.cloud[x.candidate].line1)
+          c = &x;
+      }
+      ASSERT_NE(c, nullptr);
+      Propagator pair(model, 0.0, {states[0], states[j]});
+      pair.watch_closest_approaches(0);
+      const std::vector<ClosestApproach> approaches = pair.propagate_to(tca_s + 60.0);
+      const ClosestApproach* at = nullptr;
+      for (const ClosestApproach& a : approaches) {
+        if (std::fabs(a.tca_s - tca_s) < 1.0) at = &a;
+      }
+      ASSERT_NE(at, nullptr) << "no closest approach near " << tca_s;
+      // The same relative state at the TCA; around it the two dynamics bend the relative path a little
+      // differently and SGP4's TCA is the zero of dr.dv with its own velocities: the minima agree to
+      // parts in 1e5 (3 cm at 20 km here).
+      EXPECT_NEAR(at->miss_m, c->miss_m, 1e-5 * c->miss_m + 1e-3);
+      EXPECT_NEAR(at->relative_speed_mps, c->relative_speed_mps, 1e-3);
+      ++encounters;
+    }
+    EXPECT_DOUBLE_EQ(
+        *scenario
+             .objects[1 +
+                      [&] {
+                        std::size_t i = 0;
+                        for (std::size_t j = 1; j < scenario.objects.size(); ++j) {
+                          if (scenario.source.element_sets[j].first == s.cloud[centre.candidate].line1)
+                            i = j - 1;
+                        }
+                        return i;
+                      }()]
+             .nominal_tca_s,
+        86400.0);
+  }
+  EXPECT_GE(encounters, static_cast<int>(bank.size()));
+}
+
+TEST(TleImportTest, TheBankKeepsTheElementSetsAndRefusesTamperedOnes) {
+  const std::vector<Scenario> bank = imported();
+  const std::string text = bank_text(bank);
+  const std::vector<Scenario> back = parse_bank(text, "bank.jsonl");
+  ASSERT_EQ(back.size(), bank.size());
+  EXPECT_EQ(back[0].source.element_sets, bank[0].source.element_sets);
+  EXPECT_EQ(bank_text(back), text);
+  EXPECT_NE(text.find("\"frame\":\"TEME of the window's start\""), std::string::npos);
+
+  const std::string line = text.substr(0, text.find('\n'));
+  const auto refused = [&](const std::string& from, const std::string& to, const std::string& message) {
+    std::string edited = line;
+    const std::size_t at = edited.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    edited.replace(at, from.size(), to);
+    try {
+      (void)parse_bank(edited, "bank.jsonl");
+      ADD_FAILURE() << "accepted: " << to;
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  const std::string& line1 = bank[0].source.element_sets[0].first;
+  std::string corrupted = line1;
+  corrupted[30] = corrupted[30] == '1' ? '2' : '1';
+  refused(line1, corrupted, "source.element_sets[0]");
+  refused("\"epoch_utc\":\"2021", "\"epoch_utc\":\"2020", "source.element_sets[0].epoch_utc: disagrees");
+  refused("TEME of the window's start", "GCRF", "source.frame");
+}
+
+TEST(TleImportTest, OptionsOutsideTheirRangesAreRefused) {
+  TleImportOptions options;
+  options.lead_days = 0.0;
+  EXPECT_THROW(imported(options), std::invalid_argument);
+  options = {};
+  options.hbr_m = -1.0;
+  EXPECT_THROW(imported(options), std::invalid_argument);
+  options = {};
+  options.force_model = "j9";
+  EXPECT_THROW(imported(options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cambench
