@@ -133,7 +133,7 @@ TEST(ScenarioTest, BadLinesNameLineAndField) {
        "bank.jsonl:7: objects[1].role: expected 'debris'"},
       {replaced("\"a_m\":7100000.0", "\"a_m\":7100100.0"),
        "bank.jsonl:7: objects[0].elements: disagree with the state"},
-      {replaced("\"kind\":\"generated\"", "\"kind\":\"tle\""), "bank.jsonl:7: source.kind: 'tle' is not"},
+      {replaced("\"kind\":\"generated\"", "\"kind\":\"sgp4\""), "bank.jsonl:7: source.kind: 'sgp4' is not generated, cdm, space-navigator or tle"},
       {replaced("\"id\":\"gen-7-000003\",", ""), "bank.jsonl:7: id: missing"},
       // Ids that would cut or split a CSV row (issue 19).
       {replaced("\"id\":\"gen-7-000003\"", "\"id\":\"gen\\u0000x\""),
