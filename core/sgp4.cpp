@@ -604,6 +604,10 @@ void Sgp4::Model::secular_deep_space(double t, double& em, double& argpm, double
 
 Sgp4State Sgp4::Model::evaluate(double t) const {
   Sgp4State out;
+  if (!(std::fabs(t) <= kMaxSgp4Minutes)) {
+    out.error_code = static_cast<int>(Sgp4ErrorCode::kTimeOutOfRange);
+    return out;
+  }
   // Secular gravity and atmospheric drag.
   const double xmdf = mo + mdot * t;
   const double argpdf = argpo + argpdot * t;
@@ -769,6 +773,8 @@ std::string sgp4_error_meaning(int code) {
       return "the semi-latus rectum is negative";
     case 6:
       return "the satellite has decayed (its radius is below the Earth's)";
+    case 7:
+      return "the time is not finite or more than 1e8 minutes (190 years) from the epoch";
     default:
       return "unknown SGP4 error";
   }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -180,6 +181,15 @@ TEST(Sgp4Test, OperationModesDifferOnlyWhereAfspcCodeDid) {
       }
     }
   }
+}
+
+TEST(Sgp4Test, TimesBeyondTwoCenturiesOrNotFiniteAreRefused) {
+  const Sgp4 sgp4(verification_cases().front().tle);
+  for (const double t : {1.1e8, -1.1e8, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    EXPECT_EQ(sgp4.evaluate_minutes(t).error_code, 7) << t;
+  }
+  EXPECT_THROW((void)sgp4.state_at_minutes(2e8), Sgp4Error);
+  EXPECT_TRUE(sgp4.evaluate_minutes(1e5).ok());
 }
 
 TEST(Sgp4Test, StatesAtAbsoluteTimesMatchMinutesFromEpoch) {

@@ -1,7 +1,7 @@
 # libFuzzer harnesses (docs/fuzzing.md), built by the `fuzz` preset with clang; scripts/fuzz.sh runs
 # each on its seeds for a bounded time. Every library they reach is compiled with
 # -fsanitize=fuzzer-no-link (the top-level CMakeLists), the harnesses link libFuzzer's main.
-set(CAMBENCH_FUZZ_TARGETS cdm bank_line space_navigator spec drqn_model q_values)
+set(CAMBENCH_FUZZ_TARGETS cdm bank_line space_navigator spec drqn_model q_values tle)
 foreach(target IN LISTS CAMBENCH_FUZZ_TARGETS)
   add_executable(cambench_fuzz_${target} ${target}_fuzz.cpp)
   target_link_libraries(cambench_fuzz_${target} PRIVATE cambench_scenarios cambench_policies)

@@ -26,12 +26,18 @@ mkdir -p "$work" "$findings"
 mkdir -p "$work/cdm" "$work/space_navigator"
 cp data/cdm/cara/* data/cdm/ccsds-examples/* "$work/cdm/"
 cp data/space-navigator/*.env "$work/space_navigator/"
+# The real snapshots are larger than -max_len: seeds of 20 near-earth sets and of 20 deep-space ones
+# (mean motion under 6.4 rev/day) from them.
+mkdir -p "$work/tle"
+head -60 data/tle/iridium-33-debris.txt > "$work/tle/near-earth.txt"
+awk 'NR % 3 == 1 { name = $0 } NR % 3 == 2 { one = $0 } NR % 3 == 0 && substr($0, 53, 11) + 0 < 6.4 && n++ < 20 {
+  print name; print one; print }' data/tle/active-2023-185.txt > "$work/tle/deep-space.txt"
 
 # Leaks are findings too; the longest seed (a CDM) is 8 KB, a generated bank line 3 KB.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 status=0
-for target in cdm bank_line space_navigator spec drqn_model q_values; do
+for target in cdm bank_line space_navigator spec drqn_model q_values tle; do
   log="build/fuzz/$target.log"
   max_len=16384
   [ "$target" = drqn_model ] && max_len=65536

@@ -27,7 +27,11 @@ enum class Sgp4ErrorCode {
   kPerturbedEccentricity = 3,  // eccentricity after lunar-solar periodics out of [0, 1]
   kSemiLatusRectum = 4,        // semi-latus rectum negative
   kDecayed = 6,                // the orbit's radius is below one Earth radius
+  // cambench's own: a time that is not finite or more than kMaxSgp4Minutes from the epoch (the
+  // resonance integration's cost grows with the time; no element set means anything that far).
+  kTimeOutOfRange = 7,
 };
+inline constexpr double kMaxSgp4Minutes = 1e8;  // 190 years
 
 // "SGP4: object 28872 at 55 min from its epoch (2005-11-29T00:28:58.939104): the satellite has decayed
 // (radius below the Earth's, code 6)".
