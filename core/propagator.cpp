@@ -96,10 +96,12 @@ struct Propagator::Impl {
   ForceModel model;
   PropagatorOptions options;
   std::vector<DragProperties> drag;
-  int n = 0;          // objects
-  int primary = -1;   // watched object, -1 when not watching
-  double t = 0.0;     // current epoch (the integrator sits exactly here unless sampling)
-  int direction = 0;  // +1 / -1 once integrating, 0 right after (re)initialisation
+  int n = 0;  // integrated objects; those of `ephemerides` follow them
+  std::vector<Ephemeris> ephemerides;
+  std::string ephemeris_error;  // why an ephemeris had no state, for the exception
+  int primary = -1;             // watched object, -1 when not watching
+  double t = 0.0;               // current epoch (the integrator sits exactly here unless sampling)
+  int direction = 0;            // +1 / -1 once integrating, 0 right after (re)initialisation
   std::vector<CartesianState> states;
   long reinits = 0;
   std::string last_error;
@@ -124,7 +126,11 @@ struct Propagator::Impl {
       // SUNDIALS allocates the name with malloc and leaves it to the caller to free.
       const std::unique_ptr<char, decltype(&std::free)> name(CVodeGetReturnFlagName(flag), &std::free);
       msg << "CVODE " << what << " failed (" << (name ? name.get() : "unknown flag") << ")";
-      if (!last_error.empty()) msg << ": " << last_error;
+      if (!ephemeris_error.empty()) {
+        msg << ": " << ephemeris_error;
+      } else if (!last_error.empty()) {
+        msg << ": " << last_error;
+      }
       msg << " at t = " << format_double(at.value_or(t)) << " s";
       if (at && *at != t) msg << " (integrating from t = " << format_double(t) << " s)";
       throw PropagationError(msg.str());
@@ -136,6 +142,24 @@ struct Propagator::Impl {
     for (int k = 0; k < n; ++k) {
       states[k].position_m = Eigen::Map<const Vec3>(y_data + kStateSize * k);
       states[k].velocity_mps = Eigen::Map<const Vec3>(y_data + kStateSize * k + 3);
+    }
+    refresh_ephemerides();
+  }
+
+  int total() const { return n + static_cast<int>(ephemerides.size()); }
+
+  // The ephemeris objects' states at the current epoch.
+  void refresh_ephemerides() {
+    for (std::size_t j = 0; j < ephemerides.size(); ++j)
+      states[static_cast<std::size_t>(n) + j] = ephemeris_at(j, t);
+  }
+
+  CartesianState ephemeris_at(std::size_t j, double at) const {
+    try {
+      return ephemerides[j](at);
+    } catch (const std::exception& e) {
+      throw PropagationError("object " + std::to_string(n + static_cast<int>(j)) +
+                             " (ephemeris) at t = " + format_double(at) + " s: " + e.what());
     }
   }
 
@@ -170,8 +194,8 @@ struct Propagator::Impl {
   // Switching functions: first |r_k|^2 - R^2 for every object (surface impact, crossing downwards),
   // then, when watching, g_k = (r_k - r_p) . (v_k - v_p) for each k != primary (closest approach,
   // crossing upwards), in object order.
-  static int roots(sunrealtype /*t*/, N_Vector y, sunrealtype* gout, void* user_data) {
-    const Impl& self = *static_cast<const Impl*>(user_data);
+  static int roots(sunrealtype t, N_Vector y, sunrealtype* gout, void* user_data) {
+    Impl& self = *static_cast<Impl*>(user_data);
     const double* x = N_VGetArrayPointer(y);
     const double surface2 = self.model.constants().radius_m * self.model.constants().radius_m;
     const int impacts = self.impact_root_count();
@@ -184,6 +208,17 @@ struct Propagator::Impl {
       if (k == self.primary) continue;
       const Eigen::Map<const Vec3> r(x + kStateSize * k), v(x + kStateSize * k + 3);
       gout[out++] = (r - rp).dot(v - vp);
+    }
+    // Ephemeris objects: their states at this time. A failure cannot cross CVODE's C code as an
+    // exception: it is kept for the error CVODE's failure turns into.
+    for (std::size_t j = 0; j < self.ephemerides.size(); ++j) {
+      try {
+        const CartesianState e = self.ephemeris_at(j, t);
+        gout[out++] = (e.position_m - rp).dot(e.velocity_mps - vp);
+      } catch (const std::exception& e) {
+        self.ephemeris_error = e.what();
+        return -1;
+      }
     }
     return 0;
   }
@@ -282,7 +317,7 @@ struct Propagator::Impl {
   }
 
   int impact_root_count() const { return options.detect_surface_impact ? n : 0; }
-  int root_count() const { return impact_root_count() + (primary >= 0 ? n - 1 : 0); }
+  int root_count() const { return impact_root_count() + (primary >= 0 ? total() - 1 : 0); }
 
   void arm_roots() {
     const int count = root_count();
@@ -341,6 +376,18 @@ struct Propagator::Impl {
         events->push_back(ca);
       }
     }
+    for (std::size_t j = 0; j < ephemerides.size(); ++j) {
+      if (found[static_cast<std::size_t>(slot++)] > 0) {
+        ClosestApproach ca;
+        ca.object = n + static_cast<int>(j);
+        ca.tca_s = t_root;
+        ca.primary = {rp, vp};
+        ca.secondary = ephemeris_at(j, t_root);
+        ca.miss_m = (ca.secondary.position_m - ca.primary.position_m).norm();
+        ca.relative_speed_mps = (ca.secondary.velocity_mps - ca.primary.velocity_mps).norm();
+        events->push_back(ca);
+      }
+    }
   }
 
   // Advances CVODE to t_out; its last step ends exactly at stop_time (which lies at or beyond t_out, or
@@ -376,6 +423,7 @@ struct Propagator::Impl {
     while (true) {
       sunrealtype t_reached = t;
       last_error.clear();
+      ephemeris_error.clear();
       const int flag = CVode(cvode.get(), t_out, y.get(), &t_reached, CV_NORMAL);
       if (flag == CV_ILL_INPUT && last_error.find("cvRcheck2") != std::string::npos &&
           t != restarted_at_root) {
@@ -411,6 +459,7 @@ struct Propagator::Impl {
       states[k].velocity_mps += a * dt;
     }
     t = t_out;
+    refresh_ephemerides();
     write_states_to_y();
     reinit();
   }
@@ -456,7 +505,7 @@ Propagator::Propagator(Propagator&&) noexcept = default;
 Propagator& Propagator::operator=(Propagator&&) noexcept = default;
 
 double Propagator::time_s() const { return impl_->t; }
-int Propagator::object_count() const { return impl_->n; }
+int Propagator::object_count() const { return impl_->total(); }
 const CartesianState& Propagator::state(int object) const {
   return impl_->states.at(static_cast<std::size_t>(object));
 }
@@ -486,7 +535,8 @@ PropagatorStats Propagator::stats() const {
 }
 
 void Propagator::watch_closest_approaches(int primary) {
-  if (primary < 0 || primary >= impl_->n) throw std::out_of_range("primary object index out of range");
+  if (primary < 0 || primary >= impl_->n)
+    throw std::out_of_range("primary object index out of range (it must be an integrated object)");
   impl_->primary = primary;
   if (!impl_->motion) impl_->arm_roots();
 }
@@ -517,7 +567,29 @@ std::vector<ClosestApproach> Propagator::sample(std::span<const double> grid_s, 
   return events;
 }
 
+void Propagator::add_ephemeris_object(Ephemeris state_at) {
+  Impl& s = *impl_;
+  if (s.motion) {
+    throw std::logic_error(
+        "ephemeris objects need CVODE: the objects move in closed form (use Method::kNumerical)");
+  }
+  if (!state_at) throw std::invalid_argument("ephemeris object without a function");
+  s.ephemerides.push_back(std::move(state_at));
+  s.states.push_back({});
+  try {
+    s.states.back() = s.ephemeris_at(s.ephemerides.size() - 1, s.t);
+  } catch (...) {
+    s.ephemerides.pop_back();
+    s.states.pop_back();
+    throw;
+  }
+  if (s.primary >= 0) s.arm_roots();
+}
+
 void Propagator::apply_burn(int object, const Vec3& dv_inertial_mps) {
+  if (object >= impl_->n && object < impl_->total())
+    throw std::invalid_argument("object " + std::to_string(object) +
+                                " moves by its ephemeris: it cannot burn");
   if (object < 0 || object >= impl_->n) throw std::out_of_range("object index out of range");
   if (!dv_inertial_mps.allFinite()) throw std::invalid_argument("burn delta-v is not finite");
   Impl& s = *impl_;

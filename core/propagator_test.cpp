@@ -111,6 +111,67 @@ TEST(PropagatorTest, ClosedFormFindsTheMinimaCvodeFinds) {
   }
 }
 
+// Objects moved by an ephemeris (Kepler's closed form here, SGP4 in imported scenarios) meet the
+// integrated primary at the minima CVODE finds when it integrates them itself.
+TEST(PropagatorTest, EphemerisObjectsHaveTheMinimaOfIntegratedOnes) {
+  testing::TestRandom rng(11);
+  const CartesianState p0 = elements_to_state(testing::random_leo(rng, 0.01), mu());
+  std::vector<CartesianState> debris;
+  for (int k = 0; k < 3; ++k)
+    debris.push_back(testing::planted_debris(p0, 20000.0 * (k + 1), 0.5 + k, 300.0 * (k + 1), mu()));
+  const PropagatorOptions tight = numerical(PropagatorOptions::for_rtol(1e-13));
+  std::vector<CartesianState> all = {p0};
+  all.insert(all.end(), debris.begin(), debris.end());
+  Propagator integrated(ForceModel(egm96()), 0.0, all, tight);
+  Propagator mixed(ForceModel(egm96()), 0.0, {p0}, tight);
+  for (const CartesianState& d : debris) {
+    mixed.add_ephemeris_object([d](double t) { return kepler_propagate(d, mu(), t); });
+  }
+  EXPECT_EQ(mixed.object_count(), 4);
+  integrated.watch_closest_approaches(0);
+  mixed.watch_closest_approaches(0);
+  const std::vector<ClosestApproach> a = integrated.propagate_to(kDay);
+  const std::vector<ClosestApproach> b = mixed.propagate_to(kDay);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_GT(a.size(), 30u);
+  int planted = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].object, b[k].object) << k;
+    EXPECT_NEAR(a[k].tca_s, b[k].tca_s, 1e-4) << k;
+    EXPECT_NEAR(a[k].miss_m, b[k].miss_m, 1e-3) << k;
+    planted += a[k].miss_m < 1000.0 ? 1 : 0;
+  }
+  EXPECT_EQ(planted, 3);
+  // The ephemeris' states are the propagator's states at every epoch it reaches.
+  EXPECT_LT((mixed.state(2).position_m - kepler_propagate(debris[1], mu(), kDay).position_m).norm(), 1e-9);
+  EXPECT_THROW(mixed.apply_burn(1, Vec3(0.1, 0, 0)), std::invalid_argument);
+  EXPECT_THROW(mixed.watch_closest_approaches(3), std::out_of_range);
+  // Closed-form motion takes none.
+  Propagator closed(ForceModel(egm96()), 0.0, {p0});
+  EXPECT_THROW(closed.add_ephemeris_object([](double) { return CartesianState{}; }), std::logic_error);
+}
+
+TEST(PropagatorTest, AnEphemerisWithoutAStateFailsThePropagationWithItsReason) {
+  const CartesianState p0 = elements_to_state({7.0e6, 0.001, 1.0, 0.0, 0.0, 0.0}, mu());
+  Propagator mixed(ForceModel(egm96()), 0.0, {p0}, numerical());
+  const CartesianState d = elements_to_state({7.2e6, 0.001, 0.5, 0.0, 0.0, 0.0}, mu());
+  mixed.add_ephemeris_object([d](double t) {
+    if (t > 1000.0) throw std::runtime_error("SGP4: decayed");
+    return kepler_propagate(d, mu(), t);
+  });
+  mixed.watch_closest_approaches(0);
+  try {
+    (void)mixed.propagate_to(5000.0);
+    ADD_FAILURE() << "no error";
+  } catch (const PropagationError& e) {
+    EXPECT_NE(std::string(e.what()).find("SGP4: decayed"), std::string::npos) << e.what();
+  }
+  Propagator refused(ForceModel(egm96()), 0.0, {p0}, numerical());
+  EXPECT_THROW(refused.add_ephemeris_object([](double) -> CartesianState { throw std::runtime_error("no"); }),
+               PropagationError);
+  EXPECT_EQ(refused.object_count(), 1);
+}
+
 // The closed form is chosen for point-mass dynamics only, and never when the STM is wanted or an
 // object is not on a closed orbit.
 TEST(PropagatorTest, ClosedFormIsChosenWhereItIsExact) {

@@ -104,8 +104,18 @@ class Propagator {
   PropagatorStats stats() const;
   bool analytic() const;  // moving in closed form (PropagatorOptions::Method)
 
-  // Report closest approaches between `primary` and every other object from now on.
+  // Report closest approaches between `primary` and every other object from now on. The primary is
+  // one of the integrated objects.
   void watch_closest_approaches(int primary);
+
+  // An object that moves by an ephemeris instead of the force model (debris moved by SGP4, design
+  // §5): its state at any time of the propagation is state_at(t_s), which may throw to say it has
+  // none (the propagation then fails with a PropagationError carrying that message). It takes the
+  // next object index; it does not burn, has no STM and no surface check of its own, and its closest
+  // approaches with the primary are the same upward roots of dr.dv. CVODE only: refused
+  // (std::logic_error) while the objects move in closed form (PropagatorOptions::Method::kNumerical).
+  using Ephemeris = std::function<CartesianState(double t_s)>;
+  void add_ephemeris_object(Ephemeris state_at);
 
   // How propagate_to reaches its epoch. kExact: CVODE's stop time makes the last step end exactly there
   // (the state is a step's own result: use it before a burn). kInterpolated: CVODE steps past it and the
