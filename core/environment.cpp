@@ -9,6 +9,7 @@
 
 #include "cambench/core/constants.h"
 #include "cambench/core/frames.h"
+#include "cambench/core/sgp4.h"
 #include "environment_impl.h"
 
 namespace cambench {
@@ -81,7 +82,23 @@ void Environment::reset(const Scenario& scenario, std::uint64_t episode_seed) {
   s.draw_biases();
   std::vector<CartesianState> states;
   for (const ScenarioObject& o : scenario.objects) states.push_back(o.state);
-  s.truth = std::make_unique<Propagator>(model, 0.0, std::move(states), s.propagator_options(s.options.rtol));
+  if (scenario.debris_motion == "sgp4") {
+    // The paper's dynamics: the protected object integrated, every debris where SGP4 puts it at each
+    // time the integration asks for (TEME of date, read as the scenario's inertial frame).
+    PropagatorOptions options = s.propagator_options(s.options.rtol);
+    options.method = PropagatorOptions::Method::kNumerical;
+    s.truth = std::make_unique<Propagator>(model, 0.0, std::vector<CartesianState>{states[0]}, options);
+    for (std::size_t k = 1; k < scenario.objects.size(); ++k) {
+      const auto& [line1, line2] = scenario.source.element_sets[k];
+      const Sgp4 sgp4(parse_tle(line1, line2));
+      const double epoch_mjd2000 = scenario.epoch_mjd2000;
+      s.truth->add_ephemeris_object(
+          [sgp4, epoch_mjd2000](double t_s) { return sgp4.state_at_mjd2000(epoch_mjd2000 + t_s / 86400.0); });
+    }
+  } else {
+    s.truth =
+        std::make_unique<Propagator>(model, 0.0, std::move(states), s.propagator_options(s.options.rtol));
+  }
   s.truth->watch_closest_approaches(0);
   s.done = false;
   s.started = true;

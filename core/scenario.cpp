@@ -7,7 +7,9 @@
 #include "cambench/core/constants.h"
 #include "cambench/core/covariance.h"
 #include "cambench/core/force_model.h"
+#include "cambench/core/format.h"
 #include "cambench/core/kepler.h"
+#include "cambench/core/tle.h"
 
 namespace cambench {
 
@@ -105,6 +107,19 @@ std::optional<ScenarioProblem> scenario_problem(const Scenario& s) {
                                     {"source.kind", &s.source.kind},
                                     {"source.generator", &s.source.generator}}) {
     if (auto why = text_problem(*text, kMaxScenarioTextBytes)) return ScenarioProblem{field, std::move(*why)};
+  }
+  if (s.debris_motion != "force-model" && s.debris_motion != "sgp4")
+    return ScenarioProblem{"debris_motion", quoted_value(s.debris_motion) + " is not force-model or sgp4"};
+  if (s.debris_motion == "sgp4" && s.source.kind != "tle")
+    return ScenarioProblem{"debris_motion", "sgp4 needs the element sets of a tle source"};
+  if (s.debris_motion == "sgp4") {
+    for (std::size_t k = 0; k < s.source.element_sets.size(); ++k) {
+      try {
+        (void)parse_tle(s.source.element_sets[k].first, s.source.element_sets[k].second);
+      } catch (const TleError& e) {
+        return ScenarioProblem{"source.element_sets[" + std::to_string(k) + "]", e.what()};
+      }
+    }
   }
   if (s.source.kind == "tle" && s.source.element_sets.size() != s.objects.size()) {
     return ScenarioProblem{"source.element_sets", std::to_string(s.source.element_sets.size()) +

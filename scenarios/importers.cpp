@@ -128,6 +128,10 @@ std::vector<Scenario> scenarios_from_screening(const TwoLineElementSet& protecte
     throw std::invalid_argument("TLE import: hbr_m must be in (0, 1e4) m");
   if (!(options.fuel_mps >= 0.0 && options.fuel_mps <= 1e4))
     throw std::invalid_argument("TLE import: fuel_mps must be in [0, 1e4] m/s");
+  const bool sgp4_debris = options.debris_motion == "sgp4";
+  if (!sgp4_debris && options.debris_motion != "force-model")
+    throw std::invalid_argument("TLE import: debris_motion must be force-model or sgp4, got " +
+                                quoted_value(options.debris_motion));
   const Constants& constants = constants_by_name("wgs72");
   const ForceModel model = ForceModel::parse(options.force_model, constants);
   const double lead_s = options.lead_days * 86400.0;
@@ -137,6 +141,7 @@ std::vector<Scenario> scenarios_from_screening(const TwoLineElementSet& protecte
   for (const ScreenedConjunction& centre : conjunctions) {
     Scenario s;
     s.id = screening_id(protected_object.catalog_number, centre.catalog_number, centre.tca_mjd2000);
+    s.debris_motion = options.debris_motion;
     s.epoch_mjd2000 = centre.tca_mjd2000 - options.lead_days;
     s.duration_s = 2.0 * lead_s;
     s.force_model = model.spec();
@@ -172,6 +177,18 @@ std::vector<Scenario> scenarios_from_screening(const TwoLineElementSet& protecte
     Propagator own_path(model, 0.0, {own.state});
     for (const ScreenedConjunction* c : members) {
       const double tca_s = (c->tca_mjd2000 - s.epoch_mjd2000) * 86400.0;
+      const TwoLineElementSet& tle = candidates.at(c->candidate);
+      if (sgp4_debris) {
+        ScenarioObject debris;
+        debris.name = object_name(tle);
+        debris.state = Sgp4(tle, mode).state_at_mjd2000(s.epoch_mjd2000);
+        debris.radius_m = 0.5 * options.hbr_m;
+        debris.nominal_tca_s = tca_s;
+        s.objects.push_back(std::move(debris));
+        s.source.element_sets.emplace_back(tle.line1, tle.line2);
+        files.insert(candidate_files.at(c->candidate));
+        continue;
+      }
       own_path.propagate_to(tca_s);
       const CartesianState& here = own_path.state(0);
       const CartesianState at_tca{
@@ -179,7 +196,6 @@ std::vector<Scenario> scenarios_from_screening(const TwoLineElementSet& protecte
           here.velocity_mps + (c->secondary_teme.velocity_mps - c->protected_teme.velocity_mps)};
       Propagator back(model, tca_s, {at_tca});
       back.propagate_to(0.0);
-      const TwoLineElementSet& tle = candidates.at(c->candidate);
       ScenarioObject debris;
       debris.name = object_name(tle);
       debris.state = back.state(0);

@@ -92,6 +92,8 @@ std::string scenario_to_json_line(const Scenario& s) {
   j["constants"] = s.constants;
   j["mu_m3ps2"] = s.mu_m3ps2;
   j["surface_impacts"] = s.surface_impacts;
+  // Written only when not the default, so that banks of moving debris keep their bytes.
+  if (s.debris_motion != "force-model") j["debris_motion"] = s.debris_motion;
   j["hbr_m"] = s.hbr_m ? Json(*s.hbr_m) : Json(nullptr);
   Json objects = Json::array();
   for (std::size_t k = 0; k < s.objects.size(); ++k) {
@@ -155,6 +157,7 @@ void decode_dynamics(const Json& j, const Reader& r, Scenario* s) {
   const Json& impacts = r.member(j, "", "surface_impacts");
   if (!impacts.is_boolean()) r.fail("surface_impacts", "expected true or false");
   s->surface_impacts = impacts.get<bool>();
+  if (j.contains("debris_motion")) s->debris_motion = r.text(j, "", "debris_motion");
   if (!r.member(j, "", "hbr_m").is_null()) s->hbr_m = r.number(j, "", "hbr_m");
 }
 

@@ -3,8 +3,13 @@
 // the element sets as provenance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <iostream>
+#include <limits>
 
+#include "cambench/core/environment.h"
 #include "cambench/core/force_model.h"
 #include "cambench/core/propagator.h"
 #include "cambench/core/screening.h"
@@ -142,6 +147,94 @@ TEST(TleImportTest, TheBankKeepsTheElementSetsAndRefusesTamperedOnes) {
   refused("TEME of the window's start", "GCRF", "source.frame");
 }
 
+// debris_motion = sgp4: the debris are where SGP4 puts them at every time the environment asks, the
+// protected object is integrated from its SGP4 state at the start. The episode's closest approach is
+// checked against an independent minimisation: the protected object's integrated path (a fresh
+// propagation to each trial time) against SGP4's debris, by golden-section search.
+TEST(TleImportTest, Sgp4DebrisMoveBySgp4InTheEnvironment) {
+  TleImportOptions options;
+  options.debris_motion = "sgp4";
+  const std::vector<Scenario> bank = imported(options);
+  ASSERT_FALSE(bank.empty());
+  const Scenario& scenario = bank.front();
+  EXPECT_EQ(scenario.debris_motion, "sgp4");
+  const Screened& s = screened();
+  const Sgp4 parent(s.parent);
+  EXPECT_LT(
+      (scenario.objects[0].state.position_m - parent.state_at_mjd2000(scenario.epoch_mjd2000).position_m)
+          .norm(),
+      1e-6);
+  std::vector<Sgp4> debris;
+  for (std::size_t j = 1; j < scenario.objects.size(); ++j) {
+    const auto& [line1, line2] = scenario.source.element_sets[j];
+    debris.emplace_back(parse_tle(line1, line2));
+    EXPECT_LT((scenario.objects[j].state.position_m -
+               debris.back().state_at_mjd2000(scenario.epoch_mjd2000).position_m)
+                  .norm(),
+              1e-6);
+  }
+  // The bank says so, and a default bank does not carry the key at all.
+  EXPECT_NE(bank_text({scenario}).find("\"debris_motion\":\"sgp4\""), std::string::npos);
+  EXPECT_EQ(bank_text(imported()).find("debris_motion"), std::string::npos);
+  EXPECT_EQ(parse_bank(bank_text({scenario}), "b.jsonl")[0].debris_motion, "sgp4");
+
+  EnvironmentOptions env_options;
+  env_options.first_decision_lead_s = std::nullopt;
+  Environment env(env_options);
+  env.reset(scenario, 1);
+  while (!env.done()) (void)env.step(Action{Vec3::Zero(), -1.0});
+  const double env_miss_m = env.outcome().min_miss_m;
+
+  const ForceModel model = ForceModel::parse(scenario.force_model, constants_by_name(scenario.constants));
+  const auto nearest_debris_m = [&](double t_s, const Vec3& own) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Sgp4& d : debris)
+      best = std::min(best,
+                      (d.state_at_mjd2000(scenario.epoch_mjd2000 + t_s / 86400.0).position_m - own).norm());
+    return best;
+  };
+  // A scan every 2 s within 10 minutes of each nominal TCA, along one integration of the protected object.
+  std::vector<double> grid;
+  for (std::size_t j = 1; j < scenario.objects.size(); ++j) {
+    for (double t = *scenario.objects[j].nominal_tca_s - 600.0;
+         t <= *scenario.objects[j].nominal_tca_s + 600.0; t += 2.0) {
+      if (t > 0.0 && t < scenario.duration_s) grid.push_back(t);
+    }
+  }
+  std::sort(grid.begin(), grid.end());
+  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+  double best_t = 0.0, best_d = std::numeric_limits<double>::infinity();
+  Propagator own(model, 0.0, {scenario.objects[0].state});
+  own.sample(grid, [&](double t, const std::vector<CartesianState>& states) {
+    const double d = nearest_debris_m(t, states[0].position_m);
+    if (d < best_d) best_d = d, best_t = t;
+  });
+  // Golden section on the best bracket, each trial a fresh integration from 10 s before it.
+  Propagator to_bracket(model, 0.0, {scenario.objects[0].state});
+  to_bracket.propagate_to(best_t - 10.0);
+  const CartesianState before = to_bracket.state(0);
+  const auto distance = [&](double t_s) {
+    Propagator p(model, best_t - 10.0, {before});
+    p.propagate_to(t_s);
+    return nearest_debris_m(t_s, p.state(0).position_m);
+  };
+  double a = best_t - 2.0, b = best_t + 2.0;
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < 40; ++i) {
+    const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+    if (distance(x1) < distance(x2)) {
+      b = x2;
+    } else {
+      a = x1;
+    }
+  }
+  const double scan_miss_m = distance(0.5 * (a + b));
+  std::cout << "[ sgp4 env ] " << scenario.id << ": the episode's closest approach " << env_miss_m
+            << " m, the independent minimisation " << scan_miss_m
+            << " m (screened with SGP4 for both: " << s.result.conjunctions.front().miss_m << " m)\n";
+  EXPECT_NEAR(env_miss_m, scan_miss_m, 0.05);
+}
+
 TEST(TleImportTest, OptionsOutsideTheirRangesAreRefused) {
   TleImportOptions options;
   options.lead_days = 0.0;
@@ -151,6 +244,9 @@ TEST(TleImportTest, OptionsOutsideTheirRangesAreRefused) {
   EXPECT_THROW(imported(options), std::invalid_argument);
   options = {};
   options.force_model = "j9";
+  EXPECT_THROW(imported(options), std::invalid_argument);
+  options = {};
+  options.debris_motion = "kepler";
   EXPECT_THROW(imported(options), std::invalid_argument);
 }
 

@@ -307,6 +307,11 @@ TEST(CliTest, ImportTleBuildsABankFromAScreening) {
   const std::string out = cambench::testing::scratch_folder() + "cambench_import_tle_run";
   const Result played = run("run --bank " + bank + " --policy noop --out " + out + " --quiet");
   EXPECT_EQ(played.exit_code, 0) << played.err;
+  const Result motion = run("import --format tle " + screening + " --debris-motion kepler --out " + bank +
+                            ".m " + tle + "fengyun-1c-debris.txt");
+  EXPECT_EQ(motion.exit_code, 2);
+  EXPECT_NE(motion.err.find("--debris-motion: 'kepler' is not force-model or sgp4"), std::string::npos)
+      << motion.err;
   // Nothing within the threshold: nothing written.
   const Result none =
       run("import --format tle --protected " + tle + "fengyun-1c-debris.txt --catalog 25730 " +

@@ -28,6 +28,7 @@ struct ImportArgs {
   std::string force_model = "j2";
   std::string hbr;
   std::string fuel = "10";
+  std::string debris_motion = "force-model";
   ScreeningArgs screening;  // tle
 };
 
@@ -48,6 +49,9 @@ int run_tle_import(const ImportArgs& args) {
   options.fuel_mps = parse_number(args.fuel, "--fuel");
   if (!(options.fuel_mps >= 0.0 && options.fuel_mps <= 1e4))
     throw UsageError("--fuel: must be in [0, 1e4] m/s");
+  if (args.debris_motion != "force-model" && args.debris_motion != "sgp4")
+    throw UsageError("--debris-motion: " + quoted_value(args.debris_motion) + " is not force-model or sgp4");
+  options.debris_motion = args.debris_motion;
   ScreeningArgs screening = args.screening;
   screening.against = args.files;
   const ScreeningJob job = run_screening(screening);
@@ -74,7 +78,9 @@ int run_import(const ImportArgs& args, const CLI::App& command) {
   if (args.format == "tle") return run_tle_import(args);
   if (const std::vector<std::string> given = screening_options_given(command); !given.empty())
     throw UsageError(given.front() + " applies to --format tle");
-  if (command.count("--fuel") > 0) throw UsageError("--fuel applies to --format tle");
+  for (const char* tle_only : {"--fuel", "--debris-motion"}) {
+    if (command.count(tle_only) > 0) throw UsageError(std::string(tle_only) + " applies to --format tle");
+  }
   CdmImportOptions cdm_options;
   cdm_options.lead_days = parse_number(args.lead_days, "--lead-days");
   if (!(cdm_options.lead_days > 0.0)) throw UsageError("--lead-days: must be positive");
@@ -128,6 +134,9 @@ std::function<int()> add_import_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--hbr", args->hbr, "cdm: hard-body radius in m (overrides the CDM's); tle: default 10");
   cmd->add_option("--fuel", args->fuel, "tle: the protected object's delta-v budget (m/s)")
+      ->capture_default_str();
+  cmd->add_option("--debris-motion", args->debris_motion,
+                  "tle: force-model (debris placed to keep SGP4's encounters) or sgp4 (debris moved by SGP4)")
       ->capture_default_str();
   add_screening_options(cmd, &args->screening, false);
   cmd->add_option("files", args->files, "Input files (tle: the element sets screened against)")->required();

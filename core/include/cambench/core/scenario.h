@@ -50,6 +50,10 @@ struct Scenario {
   // Space Navigator's dynamics treat the Earth as a point, and 16 of its published debris have
   // perigees inside it; their scenarios say false, and only then may a perigee lie below the surface.
   bool surface_impacts = true;
+  // How the debris move: "force-model" (like the protected object, by force_model) or "sgp4" (each by
+  // SGP4 from its element set in source.element_sets, kind "tle" only; they never manoeuvre). The
+  // protected object is always integrated by force_model.
+  std::string debris_motion = "force-model";
   std::optional<double> hbr_m;          // combined hard-body radius, when the source gives one
   std::vector<ScenarioObject> objects;  // objects[0] is the protected object
   ScenarioSource source;

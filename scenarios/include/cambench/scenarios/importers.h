@@ -33,6 +33,11 @@ struct TleImportOptions {
   std::string force_model = "j2";  // moves the objects in the scenario (constants wgs72, SGP4's)
   double hbr_m = 10.0;             // element sets carry no size: the combined hard-body radius
   double fuel_mps = 10.0;          // the protected object's budget
+  // "force-model": the debris are placed as below and move like the protected object. "sgp4": each
+  // debris starts at its SGP4 state and moves by SGP4 in the environment (Scenario::debris_motion),
+  // the protected object is integrated from its SGP4 state at the start; the encounters are then what
+  // these mixed dynamics give (the protected object drifts from its SGP4 path by about 1 km a day).
+  std::string debris_motion = "force-model";
 };
 
 // The scenarios of a screening (cambench/core/screening.h), one per conjunction: its window is
