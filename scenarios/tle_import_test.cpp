@@ -235,6 +235,29 @@ TEST(TleImportTest, Sgp4DebrisMoveBySgp4InTheEnvironment) {
   EXPECT_NEAR(env_miss_m, scan_miss_m, 0.05);
 }
 
+// Why debris_motion = sgp4 does not keep the screened misses: the protected object, integrated under
+// j2 from its SGP4 state, leaves its own SGP4 path by about a kilometre a day (docs/catalog.md quotes
+// these numbers).
+TEST(TleImportTest, AnIntegratedSgp4StateDriftsFromItsSgp4Path) {
+  const std::vector<TwoLineElementSet> active =
+      read_tle_file(fs::path(CAMBENCH_DATA_DIR) / "tle" / "active-2023-185.txt");
+  const ForceModel model = ForceModel::parse("j2", constants_by_name("wgs72"));
+  for (const std::int64_t number : {33591, 38771}) {  // NOAA 19, METOP-B
+    const TwoLineElementSet* tle = nullptr;
+    for (const TwoLineElementSet& t : active) tle = t.catalog_number == number ? &t : tle;
+    ASSERT_NE(tle, nullptr);
+    const Sgp4 sgp4(*tle);
+    const double start_mjd2000 = 7945.0;  // 2021-10-02, the debris clouds' epoch
+    Propagator integrated(model, 0.0, {sgp4.state_at_mjd2000(start_mjd2000)});
+    integrated.propagate_to(86400.0);
+    const double drift_m =
+        (integrated.state(0).position_m - sgp4.state_at_mjd2000(start_mjd2000 + 1.0).position_m).norm();
+    std::cout << "[ drift    ] " << tle->name << ": " << drift_m << " m after a day\n";
+    EXPECT_GT(drift_m, 100.0);
+    EXPECT_LT(drift_m, 5000.0);
+  }
+}
+
 TEST(TleImportTest, OptionsOutsideTheirRangesAreRefused) {
   TleImportOptions options;
   options.lead_days = 0.0;
