@@ -138,7 +138,9 @@ TEST(PropagatorTest, EphemerisObjectsHaveTheMinimaOfIntegratedOnes) {
   for (std::size_t k = 0; k < a.size(); ++k) {
     EXPECT_EQ(a[k].object, b[k].object) << k;
     EXPECT_NEAR(a[k].tca_s, b[k].tca_s, 1e-4) << k;
-    EXPECT_NEAR(a[k].miss_m, b[k].miss_m, 1e-3) << k;
+    // 1 mm, and parts in 1e9 for the minima thousands of kilometres away (the integrations differ by
+    // that much between builds: 3 mm at 8,900 km without -march=native).
+    EXPECT_NEAR(a[k].miss_m, b[k].miss_m, 1e-3 + 1e-9 * a[k].miss_m) << k;
     planted += a[k].miss_m < 1000.0 ? 1 : 0;
   }
   EXPECT_EQ(planted, 3);
