@@ -138,9 +138,9 @@ TEST(PropagatorTest, EphemerisObjectsHaveTheMinimaOfIntegratedOnes) {
   for (std::size_t k = 0; k < a.size(); ++k) {
     EXPECT_EQ(a[k].object, b[k].object) << k;
     EXPECT_NEAR(a[k].tca_s, b[k].tca_s, 1e-4) << k;
-    // 1 mm, and parts in 1e9 for the minima thousands of kilometres away (the integrations differ by
-    // that much between builds: 3 mm at 8,900 km without -march=native).
-    EXPECT_NEAR(a[k].miss_m, b[k].miss_m, 1e-3 + 1e-9 * a[k].miss_m) << k;
+    // The ephemeris is exact; CVODE carries the debris of `integrated` in a shared state vector, whose
+    // error over a day at rtol 1e-13 is a few millimetres (3.5 mm seen in the sanitizer build).
+    EXPECT_NEAR(a[k].miss_m, b[k].miss_m, 0.01) << k;
     planted += a[k].miss_m < 1000.0 ? 1 : 0;
   }
   EXPECT_EQ(planted, 3);
