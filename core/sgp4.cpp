@@ -45,8 +45,7 @@ double greenwich_sidereal_time(double jd_ut1) {
 // with this rounding, which the sidereal time and the lunar-solar terms see (object 23333, e = 0.97,
 // moves 4 mm at its epoch without it). Times are still measured from the exact epoch.
 double reference_epoch_days_1950(int year, double day_of_year) {
-  const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
-  const int month_days[12] = {31, leap ? 29 : 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const int month_days[12] = {31, is_leap_year(year) ? 29 : 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
   const int whole_day = static_cast<int>(std::floor(day_of_year));
   int month = 1, days_before = 0;
   while (whole_day > days_before + month_days[month - 1] && month < 12)

@@ -10,11 +10,9 @@
 namespace cambench {
 namespace {
 
-bool is_leap(long long y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
-
 int days_in_month(long long y, int m) {
   static constexpr int kDays[12] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-  return m == 2 && is_leap(y) ? 29 : kDays[m - 1];
+  return m == 2 && is_leap_year(y) ? 29 : kDays[m - 1];
 }
 
 // Days from 1970-01-01 to y-m-d in the proleptic Gregorian calendar (the era-based civil algorithm).
@@ -45,6 +43,12 @@ int digits(std::string_view text, std::size_t pos, std::size_t count) {
 
 }  // namespace
 
+bool is_leap_year(long long year) { return (year % 4 == 0 && year % 100 != 0) || year % 400 == 0; }
+
+double day_of_year_to_mjd2000(int year, double day_of_year) {
+  return static_cast<double>(days_from_civil(year, 1, 1) - kDays1970To2000) + (day_of_year - 1.0);
+}
+
 double parse_utc_to_mjd2000(std::string_view text) {
   if (!text.empty() && (text.back() == 'Z' || text.back() == 'z')) text.remove_suffix(1);
   const auto t = text.find('T');
@@ -64,7 +68,7 @@ double parse_utc_to_mjd2000(std::string_view text) {
     day_number = days_from_civil(year, month, day);
   } else if (date.size() == 8) {
     const int doy = digits(date, 5, 3);
-    if (doy < 1 || doy > (is_leap(year) ? 366 : 365))
+    if (doy < 1 || doy > (is_leap_year(year) ? 366 : 365))
       bad(text, "day of year " + std::to_string(doy) + " does not exist");
     day_number = days_from_civil(year, 1, 1) + doy - 1;
   } else {

@@ -6,19 +6,13 @@
 #include <system_error>
 
 #include "cambench/core/files.h"
+#include "cambench/core/format.h"
+#include "cambench/core/time.h"
 
 namespace cambench {
 namespace {
 
 constexpr std::size_t kLineLength = 69;
-
-// 'text' (built by appending: GCC 12 warns falsely, -Wrestrict, on "'" + std::string(...)).
-std::string quoted(std::string_view text) {
-  std::string out(1, '\'');
-  out.append(text);
-  out.push_back('\'');
-  return out;
-}
 
 struct LineReader {
   std::string_view line;
@@ -49,7 +43,7 @@ struct LineReader {
     double value = 0.0;
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (text.empty() || error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
-      fail(first, field, quoted(columns(first, last)) + " is not a number");
+      fail(first, field, quoted_value(columns(first, last)) + " is not a number");
     }
     return value;
   }
@@ -62,7 +56,7 @@ struct LineReader {
     std::int64_t value = 0;
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (text.empty() || text.front() == '-' || error != std::errc() || end != text.data() + text.size()) {
-      fail(first, field, quoted(columns(first, last)) + " is not a whole number");
+      fail(first, field, quoted_value(columns(first, last)) + " is not a whole number");
     }
     return value;
   }
@@ -80,7 +74,7 @@ struct LineReader {
     if ((sign != ' ' && sign != '+' && sign != '-') || !digits_ok ||
         (exponent_sign != '+' && exponent_sign != '-' && exponent_sign != ' ') || exponent < '0' ||
         exponent > '9') {
-      fail(first, field, quoted(text) + " is not of the form ' 12345-6' (sign, five digits, exponent)");
+      fail(first, field, quoted_value(text) + " is not of the form ' 12345-6' (sign, five digits, exponent)");
     }
     double value = 0.0;
     for (const char c : mantissa) value = 10.0 * value + (c == ' ' ? 0 : c - '0');
@@ -91,7 +85,7 @@ struct LineReader {
 
   void expect_blank(std::size_t column) const {
     if (line[column - 1] != ' ') {
-      fail(column, "separator", std::string("expected a blank, found '") + line[column - 1] + "'");
+      fail(column, "separator", "expected a blank, found " + quoted_value(line.substr(column - 1, 1)));
     }
   }
 
@@ -113,16 +107,6 @@ std::string_view without_line_end(std::string_view line) {
   return line;
 }
 
-bool is_leap_year(int year) { return (year % 4 == 0 && year % 100 != 0) || year % 400 == 0; }
-
-// Days from 2000-01-01 to January 1 of `year` (negative before 2000).
-double days_to_new_year(int year) {
-  long days = 0;
-  for (int y = 2000; y < year; ++y) days += is_leap_year(y) ? 366 : 365;
-  for (int y = year; y < 2000; ++y) days -= is_leap_year(y) ? 366 : 365;
-  return static_cast<double>(days);
-}
-
 LineReader checked_line(std::string_view raw, int kind, const TleSource& source, long line_number,
                         const TleParseOptions& options) {
   const std::string_view line = without_line_end(raw);
@@ -138,8 +122,8 @@ LineReader checked_line(std::string_view raw, int kind, const TleSource& source,
   }
   if (line[0] != static_cast<char>('0' + kind) || line[1] != ' ') {
     reader.fail(1, "line number",
-                std::string("expected '") + static_cast<char>('0' + kind) + " ', found '" +
-                    std::string(line.substr(0, 2)) + "'");
+                "expected " + quoted_value(std::string(1, static_cast<char>('0' + kind)) + " ") + ", found " +
+                    quoted_value(line.substr(0, 2)));
   }
   for (std::size_t i = 0; i < kLineLength; ++i) {
     const unsigned char c = static_cast<unsigned char>(line[i]);
@@ -148,7 +132,7 @@ LineReader checked_line(std::string_view raw, int kind, const TleSource& source,
   }
   const char written = line[kLineLength - 1];
   if (written < '0' || written > '9') {
-    reader.fail(kLineLength, "checksum", std::string("'") + written + "' is not a digit");
+    reader.fail(kLineLength, "checksum", quoted_value(line.substr(kLineLength - 1, 1)) + " is not a digit");
   }
   if (options.verify_checksum && tle_checksum(line) != written - '0') {
     reader.fail(kLineLength, "checksum",
@@ -179,14 +163,14 @@ std::int64_t parse_catalog_number(std::string_view text) {
   if (first >= 'A' && first <= 'Z') {
     if (first == 'I' || first == 'O' || text.size() != 5) {
       throw std::invalid_argument(
-          quoted(text) + " is not an Alpha-5 number (a letter A-Z without I and O, then four digits)");
+          quoted_value(text) + " is not an Alpha-5 number (a letter A-Z without I and O, then four digits)");
     }
     leading = 10 + (first - 'A') - (first > 'I' ? 1 : 0) - (first > 'O' ? 1 : 0);
     digits = text.substr(1);
   }
   std::int64_t value = 0;
   for (const char c : digits) {
-    if (c < '0' || c > '9') throw std::invalid_argument(quoted(text) + " is not a catalog number");
+    if (c < '0' || c > '9') throw std::invalid_argument(quoted_value(text) + " is not a catalog number");
     value = 10 * value + (c - '0');
   }
   return leading * 10000 + value;
@@ -213,13 +197,13 @@ TwoLineElementSet parse_tle(std::string_view line1_text, std::string_view line2_
   tle.catalog_number = catalog(one);
   if (catalog(two) != tle.catalog_number) {
     two.fail(3, "catalog number",
-             quoted(two.columns(3, 7)) + " differs from line 1's " + quoted(one.columns(3, 7)) +
+             quoted_value(two.columns(3, 7)) + " differs from line 1's " + quoted_value(one.columns(3, 7)) +
                  " (lines of two different objects?)");
   }
   tle.classification = one.line[7];
   if (tle.classification != 'U' && tle.classification != 'C' && tle.classification != 'S' &&
       tle.classification != ' ') {
-    one.fail(8, "classification", std::string("'") + tle.classification + "' is not U, C or S");
+    one.fail(8, "classification", quoted_value(one.line.substr(7, 1)) + " is not U, C or S");
   }
   tle.international_designator = std::string(LineReader::trimmed(one.columns(10, 17)));
 
@@ -233,7 +217,7 @@ TwoLineElementSet parse_tle(std::string_view line1_text, std::string_view line2_
          << ".99...)";
     one.fail(21, "epoch day", what.str());
   }
-  tle.epoch_mjd2000 = days_to_new_year(tle.epoch_year) + (tle.epoch_day_of_year - 1.0);
+  tle.epoch_mjd2000 = day_of_year_to_mjd2000(tle.epoch_year, tle.epoch_day_of_year);
   tle.mean_motion_dot_rev_per_day2 = one.decimal(34, 43, "mean motion derivative");
   tle.mean_motion_ddot_rev_per_day3 = one.assumed_decimal_exponential(45, "mean motion second derivative");
   tle.bstar_per_earth_radius = one.assumed_decimal_exponential(54, "B*");
@@ -245,7 +229,7 @@ TwoLineElementSet parse_tle(std::string_view line1_text, std::string_view line2_
   const std::string_view eccentricity = two.columns(27, 33);
   if (eccentricity.find_first_not_of("0123456789") != std::string_view::npos) {
     two.fail(27, "eccentricity",
-             quoted(eccentricity) + " is not seven digits (the format's 0.xxxxxxx without '0.')");
+             quoted_value(eccentricity) + " is not seven digits (the format's 0.xxxxxxx without '0.')");
   }
   tle.eccentricity = static_cast<double>(two.integer(27, 33, "eccentricity", false)) * 1e-7;
   tle.argument_of_perigee_deg = two.angle_deg(35, 42, "argument of perigee", 360.0);
@@ -262,18 +246,14 @@ TwoLineElementSet parse_tle(std::string_view line1_text, std::string_view line2_
 
 std::vector<TwoLineElementSet> parse_tle_text(std::string_view text, const std::string& file_name,
                                               const TleParseOptions& options) {
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") {
-    throw TleError(file_name + ":1:1: the file starts with a UTF-8 byte-order mark: save it without one");
-  }
+  if (starts_with_byte_order_mark(text))
+    throw TleError(file_name + ":1:1: " + std::string(kByteOrderMarkMessage));
   std::vector<std::string_view> lines;
   for (std::size_t start = 0; start < text.size();) {
     const std::size_t end = std::min(text.find('\n', start), text.size());
     lines.push_back(text.substr(start, end - start));
     start = end + 1;
   }
-  const auto starts_with = [](std::string_view line, std::string_view prefix) {
-    return line.substr(0, prefix.size()) == prefix;
-  };
   std::vector<TwoLineElementSet> sets;
   std::string title;
   long title_line = 0;
@@ -283,13 +263,13 @@ std::vector<TwoLineElementSet> parse_tle_text(std::string_view text, const std::
     if (line.empty() || line.front() == '#') {
       if (title_line != 0) {
         throw TleError(file_name + ":" + std::to_string(number) +
-                       ":1: line 1: missing after the title line " + std::to_string(title_line) + " ('" +
-                       title + "')");
+                       ":1: line 1: missing after the title line " + std::to_string(title_line) + " (" +
+                       quoted_value(title) + ")");
       }
       continue;
     }
-    const bool next_is_line2 = i + 1 < lines.size() && starts_with(lines[i + 1], "2 ");
-    if (starts_with(line, "1 ") && next_is_line2) {
+    const bool next_is_line2 = i + 1 < lines.size() && lines[i + 1].starts_with("2 ");
+    if (line.starts_with("1 ") && next_is_line2) {
       TwoLineElementSet tle = parse_tle(lines[i], lines[i + 1], {file_name, number}, options);
       tle.name = title;
       sets.push_back(std::move(tle));
@@ -299,24 +279,25 @@ std::vector<TwoLineElementSet> parse_tle_text(std::string_view text, const std::
       continue;
     }
     const std::string at = file_name + ":" + std::to_string(number);
-    if (starts_with(line, "1 ")) {
+    if (line.starts_with("1 ")) {
       throw TleError(file_name + ":" + std::to_string(number + 1) +
                      ":1: line 2: missing after the line 1 of line " + std::to_string(number) +
                      " (a truncated file?)");
     }
     if (title_line != 0) {
-      throw TleError(at + ":1: line 1: expected after the title line " + std::to_string(title_line) + " ('" +
-                     title + "'), found '" + std::string(line.substr(0, 24)) + "'");
+      throw TleError(at + ":1: line 1: expected after the title line " + std::to_string(title_line) + " (" +
+                     quoted_value(title) + "), found " + quoted_value(line.substr(0, 24)));
     }
-    if (starts_with(line, "2 ")) throw TleError(at + ":1: line 1: missing before this line 2");
+    if (line.starts_with("2 ")) throw TleError(at + ":1: line 1: missing before this line 2");
     std::string_view name = line;
-    if (starts_with(name, "0 ")) name.remove_prefix(2);
+    if (name.starts_with("0 ")) name.remove_prefix(2);
     title = std::string(LineReader::trimmed(name));
     title_line = number;
   }
   if (title_line != 0) {
     throw TleError(file_name + ":" + std::to_string(title_line) +
-                   ":1: line 1: the file ends after the title '" + title + "' (a truncated file?)");
+                   ":1: line 1: the file ends after the title " + quoted_value(title) +
+                   " (a truncated file?)");
   }
   return sets;
 }

@@ -503,8 +503,7 @@ Encounter encounter_from_cdm(const Cdm& cdm, double hbr_m) {
 }
 
 Cdm parse_cdm(std::string_view text, const std::string& source) {
-  if (detail::starts_with_byte_order_mark(text))
-    throw CdmError(source + ":1: " + std::string(detail::kByteOrderMarkMessage));
+  if (starts_with_byte_order_mark(text)) throw CdmError(source + ":1: " + std::string(kByteOrderMarkMessage));
   // A file cut inside its last number reads as another number (4.50e-05 cut to 4.50). Published CDMs
   // may end without a line break, but then with the number's unit or with a value that is not a
   // number (a date): a last line holding a bare number and no line break is refused.

@@ -320,8 +320,7 @@ std::vector<Scenario> read_bank(const std::string& path) {
 }
 
 std::vector<Scenario> parse_bank(std::string_view text, const std::string& path) {
-  if (detail::starts_with_byte_order_mark(text))
-    throw BankError(path + ":1: " + std::string(detail::kByteOrderMarkMessage));
+  if (starts_with_byte_order_mark(text)) throw BankError(path + ":1: " + std::string(kByteOrderMarkMessage));
   std::vector<Scenario> bank;
   int line_number = 0;
   for (const std::string_view line : split(text, '\n')) {

@@ -106,8 +106,8 @@ class Reader {
 }  // namespace
 
 SpaceNavigatorFile parse_space_navigator(std::string_view text, const std::string& source) {
-  if (detail::starts_with_byte_order_mark(text))
-    throw SpaceNavigatorError(source + ":1: " + std::string(detail::kByteOrderMarkMessage));
+  if (starts_with_byte_order_mark(text))
+    throw SpaceNavigatorError(source + ":1: " + std::string(kByteOrderMarkMessage));
   return Reader(text, source).read();
 }
 

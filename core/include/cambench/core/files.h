@@ -13,6 +13,12 @@ namespace cambench {
 // The largest file read whole by default (a bank of a million scenarios is about 1.5 GB).
 inline constexpr std::uintmax_t kMaxTextFileBytes = std::uintmax_t{4} << 30;
 
+// Every reader refuses a UTF-8 byte-order mark at the start alike, with this message after
+// "FILE:1: " (it would otherwise hide inside the first keyword or be skipped by one reader only).
+inline constexpr std::string_view kByteOrderMarkMessage =
+    "the file starts with a UTF-8 byte-order mark: save it without one";
+inline bool starts_with_byte_order_mark(std::string_view text) { return text.substr(0, 3) == "\xEF\xBB\xBF"; }
+
 // The file's bytes, or nothing when it cannot be opened. Throws std::runtime_error naming the file
 // when it holds more than max_bytes (a device such as /dev/zero would otherwise grow memory without
 // end).
