@@ -19,9 +19,9 @@
 #include "import_command.h"
 #include "pc_command.h"
 #include "propagate_command.h"
-#include "screen_command.h"
 #include "reproduce_command.h"
 #include "run_command.h"
+#include "screen_command.h"
 #include "train_command.h"
 
 namespace {

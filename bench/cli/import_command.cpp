@@ -38,11 +38,6 @@ int run_tle_import(const ImportArgs& args) {
   options.lead_days = parse_number(args.lead_days, "--lead-days");
   if (!(options.lead_days > 0.0 && options.lead_days <= 30.0))
     throw UsageError("--lead-days: must be in (0, 30]");
-  try {
-    (void)ForceModel::parse(args.force_model);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--force-model: ") + e.what());
-  }
   options.force_model = args.force_model;
   if (!args.hbr.empty()) options.hbr_m = parse_number(args.hbr, "--hbr");
   if (!(options.hbr_m > 0.0 && options.hbr_m < 1e4)) throw UsageError("--hbr: must be in (0, 1e4) m");
@@ -75,20 +70,20 @@ int run_import(const ImportArgs& args, const CLI::App& command) {
                      " is not an import format (valid: " + join_names(formats) + ")");
   }
   if (args.files.empty()) throw UsageError("no input files");
-  if (args.format == "tle") return run_tle_import(args);
-  if (const std::vector<std::string> given = screening_options_given(command); !given.empty())
-    throw UsageError(given.front() + " applies to --format tle");
-  for (const char* tle_only : {"--fuel", "--debris-motion"}) {
-    if (command.count(tle_only) > 0) throw UsageError(std::string(tle_only) + " applies to --format tle");
-  }
-  CdmImportOptions cdm_options;
-  cdm_options.lead_days = parse_number(args.lead_days, "--lead-days");
-  if (!(cdm_options.lead_days > 0.0)) throw UsageError("--lead-days: must be positive");
   try {
     (void)ForceModel::parse(args.force_model);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--force-model: ") + e.what());
   }
+  if (args.format == "tle") return run_tle_import(args);
+  std::vector<std::string> tle_only = screening_options_given(command);
+  for (const char* name : {"--fuel", "--debris-motion"}) {
+    if (command.count(name) > 0) tle_only.emplace_back(name);
+  }
+  if (!tle_only.empty()) throw UsageError(tle_only.front() + " applies to --format tle");
+  CdmImportOptions cdm_options;
+  cdm_options.lead_days = parse_number(args.lead_days, "--lead-days");
+  if (!(cdm_options.lead_days > 0.0)) throw UsageError("--lead-days: must be positive");
   cdm_options.force_model = args.force_model;
   if (!args.hbr.empty()) {
     cdm_options.hbr_m = parse_number(args.hbr, "--hbr");

@@ -62,12 +62,7 @@ constexpr const char* kStateCsvHeader = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n"
 int run_sgp4_propagate(const PropagateArgs& args) {
   const TwoLineElementSet tle =
       select_element_set(args.tle_file, args.catalog, args.line1, args.line2, "--tle");
-  Sgp4Mode mode = Sgp4Mode::kImproved;
-  if (args.sgp4_mode == "a") {
-    mode = Sgp4Mode::kAfspc;
-  } else if (args.sgp4_mode != "i") {
-    throw UsageError("--sgp4-mode: " + quoted_value(args.sgp4_mode) + " is not a mode (valid: i, a)");
-  }
+  const Sgp4Mode mode = parse_sgp4_mode(args.sgp4_mode);
   double start_s_from_epoch = 0.0;
   double t_column_offset_s = 0.0;
   if (args.start.find('T') != std::string::npos) {

@@ -82,15 +82,17 @@ void add_screening_options(CLI::App* cmd, ScreeningArgs* args, bool against_opti
       ->capture_default_str();
 }
 
+Sgp4Mode parse_sgp4_mode(const std::string& text) {
+  if (text == "i") return Sgp4Mode::kImproved;
+  if (text == "a") return Sgp4Mode::kAfspc;
+  throw UsageError("--sgp4-mode: " + quoted_value(text) + " is not a mode (valid: i, a)");
+}
+
 ScreeningJob run_screening(const ScreeningArgs& args) {
   ScreeningJob job;
   job.protected_object =
       select_element_set(args.protected_file, args.catalog, args.line1, args.line2, "--protected");
-  if (args.sgp4_mode == "a") {
-    job.options.mode = Sgp4Mode::kAfspc;
-  } else if (args.sgp4_mode != "i") {
-    throw UsageError("--sgp4-mode: " + quoted_value(args.sgp4_mode) + " is not a mode (valid: i, a)");
-  }
+  job.options.mode = parse_sgp4_mode(args.sgp4_mode);
   job.options.start_mjd2000 = job.protected_object.epoch_mjd2000;
   if (!args.start.empty()) {
     try {

@@ -19,6 +19,9 @@ TwoLineElementSet select_element_set(const std::string& file, const std::string&
                                      const std::string& line1, const std::string& line2,
                                      const std::string& file_option);
 
+// "i" or "a" (--sgp4-mode); throws UsageError.
+Sgp4Mode parse_sgp4_mode(const std::string& text);
+
 struct ScreeningArgs {
   std::string protected_file, catalog, line1, line2;
   std::vector<std::string> against;
