@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "cambench/core/collision_probability.h"
@@ -173,32 +174,26 @@ std::vector<Scenario> scenarios_from_screening(const TwoLineElementSet& protecte
     s.objects.push_back(own);
     s.source.element_sets.emplace_back(protected_object.line1, protected_object.line2);
     std::set<std::string> files = {protected_source};
-    // The protected object's path under the scenario's dynamics, at each debris' TCA.
-    Propagator own_path(model, 0.0, {own.state});
+    // The protected object's path under the scenario's dynamics, at each debris' TCA (placement only).
+    std::optional<Propagator> own_path;
+    if (!sgp4_debris) own_path.emplace(model, 0.0, std::vector<CartesianState>{own.state});
     for (const ScreenedConjunction* c : members) {
       const double tca_s = (c->tca_mjd2000 - s.epoch_mjd2000) * 86400.0;
       const TwoLineElementSet& tle = candidates.at(c->candidate);
-      if (sgp4_debris) {
-        ScenarioObject debris;
-        debris.name = object_name(tle);
-        debris.state = Sgp4(tle, mode).state_at_mjd2000(s.epoch_mjd2000);
-        debris.radius_m = 0.5 * options.hbr_m;
-        debris.nominal_tca_s = tca_s;
-        s.objects.push_back(std::move(debris));
-        s.source.element_sets.emplace_back(tle.line1, tle.line2);
-        files.insert(candidate_files.at(c->candidate));
-        continue;
-      }
-      own_path.propagate_to(tca_s);
-      const CartesianState& here = own_path.state(0);
-      const CartesianState at_tca{
-          here.position_m + (c->secondary_teme.position_m - c->protected_teme.position_m),
-          here.velocity_mps + (c->secondary_teme.velocity_mps - c->protected_teme.velocity_mps)};
-      Propagator back(model, tca_s, {at_tca});
-      back.propagate_to(0.0);
       ScenarioObject debris;
       debris.name = object_name(tle);
-      debris.state = back.state(0);
+      if (sgp4_debris) {
+        debris.state = Sgp4(tle, mode).state_at_mjd2000(s.epoch_mjd2000);
+      } else {
+        own_path->propagate_to(tca_s);
+        const CartesianState& here = own_path->state(0);
+        const CartesianState at_tca{
+            here.position_m + (c->secondary_teme.position_m - c->protected_teme.position_m),
+            here.velocity_mps + (c->secondary_teme.velocity_mps - c->protected_teme.velocity_mps)};
+        Propagator back(model, tca_s, {at_tca});
+        back.propagate_to(0.0);
+        debris.state = back.state(0);
+      }
       debris.radius_m = 0.5 * options.hbr_m;
       debris.nominal_tca_s = tca_s;
       s.objects.push_back(std::move(debris));

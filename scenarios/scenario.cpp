@@ -15,6 +15,11 @@
 
 namespace cambench {
 namespace {
+// The frame a tle source's states are in, written and checked by the bank.
+constexpr std::string_view kTleFrame = "TEME of the window's start";
+}  // namespace
+
+namespace {
 
 using Json = nlohmann::ordered_json;
 
@@ -136,7 +141,7 @@ std::string scenario_to_json_line(const Scenario& s) {
                         {"epoch_utc", format_mjd2000_as_utc(parse_tle(line1, line2).epoch_mjd2000)}});
       }
       source["element_sets"] = std::move(sets);
-      source["frame"] = "TEME of the window's start";
+      source["frame"] = kTleFrame;
     }
   }
   j["source"] = std::move(source);
@@ -260,8 +265,8 @@ ScenarioSource decode_source(const Json& j, const Reader& r) {
           r.fail(at + ".epoch_utc", "disagrees with the epoch of the lines");
         out.element_sets.emplace_back(line1, line2);
       }
-      if (r.text(source, "source", "frame") != "TEME of the window's start")
-        r.fail("source.frame", "expected \"TEME of the window's start\"");
+      if (r.text(source, "source", "frame") != kTleFrame)
+        r.fail("source.frame", "expected \"" + std::string(kTleFrame) + "\"");
     }
   } else {
     r.fail("source.kind", quoted_value(out.kind) + " is not generated, cdm, space-navigator or tle");
