@@ -80,9 +80,8 @@ class Sgp4 {
   // The error an evaluation's code stands for, as thrown by state_at_minutes.
   Sgp4Error error(int code, double minutes) const;
 
-  struct Model;
-
  private:
+  struct Model;
   std::shared_ptr<const Model> model_;
 };
 
