@@ -1,0 +1,259 @@
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 kernels of the small fixed-size
+// products below (Eigen/src/Core/arch/AVX512/PacketMath.h); the code is Eigen's, not ours.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+#include "cambench/policies/final_pc_risk.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "cambench/core/frames.h"
+
+namespace cambench {
+
+namespace {
+
+// Levels t, r t, r^2 t, ...: half a decade apart.
+const double kLevelRatio = std::sqrt(10.0);
+
+// The covariances the episode will score the encounter with at TCA (environment.md): the debris'
+// f_min^2 S_epi + S_ale in its RTN frame and the protected object's own white noise; with chen-bai,
+// its fixed sigmas (taken along RTN: they only orient the danger ellipse, the Pc itself is chen-bai's).
+void final_covariances(const PredictedConjunction& c, const EnvironmentOptions& o, Mat3* protected_m2,
+                       Mat3* debris_m2) {
+  Vec3 debris_var, protected_var;
+  if (o.pc.method == PcMethod::kChenBai) {
+    debris_var = o.pc.sigma_debris_ntw_m.cwiseAbs2();
+    protected_var = o.pc.sigma_protected_ntw_m.cwiseAbs2();
+  } else {
+    debris_var = (o.f_min * o.bias_position_sigma_m).cwiseAbs2() + o.noise_position_sigma_m.cwiseAbs2();
+    protected_var.setConstant(o.own_position_sigma_m * o.own_position_sigma_m);
+  }
+  *debris_m2 = covariance_rtn_to_inertial(debris_var.asDiagonal(), c.debris_at_tca);
+  *protected_m2 = covariance_rtn_to_inertial(protected_var.asDiagonal(), c.protected_at_tca);
+}
+
+// The whitened ellipse's largest semi-axis (1 / smallest sigma) the 256 nodes resolve: the
+// integrand's peak near the mean is about 1 / semi-axis wide in psi.
+constexpr double kMaxSemiAxis = 4.0;
+constexpr int kTablePoints = 256;
+struct CircleTable {
+  std::array<double, kTablePoints> cos{}, sin{};
+  CircleTable() {
+    for (int k = 0; k < kTablePoints; ++k) {
+      cos[static_cast<std::size_t>(k)] = std::cos(2.0 * std::numbers::pi * k / kTablePoints);
+      sin[static_cast<std::size_t>(k)] = std::sin(2.0 * std::numbers::pi * k / kTablePoints);
+    }
+  }
+};
+const CircleTable kCircle;
+
+// P(|u| <= 1) for u ~ N(m, diag(sx^2, sy^2)). Whitened (z = (u - m) / sigma), the disk is an
+// ellipse D and z a standard normal, whose mass in D is a line integral over D's boundary in polar
+// angle about the mean, P = (1 / 2 pi) \oint (1 - exp(-r^2 / 2)) d theta (the radial part is
+// closed-form). Parametrised by the ellipse's own angle
+// psi the integrand is smooth and periodic, so the trapezoidal rule converges geometrically: about
+// 1e-9 relative against pc_circle's adaptive quadrature over random planes
+// (FinalPcRiskTest.PolarMassMatchesTheAdaptiveDiskIntegral), at a fraction of its cost for the
+// thousand evaluations a planning decision asks. Errors narrower than a quarter of the disk's
+// radius go to pc_circle.
+double mass_in_unit_disk(const Eigen::Vector2d& m, const Eigen::Vector2d& sigma) {
+  const double a = 1.0 / sigma.x(), b = 1.0 / sigma.y();  // the ellipse's semi-axes
+  const auto adaptive = [&] {
+    EncounterPlane plane;
+    plane.miss_x_m = m.x();
+    plane.miss_y_m = m.y();
+    plane.cov_xx_m2 = sigma.x() * sigma.x();
+    plane.cov_yy_m2 = sigma.y() * sigma.y();
+    plane.hbr_m = 1.0;
+    return pc_circle(plane).pc;
+  };
+  // An error much narrower than the disk: the boundary's few relevant points would need many more
+  // nodes; the adaptive quadrature resolves them.
+  if (!(std::max(a, b) <= kMaxSemiAxis)) return adaptive();
+  const double cx = -m.x() / sigma.x(), cy = -m.y() / sigma.y();  // and centre, the mean at 0
+  const bool inside = (cx / a) * (cx / a) + (cy / b) * (cy / b) < 1.0;
+  // Beyond 40 sigma of the mean the mass is below what a double holds.
+  const double centre_distance = std::hypot(cx, cy);
+  if (!inside && centre_distance - std::max(a, b) > 40.0) return 0.0;
+  // Two forms of the same integral: (1 - exp(-r^2 / 2)) d theta has no singularity where the
+  // boundary passes near the mean (the 1 / r^2 of d theta cancels), but for a far ellipse it is a
+  // difference of terms near 1; exp(-r^2 / 2) d theta has no cancellation there, and there the
+  // boundary is far from the mean. The first serves unless the boundary stays 2 sigma away.
+  // Nodes: the integrand's features are about 1 / (semi-axis * max(1, r)) wide in psi, r the
+  // boundary's distance from the mean (the tail's Gaussian narrows along a far boundary): 32 per unit
+  // of that (64, 128 or 256), from one table of 256; past 256 the adaptive quadrature takes over.
+  double nearest_r2 = std::numeric_limits<double>::infinity();
+  if (!inside) {
+    for (int k = 0; k < kTablePoints; ++k) {
+      const double zx = cx + a * kCircle.cos[static_cast<std::size_t>(k)],
+                   zy = cy + b * kCircle.sin[static_cast<std::size_t>(k)];
+      nearest_r2 = std::min(nearest_r2, zx * zx + zy * zy);
+    }
+  }
+  const double features = std::max(a, b) * (inside ? 1.0 : std::max(1.0, 0.5 * std::sqrt(nearest_r2)));
+  if (!inside && nearest_r2 > 81.0) return 0.0;  // the boundary beyond 9 sigma: below 3e-18
+  if (features > 2.0 * kMaxSemiAxis) return adaptive();
+  const int stride = features <= 2.0 ? 4 : features <= 4.0 ? 2 : 1;  // 64, 128 or 256 nodes, evenly spaced
+  const int points = kTablePoints / stride;
+  const bool smooth_form = inside || nearest_r2 < 4.0;
+  double sum = 0.0;
+  for (int k = 0; k < kTablePoints; k += stride) {
+    const double cp = kCircle.cos[static_cast<std::size_t>(k)], sp = kCircle.sin[static_cast<std::size_t>(k)];
+    const double zx = cx + a * cp, zy = cy + b * sp;  // the boundary point
+    const double r2 = zx * zx + zy * zy;
+    const double cross = zx * b * cp + zy * a * sp;  // z x dz/dpsi = |z|^2 d theta / d psi
+    if (smooth_form)
+      sum += r2 > 1e-300 ? -std::expm1(-0.5 * r2) / r2 * cross : 0.5 * cross;
+    else
+      sum -= std::exp(-0.5 * r2) / r2 * cross;
+  }
+  const double p = sum / points;
+  return std::clamp(p, 0.0, 1.0);
+}
+
+}  // namespace
+
+double gaussian_mass_in_unit_disk(const Eigen::Vector2d& mean, const Eigen::Vector2d& sigma) {
+  return mass_in_unit_disk(mean, sigma);
+}
+
+FinalPcRisk::FinalPcRisk(const PredictedConjunction& c, const EnvironmentOptions& o, double threshold)
+    : threshold_(threshold) {
+  if (!o.noise || !c.found || !(threshold > 0.0)) return;
+  Encounter error;
+  try {
+    error = encounter_from_states(c.protected_at_tca, c.cov_protected_m2, c.debris_at_tca, c.cov_debris_m2,
+                                  c.hbr_m);
+  } catch (const std::invalid_argument&) {
+    return;  // no relative velocity: no encounter plane
+  }
+  if (error.covariance_status == PcStatus::kInvalid) return;
+  plane_axes_ = error.axes.topRows<2>();
+  relative_position_m_ = c.debris_at_tca.position_m - c.protected_at_tca.position_m;
+
+  Mat3 final_protected, final_debris;
+  final_covariances(c, o, &final_protected, &final_debris);
+  const Eigen::Matrix2d final_plane =
+      plane_axes_ * (final_protected + final_debris) * plane_axes_.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> principal(final_plane);
+  const Eigen::Matrix2d axes = principal.eigenvectors();  // columns: principal directions in the plane
+
+  // The final Pc with the debris at distance r along a principal direction (normal to the relative
+  // velocity, so the states are at TCA), by the reward's own method.
+  const auto final_pc = [&](int axis, double r_m) {
+    CartesianState debris = c.debris_at_tca;
+    debris.position_m = c.protected_at_tca.position_m + r_m * (plane_axes_.transpose() * axes.col(axis));
+    return o.pc
+        .evaluate(c.protected_at_tca, final_protected, c.radius_protected_m, debris, final_debris,
+                  c.radius_debris_m, c.hbr_m)
+        .pc;
+  };
+  direct_hit_pc_ = final_pc(0, 0.0);
+  if (!(direct_hit_pc_ > threshold)) return;  // even a direct hit scores at most the threshold
+  const Eigen::Matrix2d error_plane{{error.plane.cov_xx_m2, error.plane.cov_xy_m2},
+                                    {error.plane.cov_xy_m2, error.plane.cov_yy_m2}};
+  for (double level = threshold; level < direct_hit_pc_ && levels_.size() < 32; level *= kLevelRatio) {
+    Level l;
+    l.pc = level;
+    for (int axis = 0; axis < 2; ++axis) {
+      // Along a principal axis the final Pc falls monotonically (a Gaussian smoothing of a disk) and
+      // its logarithm almost linearly in r^2: regula falsi (Illinois) on u = r^2, from the Gaussian's
+      // own estimate, to a millimetre.
+      const double variance = std::max(principal.eigenvalues()[axis], 1e-12);
+      const auto h = [&](double u) {
+        return std::log(std::max(final_pc(axis, std::sqrt(u)), 1e-300)) - std::log(level);
+      };
+      double u_low = 0.0, h_low = std::log(direct_hit_pc_) - std::log(level);
+      double u_high = std::max(2.0 * variance * h_low, 1e-6), h_high = h(u_high);
+      for (int k = 0; k < 60 && h_high > 0.0; ++k) {
+        u_low = u_high;
+        h_low = h_high;
+        u_high *= 2.0;
+        h_high = h(u_high);
+      }
+      int side = 0;
+      double root = 0.5 * (u_low + u_high);
+      for (int k = 0; k < 60 && std::sqrt(u_high) - std::sqrt(u_low) > 1e-3; ++k) {
+        const double u = (u_low * h_high - u_high * h_low) / (h_high - h_low);
+        const double hu = h(u);
+        root = u;
+        if (std::abs(hu) < 1e-9) break;  // the level to a part in a billion
+        if (hu > 0.0) {
+          u_low = u;
+          h_low = hu;
+          if (side == 1) h_high *= 0.5;
+          side = 1;
+        } else {
+          u_high = u;
+          h_high = hu;
+          if (side == -1) h_low *= 0.5;
+          side = -1;
+        }
+      }
+      l.semi_axes_m[axis] = std::sqrt(std::clamp(root, u_low, u_high));
+    }
+    if (!(l.semi_axes_m.minCoeff() > 0.0)) break;
+    l.to_unit_disk = l.semi_axes_m.cwiseInverse().asDiagonal() * axes.transpose();
+    l.error_in_disk = l.to_unit_disk * error_plane * l.to_unit_disk.transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> error_axes(l.error_in_disk);
+    l.to_error_axes = error_axes.eigenvectors().transpose();
+    l.error_sigma = error_axes.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    levels_.push_back(l);
+  }
+  active_ = !levels_.empty();
+}
+
+double FinalPcRisk::exceedance(const Vec3& shift_m, int level) const {
+  if (!active_) return 0.0;
+  const Level& l = levels_[static_cast<std::size_t>(level)];
+  // Where the truth is expected in the plane, in the coordinates where the danger region is the unit disk.
+  const Eigen::Vector2d miss = l.to_unit_disk * (plane_axes_ * (relative_position_m_ - shift_m));
+  const double p = mass_in_unit_disk(l.to_error_axes * miss, l.error_sigma);
+  return std::isfinite(p) ? std::clamp(p, 0.0, 1.0) : 1.0;
+}
+
+double FinalPcRisk::expected_excess(const Vec3& shift_m) const {
+  if (!active_) return 0.0;
+  // E[(P - t)+] = integral over s from t to the direct hit's Pc of P(final Pc > s). Between two
+  // levels the tail is taken as a power law through both (exact for a power-law tail, where the
+  // trapezoidal rule overestimates a convex one by tens of per cent); the last interval, to the
+  // direct hit's Pc where the tail ends, is a trapezoid.
+  double p = exceedance(shift_m, 0);
+  // The rest of the integral is at most p (Pc_hit - s): stop once that is negligible, against the
+  // integral so far or against the reward (1e-9 of a threshold).
+  const auto negligible = [&](double p_k, double s_k, double so_far) {
+    return p_k * (direct_hit_pc_ - s_k) <= std::max(1e-4 * so_far, 1e-9 * threshold_);
+  };
+  if (negligible(p, level(0), 0.0)) return 0.0;
+  double integral = 0.0;
+  for (int k = 0; k < level_count() && p > 0.0; ++k) {
+    const double s_low = level(k);
+    if (k > 0 && negligible(p, s_low, integral)) break;
+    if (k + 1 == level_count()) {
+      integral += 0.5 * p * (direct_hit_pc_ - s_low);
+      break;
+    }
+    const double s_high = level(k + 1), p_high = exceedance(shift_m, k + 1);
+    const double ratio = s_high / s_low;
+    if (p_high > 0.0) {
+      const double one_minus_slope = 1.0 - std::log(p / p_high) / std::log(ratio);
+      integral += std::abs(one_minus_slope) < 1e-9
+                      ? p * s_low * std::log(ratio)
+                      : p * s_low * (std::pow(ratio, one_minus_slope) - 1.0) / one_minus_slope;
+    } else {
+      integral += 0.5 * p * (s_high - s_low);
+    }
+    p = p_high;
+  }
+  return integral / threshold_;
+}
+
+}  // namespace cambench
