@@ -17,6 +17,7 @@ add_library(cambench_policies
   builtin.cpp
   burn_evaluator.cpp
   conformance.cpp
+  final_pc_risk.cpp
   discrete_actions.cpp
   episode.cpp
   planning.cpp
@@ -49,6 +50,7 @@ add_subdirectory(examples/radial_kick)
 if(CAMBENCH_BUILD_TESTS)
   cambench_add_test(cambench_policies_test
     SOURCES registry_test.cpp conformance_test.cpp burn_evaluator_test.cpp episode_test.cpp controls_test.cpp
+            final_pc_risk_test.cpp
     LIBS cambench_policies cambench_scenarios cambench_core_testing)
   target_compile_definitions(cambench_policies_test PRIVATE
     CAMBENCH_EXAMPLE_PLUGIN="$<TARGET_FILE:radial_kick>")

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "cambench/core/frames.h"
@@ -17,7 +18,7 @@ namespace cambench {
 
 BurnEvaluator::BurnEvaluator(const EpisodeInfo& info, const Observation& obs,
                              std::vector<double> burn_times_s, const std::vector<PredictedConjunction>& ahead,
-                             double margin)
+                             double margin, double belief_horizon_s)
     : predictor_(info.predictor),
       dv_frame_(info.environment->dv_frame),
       thresholds_(info.environment->thresholds),
@@ -56,7 +57,9 @@ BurnEvaluator::BurnEvaluator(const EpisodeInfo& info, const Observation& obs,
   }
   for (const PredictedConjunction& c : ahead) {
     if (!c.found || c.tca_s <= obs.time_s) continue;
-    Encounter e{c, {}};
+    Encounter e{c, {}, std::nullopt};
+    if (c.tca_s - obs.time_s <= belief_horizon_s)
+      e.risk.emplace(c, *info.environment, thresholds_[RewardComponent::kPc]);
     const Mat6& phi_tca = phi[index_of(c.tca_s)];
     for (std::size_t b = 0; b < burn_times_s_.size(); ++b) {
       e.phi_from_burn.push_back(burn_times_s_[b] < c.tca_s ? Mat6(phi_tca.lazyProduct(phi_burn_inverse[b]))
@@ -70,38 +73,107 @@ Vec3 BurnEvaluator::to_inertial(int k, const Vec3& dv) const {
   return dv_frame_ == EnvironmentOptions::DvFrame::kRtn ? rtn_to_inertial(dv, state_at_burn(k)) : dv;
 }
 
-double BurnEvaluator::predicted_pc(int k, const Vec3& dv) const {
+double BurnEvaluator::predicted_pc(int k, const Vec3& dv, double* pc_excess) const {
   const Vec3 dv_inertial = to_inertial(k, dv);
   std::vector<double> pcs;
   pcs.reserve(encounters_.size());
+  if (pc_excess) *pc_excess = 0.0;
   for (const Encounter& e : encounters_) {
     const PredictedConjunction& c = e.conjunction;
     CartesianState moved = c.protected_at_tca;
     const Mat6& phi = e.phi_from_burn[static_cast<std::size_t>(k)];
     moved.position_m += phi.topRightCorner<3, 3>() * dv_inertial;
     moved.velocity_mps += phi.bottomRightCorner<3, 3>() * dv_inertial;
-    pcs.push_back(predictor_->score(moved, c.cov_protected_m2, c.radius_protected_m, c.debris_at_tca,
-                                    c.cov_debris_m2, c.radius_debris_m, c.hbr_m));
+    double pc = predictor_->score(moved, c.cov_protected_m2, c.radius_protected_m, c.debris_at_tca,
+                                  c.cov_debris_m2, c.radius_debris_m, c.hbr_m);
+    if (pc_excess && e.risk && e.risk->active()) {
+      pc = std::min(pc, thresholds_[RewardComponent::kPc]);
+      *pc_excess += e.risk->expected_excess(moved.position_m - c.protected_at_tca.position_m);
+    }
+    pcs.push_back(pc);
   }
   return combine_probabilities(pcs);
 }
 
-RewardValues BurnEvaluator::predict(int k, const Vec3& dv) const {
+double BurnEvaluator::predicted_exceedance(int k, const Vec3& dv) const {
+  const Vec3 dv_inertial = to_inertial(k, dv);
+  double none = 1.0;  // probability that no encounter ends above the threshold
+  for (const Encounter& e : encounters_) {
+    if (!e.risk || !e.risk->active()) continue;
+    const Mat6& phi = e.phi_from_burn[static_cast<std::size_t>(k)];
+    none *= 1.0 - e.risk->exceedance(phi.topRightCorner<3, 3>() * dv_inertial);
+  }
+  return 1.0 - none;
+}
+
+double BurnEvaluator::predicted_pc_excess(int k, const Vec3& dv) const {
+  double excess = 0.0;
+  predicted_pc(k, dv, &excess);
+  return excess;
+}
+
+double BurnEvaluator::predicted_miss_m(int k, const Vec3& dv, int debris) const {
+  const Vec3 dv_inertial = to_inertial(k, dv);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const Encounter& e : encounters_) {
+    const PredictedConjunction& c = e.conjunction;
+    if (c.debris != debris) continue;
+    const Mat6& phi = e.phi_from_burn[static_cast<std::size_t>(k)];
+    const Vec3 r =
+        c.debris_at_tca.position_m - c.protected_at_tca.position_m - phi.topRightCorner<3, 3>() * dv_inertial;
+    const Vec3 v = c.debris_at_tca.velocity_mps - c.protected_at_tca.velocity_mps -
+                   phi.bottomRightCorner<3, 3>() * dv_inertial;
+    const double speed = v.norm();
+    smallest = std::min(smallest, speed > 0.0 ? (r - r.dot(v / speed) * (v / speed)).norm() : r.norm());
+  }
+  return smallest;
+}
+
+double BurnEvaluator::combined_pc(const std::vector<PredictedConjunction>& conjunctions,
+                                  double time_s) const {
+  std::vector<double> pcs;
+  for (const PredictedConjunction& c : conjunctions) {
+    if (!c.found || c.tca_s <= time_s) continue;
+    double pc = c.pc;
+    for (const Encounter& e : encounters_) {
+      if (e.conjunction.debris == c.debris && e.risk && e.risk->active())
+        pc = std::min(pc, thresholds_[RewardComponent::kPc]);
+    }
+    pcs.push_back(pc);
+  }
+  return combine_probabilities(pcs);
+}
+
+RewardValues BurnEvaluator::predict(int k, const Vec3& dv) const { return predict_expected(k, dv, nullptr); }
+
+RewardValues BurnEvaluator::predict_expected(int k, const Vec3& dv, double* pc_excess) const {
   RewardValues v = known_;
-  v[static_cast<std::size_t>(RewardComponent::kPc)] = predicted_pc(k, dv);
+  v[static_cast<std::size_t>(RewardComponent::kPc)] = predicted_pc(k, dv, pc_excess);
   const double size = dv.norm();
   v[static_cast<std::size_t>(RewardComponent::kFuel)] += size;
   if (size > 0.0) {
-    const CartesianState& x = state_at_burn(k);
-    const KeplerianElements after =
-        state_to_elements({x.position_m, x.velocity_mps + to_inertial(k, dv)}, mu_m3ps2_);
-    RewardValues change{};
-    set_element_deviations(after, burn_elements_[static_cast<std::size_t>(k)], &change);
+    const RewardValues change = element_change(k, dv);
     for (int c = static_cast<int>(RewardComponent::kA); c < kRewardComponentCount; ++c) {
-      v[static_cast<std::size_t>(c)] += change[static_cast<std::size_t>(c)];
+      const auto i = static_cast<std::size_t>(c);
+      v[i] = signed_ && !std::isnan((*signed_)[i]) ? std::abs((*signed_)[i] + change[i])
+                                                   : v[i] + std::abs(change[i]);
     }
   }
   return v;
+}
+
+RewardValues BurnEvaluator::element_change(int k, const Vec3& dv) const {
+  const CartesianState& x = state_at_burn(k);
+  const KeplerianElements after =
+      state_to_elements({x.position_m, x.velocity_mps + to_inertial(k, dv)}, mu_m3ps2_);
+  const KeplerianElements& before = burn_elements_[static_cast<std::size_t>(k)];
+  RewardValues change{};
+  change[static_cast<std::size_t>(RewardComponent::kA)] = after.a_m - before.a_m;
+  change[static_cast<std::size_t>(RewardComponent::kE)] = after.e - before.e;
+  change[static_cast<std::size_t>(RewardComponent::kI)] = wrap_pi(after.i_rad - before.i_rad);
+  change[static_cast<std::size_t>(RewardComponent::kRaan)] = wrap_pi(after.raan_rad - before.raan_rad);
+  change[static_cast<std::size_t>(RewardComponent::kArgp)] = wrap_pi(after.argp_rad - before.argp_rad);
+  return change;
 }
 
 RewardValues BurnEvaluator::predict_coast() const { return predict(0, Vec3::Zero()); }
@@ -114,7 +186,9 @@ std::vector<double> PlannerSchedule::burn_times(const Observation& obs,
                                                 const std::vector<PredictedConjunction>& ahead) const {
   double last_tca = obs.time_s;
   for (const PredictedConjunction& c : ahead) {
-    if (c.found && c.pc > trigger_pc) last_tca = std::max(last_tca, c.tca_s);
+    // With belief an encounter whose predicted Pc is diluted below the trigger can still be the risk.
+    if (c.found && (c.pc > trigger_pc || (belief && c.tca_s - obs.time_s <= belief_horizon_s)))
+      last_tca = std::max(last_tca, c.tca_s);
   }
   std::vector<double> times{obs.time_s};
   for (int k = 1; k < candidates; ++k) {

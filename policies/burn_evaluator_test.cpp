@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "cambench/core/constants.h"
 #include "cambench/core/frames.h"
 #include "cambench/core/kepler.h"
@@ -89,6 +91,104 @@ TEST(BurnEvaluatorTest, LinearPredictionMatchesTheFullDynamics) {
         state_to_elements({x.position_m, x.velocity_mps + rtn_to_inertial(dv, x)}, mu);
     EXPECT_NEAR(v[static_cast<std::size_t>(RewardComponent::kA)], std::abs(after.a_m - before.a_m), 1e-6);
   }
+}
+
+// With belief the evaluator judges each encounter within the horizon by its FinalPcRisk, moved by the
+// burn as the point prediction is; outside the horizon, or with an exact observation, it is the point
+// prediction.
+TEST(BurnEvaluatorTest, BeliefJudgesTheMovedEncounterOverTheReportedError) {
+  const EnvironmentOptions o = EnvironmentOptions::preset_by_name("paper");  // noise on
+  Environment env(o);
+  env.reset(planted("two-body"), 3);
+  Observation obs = env.observation();
+  obs.predictions = env.predict(obs);
+  ASSERT_TRUE(obs.predictions[0].found);
+  EpisodeInfo info;
+  info.environment = &env.options();
+  info.predictor = &env.predictor();
+  constexpr double kMargin = 0.05;
+  const double threshold = o.thresholds[RewardComponent::kPc] * (1.0 - kMargin);
+  const FinalPcRisk risk(obs.predictions[0], o, threshold);
+  ASSERT_TRUE(risk.active());
+  ASSERT_GT(risk.expected_excess(), 0.0);
+
+  const BurnEvaluator point(info, obs, {0.0, 1500.0}, obs.predictions, kMargin);
+  const BurnEvaluator belief(info, obs, {0.0, 1500.0}, obs.predictions, kMargin, 86400.0);
+  const BurnEvaluator beyond(info, obs, {0.0, 1500.0}, obs.predictions, kMargin, 3000.0);  // TCA at 4000 s
+  EXPECT_NEAR(belief.predicted_exceedance(0, Vec3::Zero()), risk.exceedance(), 1e-15);
+  EXPECT_DOUBLE_EQ(belief.predicted_pc_excess(0, Vec3::Zero()), risk.expected_excess());
+  for (const BurnEvaluator* none : {&point, &beyond}) {
+    EXPECT_EQ(none->predicted_exceedance(0, Vec3::Zero()), 0.0);
+    double excess = -1.0;
+    const RewardValues v = none->predict_expected(0, Vec3(0.0, 0.02, 0.0), &excess);
+    EXPECT_EQ(excess, 0.0);
+    EXPECT_EQ(v, none->predict(0, Vec3(0.0, 0.02, 0.0)));
+  }
+  // The expected reward clips the judged encounter's Pc at the threshold and charges its expected excess.
+  for (const Vec3& dv : {Vec3(0.0, 0.02, 0.0), Vec3(0.3, 0.0, 0.0), Vec3(0.0, -0.05, 0.1)}) {
+    for (int k = 0; k < 2; ++k) {
+      double excess = 0.0;
+      const RewardValues v = belief.predict_expected(k, dv, &excess);
+      EXPECT_EQ(v[0], std::min(point.predicted_pc(k, dv), threshold));
+      EXPECT_EQ(excess, belief.predicted_pc_excess(k, dv));
+    }
+  }
+  // A burn that moves the encounter tens of kilometres away leaves nothing to fear.
+  EXPECT_LT(belief.predicted_pc_excess(0, Vec3(0.0, 3.0, 0.0)), 1e-9);
+  EXPECT_LT(belief.predicted_exceedance(0, Vec3(0.0, 3.0, 0.0)), 1e-9);
+
+  // Without noise the observation is the truth: belief changes nothing.
+  EnvironmentOptions exact = o;
+  exact.noise = false;
+  Environment env_exact(exact);
+  env_exact.reset(planted("two-body"), 3);
+  Observation obs_exact = env_exact.observation();
+  obs_exact.predictions = env_exact.predict(obs_exact);
+  info.environment = &env_exact.options();
+  info.predictor = &env_exact.predictor();
+  const BurnEvaluator exact_belief(info, obs_exact, {0.0}, obs_exact.predictions, kMargin, 86400.0);
+  const BurnEvaluator exact_point(info, obs_exact, {0.0}, obs_exact.predictions, kMargin);
+  double excess = -1.0;
+  EXPECT_EQ(exact_belief.predict_expected(0, Vec3(0.0, 0.02, 0.0), &excess),
+            exact_point.predict(0, Vec3(0.0, 0.02, 0.0)));
+  EXPECT_EQ(excess, 0.0);
+}
+
+// With the signed record of earlier burns a burn can take their deviations back; without it the
+// evaluator adds the burn's change to what is known (an upper bound).
+TEST(BurnEvaluatorTest, SignedDeviationsLetABurnUndoAnother) {
+  EnvironmentOptions o = EnvironmentOptions::preset_by_name("paper");
+  o.noise = false;
+  Environment env(o);
+  env.reset(planted("two-body"), 1);
+  Observation obs = env.observation();
+  obs.predictions = env.predict(obs);
+  EpisodeInfo info;
+  info.environment = &env.options();
+  info.predictor = &env.predictor();
+  BurnEvaluator e(info, obs, {0.0}, obs.predictions);
+  const Vec3 dv(0.0, 0.03, 0.0);
+  const RewardValues change = e.element_change(0, dv);
+  const double mu = env.predictor().force_model().constants().mu_m3ps2;
+  const CartesianState x = obs.protected_object.state;
+  const KeplerianElements before = state_to_elements(x, mu);
+  const KeplerianElements after =
+      state_to_elements({x.position_m, x.velocity_mps + rtn_to_inertial(dv, x)}, mu);
+  constexpr auto kA = static_cast<std::size_t>(RewardComponent::kA);
+  constexpr auto kE = static_cast<std::size_t>(RewardComponent::kE);
+  constexpr auto kArgp = static_cast<std::size_t>(RewardComponent::kArgp);
+  EXPECT_DOUBLE_EQ(change[kA], after.a_m - before.a_m);
+  EXPECT_GT(change[kA], 50.0);  // about 55 m for 3 cm/s along track at 7000 km
+  EXPECT_DOUBLE_EQ(change[kE], after.e - before.e);
+  // An earlier burn that raised a by as much: undone exactly, its other deviations kept as recorded.
+  RewardValues record{};
+  record[kA] = -change[kA];
+  record[kArgp] = std::numeric_limits<double>::quiet_NaN();  // not trusted: the upper bound
+  e.set_signed_deviations(record);
+  const RewardValues undone = e.predict(0, dv);
+  EXPECT_NEAR(undone[kA], 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(undone[kE], std::abs(change[kE]));
+  EXPECT_DOUBLE_EQ(undone[kArgp], obs.known_values[kArgp] + std::abs(change[kArgp]));
 }
 
 TEST(BurnEvaluatorTest, CandidateEpochsStopBeforeTheLastRiskyEncounter) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "cambench/core/format.h"
@@ -37,6 +38,16 @@ std::vector<PolicyParameter> schedule_parameters() {
       {"candidates", T::kInteger, "3", "burn epochs considered: now and the next ones"},
       {"spacing_days", T::kNumber, "0.02", "time between candidate burn epochs"},
       {"margin", T::kNumber, "0.05", "plan against thresholds this fraction tighter (linearisation error)"},
+      {"belief", T::kString, "covariance",
+       "covariance (judge plans over the error the observation reports: the expected reward; with "
+       "min-fuel, a bound on P(final Pc > threshold)) or point (the predicted Pc alone)"},
+      {"risk", T::kNumber, "0.05", "belief=covariance with objective=min-fuel: that probability allowed"},
+      {"belief_hours", T::kNumber, "1",
+       "belief=covariance: judge so the encounters at most this far ahead (later ones are judged again "
+       "at later decisions, with better observations)"},
+      {"restore", T::kString, "on",
+       "on: once the encounters that made it burn have passed, burn to take back the orbit's deviations "
+       "where the reward gains; off"},
       {"info", T::kString, "observation", kInfoDoc}};
 }
 
@@ -59,30 +70,95 @@ PlannerSchedule read_schedule(const PolicyConfig& c) {
     throw std::invalid_argument("policy '" + name + "': spacing_days must be positive");
   if (!(s.margin >= 0.0 && s.margin < 1.0))
     throw std::invalid_argument("policy '" + name + "': margin must be in [0, 1)");
+  const std::string& belief = c.string("belief");
+  if (belief != "covariance" && belief != "point")
+    throw std::invalid_argument("policy '" + name +
+                                "': parameter 'belief': expected covariance or point, got " +
+                                quoted_value(belief));
+  s.belief = belief == "covariance";
+  s.risk = c.number("risk");
+  const std::string& restore = c.string("restore");
+  if (restore != "on" && restore != "off")
+    throw std::invalid_argument("policy '" + name + "': parameter 'restore': expected on or off, got " +
+                                quoted_value(restore));
+  s.restore = restore == "on";
+  s.belief_horizon_s = c.number("belief_hours") * 3600.0;
+  if (!(s.belief_horizon_s >= 0.0 && s.belief_horizon_s <= 366.0 * 86400.0))
+    throw std::invalid_argument("policy '" + name + "': belief_hours must be in [0, 8784]");
+  if (!(s.risk > 0.0 && s.risk < 1.0))
+    throw std::invalid_argument("policy '" + name + "': risk must be in (0, 1)");
   return s;
 }
 
 void RecedingHorizonPlanner::reset(const EpisodeInfo& info) {
   info_ = info;
   decision_ = 0;
+  signed_deviations_ = {};
+  burned_ = false;
+  risky_until_s_ = -std::numeric_limits<double>::infinity();
+}
+
+double RecedingHorizonPlanner::score(const BurnEvaluator& e, int burn, const Vec3& dv) const {
+  double excess = 0.0;
+  const RewardValues v = e.predict_expected(burn, dv, &excess);
+  return evaluate_reward(v, e.thresholds()).total - kPastThresholdSlope * excess;
+}
+
+// Whether coasting risks more than the trigger allows: the predicted Pc ahead over it, or, with
+// belief, an expected Pc reward over the trigger's (a Pc t costs 1; each multiple of t past it 9 more).
+bool RecedingHorizonPlanner::risky(const Observation& obs) const {
+  std::vector<double> pcs;
+  for (const PredictedConjunction& c : obs.predictions) {
+    if (c.found && c.tca_s > obs.time_s) pcs.push_back(c.pc);
+  }
+  const double pc_ahead = combine_probabilities(pcs);
+  if (pc_ahead > schedule_.trigger_pc) return true;
+  if (!schedule_.belief) return false;
+  const double threshold = info_.environment->thresholds[RewardComponent::kPc] * (1.0 - schedule_.margin);
+  double excess = 0.0;
+  for (const PredictedConjunction& c : obs.predictions) {
+    if (c.found && c.tca_s > obs.time_s && c.tca_s - obs.time_s <= schedule_.belief_horizon_s)
+      excess += FinalPcRisk(c, *info_.environment, threshold).expected_excess();
+  }
+  return std::min(pc_ahead, threshold) + kPastThresholdSlope * excess * threshold > schedule_.trigger_pc;
 }
 
 Action RecedingHorizonPlanner::act(const Observation& obs) {
   ++decision_;
   Action coast;
   coast.wait_s = schedule_.wait_s;
-  double pc_ahead = 0.0;
-  std::vector<double> pcs;
-  for (const PredictedConjunction& c : obs.predictions) {
-    if (c.found && c.tca_s > obs.time_s) pcs.push_back(c.pc);
+  if (obs.fuel_left_mps <= 0.0) return coast;
+  const bool avoid = risky(obs);
+  if (avoid) {
+    for (const PredictedConjunction& c : obs.predictions) {
+      if (c.found && c.tca_s > obs.time_s &&
+          (c.pc > schedule_.trigger_pc ||
+           (schedule_.belief && c.tca_s - obs.time_s <= schedule_.belief_horizon_s)))
+        risky_until_s_ = std::max(risky_until_s_, c.tca_s);
+    }
   }
-  pc_ahead = combine_probabilities(pcs);
-  if (pc_ahead <= schedule_.trigger_pc || obs.fuel_left_mps <= 0.0) return coast;
-  const BurnEvaluator evaluator(info_, obs, schedule_.burn_times(obs, obs.predictions), obs.predictions,
-                                schedule_.margin);
+  // Restore: once every encounter that made it plan has passed, a burn that takes back what the
+  // avoidance burns did to the orbit, judged by the same reward (and kept clear of the encounters ahead).
+  const bool restore = !avoid && schedule_.restore && burned_ && obs.time_s > risky_until_s_;
+  if (!avoid && !restore) return coast;
+  BurnEvaluator evaluator(
+      info_, obs, restore ? std::vector<double>{obs.time_s} : schedule_.burn_times(obs, obs.predictions),
+      obs.predictions, schedule_.margin, schedule_.belief ? schedule_.belief_horizon_s : 0.0);
+  if (schedule_.restore && burned_) {
+    // Between burns the elements stay put in two-body; under perturbations a, e, i and RAAN of two
+    // close orbits drift alike, but the argument of perigee of a near-circular orbit swings with the
+    // short-period terms, so its record is not trusted there (its deviation keeps the upper bound).
+    RewardValues record = signed_deviations_;
+    const ForceModel& model = info_.predictor->force_model();
+    if (model.zonal_degree() > 0 || model.has_drag())
+      record[static_cast<std::size_t>(RewardComponent::kArgp)] = std::numeric_limits<double>::quiet_NaN();
+    evaluator.set_signed_deviations(record);
+  }
   const Plan plan = optimise(evaluator, obs);
-  const double coast_reward = evaluate_reward(evaluator.predict_coast(), evaluator.thresholds()).total;
-  if (!(plan.predicted_reward > coast_reward) || plan.dv.norm() > obs.fuel_left_mps) return coast;
+  const double coast_reward = score(evaluator, 0, Vec3::Zero());
+  const double gain_needed = restore ? kMinRestoreGain : 0.0;
+  if (!(plan.predicted_reward > coast_reward + gain_needed) || plan.dv.norm() > obs.fuel_left_mps)
+    return coast;
   if (plan.burn > 0) {
     // Burn later: come back then, with a better observation.
     Action wait;
@@ -92,13 +168,22 @@ Action RecedingHorizonPlanner::act(const Observation& obs) {
   // The exact re-check: the burned state through the full dynamics (epoch 0 is now).
   ObservedObject burned = obs.protected_object;
   burned.state.velocity_mps += evaluator.to_inertial(0, plan.dv);
-  std::vector<double> exact;
-  for (const PredictedConjunction& c : info_.predictor->predict(obs.time_s, burned, obs.debris, obs.hbr_m)) {
-    if (c.found && c.tca_s > obs.time_s) exact.push_back(c.pc);
+  double excess = 0.0;
+  RewardValues values = evaluator.predict_expected(0, plan.dv, &excess);
+  values[static_cast<std::size_t>(RewardComponent::kPc)] =
+      evaluator.combined_pc(info_.predictor->predict(obs.time_s, burned, obs.debris, obs.hbr_m), obs.time_s);
+  const double exact_score =
+      evaluate_reward(values, evaluator.thresholds()).total - kPastThresholdSlope * excess;
+  if (!(exact_score > coast_reward + gain_needed)) return coast;
+  if (restore && !(values[static_cast<std::size_t>(RewardComponent::kPc)] <= schedule_.trigger_pc))
+    return coast;
+  // The record of what its burns did to the elements: exact in two-body (the elements stay put between
+  // burns), to first order under perturbations.
+  const RewardValues change = evaluator.element_change(0, plan.dv);
+  for (int c = static_cast<int>(RewardComponent::kA); c < kRewardComponentCount; ++c) {
+    signed_deviations_[static_cast<std::size_t>(c)] += change[static_cast<std::size_t>(c)];
   }
-  RewardValues values = evaluator.predict(0, plan.dv);
-  values[static_cast<std::size_t>(RewardComponent::kPc)] = combine_probabilities(exact);
-  if (!(evaluate_reward(values, evaluator.thresholds()).total > coast_reward)) return coast;
+  burned_ = !restore;  // one restoring burn after each avoidance: the next waits for a new avoidance
   Action burn = coast;
   burn.dv_mps = plan.dv;
   return burn;

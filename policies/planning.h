@@ -10,6 +10,15 @@
 
 namespace cambench {
 
+// The reward's slope past a threshold, per multiple of the threshold (design §8), and the planners'
+// ranking penalty: that slope raised a hundredfold, so that a plan trades a threshold away only when
+// none can keep them all.
+inline constexpr double kPastThresholdSlope = 9.0;
+inline constexpr double kExcessWeight = 100.0 * kPastThresholdSlope;
+// A restoring burn is made only when it gains at least this much reward (a metre of semi-major axis
+// is 0.01): below it, a burn is not worth an operator's manoeuvre.
+inline constexpr double kMinRestoreGain = 1e-3;
+
 // `info=observation` (default) or `info=truth` (an oracle, for calibration only).
 inline const char* kInfoDoc = "observation, or truth: an oracle with perfect knowledge, for calibration only";
 bool parse_info(const PolicyConfig& config);
@@ -27,7 +36,7 @@ PlannerSchedule read_schedule(const PolicyConfig& config);
 struct Plan {
   int burn = 0;
   Vec3 dv = Vec3::Zero();
-  double predicted_reward = -1e300;
+  double predicted_reward = -1e300;  // its score (RecedingHorizonPlanner::score)
 };
 
 // At each decision: when the Pc predicted ahead exceeds the trigger, ask the optimiser for the best
@@ -43,14 +52,23 @@ class RecedingHorizonPlanner : public Policy {
 
  protected:
   virtual Plan optimise(const BurnEvaluator& evaluator, const Observation& observation) = 0;
+  // What a plan is judged by: its predicted reward; with `belief`, its expected reward over the
+  // observation's error for the encounters within the belief horizon (BurnEvaluator::predict_expected).
+  double score(const BurnEvaluator& evaluator, int burn, const Vec3& dv) const;
+  const PlannerSchedule& schedule() const { return schedule_; }
   const EpisodeInfo& info() const { return info_; }
   int decision() const { return decision_; }
 
  private:
+  bool risky(const Observation& observation) const;
+
   PlannerSchedule schedule_;
   bool truth_;
   EpisodeInfo info_;
   int decision_ = 0;
+  RewardValues signed_deviations_{};  // the deviations its burns made, with their signs (kA..kArgp)
+  bool burned_ = false;               // an avoidance burn not yet restored
+  double risky_until_s_ = 0.0;        // the last TCA that made it plan
 };
 
 }  // namespace cambench

@@ -45,7 +45,7 @@ class CemPlanner final : public RecedingHorizonPlanner {
         Vec3 dv = s.x.tail<3>().cwiseMax(-max_dv_).cwiseMin(max_dv_);
         if (dv.norm() > obs.fuel_left_mps) dv *= obs.fuel_left_mps / dv.norm();
         s.x.tail<3>() = dv;
-        s.reward = e.predicted_reward(static_cast<int>(s.x[0]), dv);
+        s.reward = score(e, static_cast<int>(s.x[0]), dv);
         if (s.reward > best.predicted_reward) best = {static_cast<int>(s.x[0]), dv, s.reward};
       }
       // Elites by index (ties by sample order): sorting the samples themselves would go through

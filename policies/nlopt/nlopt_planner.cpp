@@ -80,7 +80,7 @@ class NloptPlanner final : public RecedingHorizonPlanner {
       const double fuel = obs.fuel_left_mps;
       const auto f = [&, k](const Vec3& dv) { return objective(e, k, fuel, dv); };
       const Vec3 x = search_from_starts(f, k, per_epoch, fuel);
-      const double reward = e.predicted_reward(k, x);
+      const double reward = score(e, k, x);
       if (min_fuel_) {
         const bool feasible = f(x) - x.squaredNorm() <= 1e-12;
         if (feasible && (!any_feasible || x.norm() < best.dv.norm())) {
@@ -104,23 +104,28 @@ class NloptPlanner final : public RecedingHorizonPlanner {
   // penalty on each violated constraint (log10 Pc over its target, deviations over their thresholds,
   // fuel), so that every NLopt algorithm, constrained or not, can take it.
   double objective(const BurnEvaluator& e, int k, double fuel, const Vec3& dv) const {
-    const RewardValues v = e.predict(k, dv);
+    double pc_excess = 0.0;  // with belief: the expected excess of the final Pc over its threshold
+    // (min-fuel keeps the predicted Pc as its constraint and adds a bound on the exceedance)
+    const RewardValues v = e.predict_expected(k, dv, schedule().belief && !min_fuel_ ? &pc_excess : nullptr);
     if (!min_fuel_) {
-      // The predicted reward, with plans that meet every (margin-tightened) threshold ranked first:
-      // past a threshold the reward's own slope (9 per threshold) is raised a hundredfold, so a plan
-      // trades a threshold away only when none can keep them all.
-      double excess = 0.0;
+      // The predicted reward (with belief, expected), with plans that meet every (margin-tightened)
+      // threshold ranked first (kExcessWeight).
+      double excess = pc_excess;
       for (int c = 0; c < kRewardComponentCount; ++c) {
         excess += std::max(
             0.0, v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
       }
-      return -evaluate_reward(v, e.thresholds()).total + 900.0 * excess +
-             1e3 * std::pow(std::max(0.0, dv.norm() - fuel), 2);
+      return -(evaluate_reward(v, e.thresholds()).total - kPastThresholdSlope * pc_excess) +
+             kExcessWeight * excess + 1e3 * std::pow(std::max(0.0, dv.norm() - fuel), 2);
     }
     double violation = std::max(0.0, std::log10(std::max(v[0], 1e-300)) - std::log10(pc_));
     for (int c = static_cast<int>(RewardComponent::kA); limit_deviations_ && c < kRewardComponentCount; ++c) {
       violation += std::max(
           0.0, v[static_cast<std::size_t>(c)] / e.thresholds().values[static_cast<std::size_t>(c)] - 1.0);
+    }
+    if (schedule().belief) {
+      const double p = e.predicted_exceedance(k, dv);
+      violation += std::max(0.0, std::log10(std::max(p, 1e-300)) - std::log10(schedule().risk));
     }
     violation += std::max(0.0, dv.norm() - fuel);
     return dv.squaredNorm() + 1e3 * violation * violation + 10.0 * violation;

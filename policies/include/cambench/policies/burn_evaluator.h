@@ -5,12 +5,14 @@
 // change of the burn give the predicted reward (design §8) in microseconds.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "cambench/core/conjunction_prediction.h"
 #include "cambench/core/environment.h"
 #include "cambench/core/reward.h"
+#include "cambench/policies/final_pc_risk.h"
 #include "cambench/policies/policy.h"
 
 namespace cambench {
@@ -21,8 +23,11 @@ class BurnEvaluator {
   // `ahead`: the observation's predicted conjunctions (Observation::predictions).
   // `margin`: plan against thresholds this fraction tighter than the reward's, so that the
   // linearisation's error does not carry an outcome just past a threshold.
+  // `belief_horizon_s`: also model the observation's error (FinalPcRisk) for the encounters whose TCA
+  // is at most this far ahead, for predicted_exceedance and predicted_pc_excess (0: none).
   BurnEvaluator(const EpisodeInfo& info, const Observation& observation, std::vector<double> burn_times_s,
-                const std::vector<PredictedConjunction>& ahead, double margin = 0.0);
+                const std::vector<PredictedConjunction>& ahead, double margin = 0.0,
+                double belief_horizon_s = 0.0);
 
   int burn_time_count() const { return static_cast<int>(burn_times_s_.size()); }
   double burn_time_s(int k) const { return burn_times_s_[static_cast<std::size_t>(k)]; }
@@ -38,8 +43,31 @@ class BurnEvaluator {
   double predicted_reward(int k, const Vec3& dv) const;
   // The same without a burn.
   RewardValues predict_coast() const;
-  // Pc of the conjunctions ahead after the burn (combined).
-  double predicted_pc(int k, const Vec3& dv) const;
+  // The signed element change of a burn dv at candidate k (a, e, i, RAAN, argp at kA..kArgp, angles
+  // wrapped to [-pi, pi); the other entries 0).
+  RewardValues element_change(int k, const Vec3& dv) const;
+  // Deviations with their signs (the planner's own record of its burns): predict() then takes a
+  // burn's deviations as |signed + change|, so that a burn can undo an earlier one, instead of the
+  // upper bound known + |change|. A NaN component keeps the upper bound.
+  void set_signed_deviations(const RewardValues& signed_deviations) { signed_ = signed_deviations; }
+  // Pc of the conjunctions ahead after the burn (combined). With `pc_excess`: as predict_expected.
+  double predicted_pc(int k, const Vec3& dv, double* pc_excess = nullptr) const;
+  // The predicted miss (normal to the relative velocity) of the encounter with debris `debris` after
+  // the burn; infinity when it has none ahead.
+  double predicted_miss_m(int k, const Vec3& dv, int debris) const;
+  // With `belief`, over the observation's reported error (FinalPcRisk): the probability that the Pc
+  // the episode scores exceeds the (margin-tightened) Pc threshold t after the burn, 1 - prod(1 - p_i)
+  // over the encounters ahead; and the expected excess E[max(0, Pc - t)] / t, summed over them.
+  // Both 0 without `belief` or when the observation is exact.
+  double predicted_exceedance(int k, const Vec3& dv) const;
+  double predicted_pc_excess(int k, const Vec3& dv) const;
+  // predict() for an expected reward: the Pc of each encounter judged by its FinalPcRisk is clipped
+  // at the threshold t, and its expected excess over t goes to `*pc_excess` (summed), so that the
+  // expected reward is evaluate_reward(values) - 9 * pc_excess. Without FinalPcRisk it is predict().
+  RewardValues predict_expected(int k, const Vec3& dv, double* pc_excess) const;
+  // The combined Pc of conjunctions predicted otherwise (a burn re-checked through the full dynamics)
+  // as predict_expected takes it: the Pc of debris judged by FinalPcRisk clipped at the threshold.
+  double combined_pc(const std::vector<PredictedConjunction>& conjunctions, double time_s) const;
 
   const RewardThresholds& thresholds() const { return thresholds_; }
   double fuel_left_mps() const { return fuel_left_mps_; }
@@ -48,11 +76,13 @@ class BurnEvaluator {
   struct Encounter {
     PredictedConjunction conjunction;
     std::vector<Mat6> phi_from_burn;  // Phi(tca, t_b) for each candidate burn before the TCA
+    std::optional<FinalPcRisk> risk;  // with `belief`
   };
   const ConjunctionPredictor* predictor_;
   EnvironmentOptions::DvFrame dv_frame_;
   RewardThresholds thresholds_;
   RewardValues known_;
+  std::optional<RewardValues> signed_;
   double fuel_left_mps_;
   double mu_m3ps2_;
   std::vector<double> burn_times_s_;
@@ -68,6 +98,16 @@ struct PlannerSchedule {
   int candidates = 4;              // burn epochs considered: now and the next ones, `spacing_s` apart
   double spacing_s = 0.02 * 86400.0;
   double margin = 0.05;  // BurnEvaluator's threshold margin
+  // Belief (docs/policies.md): judge plans also by the probability that the Pc the episode scores
+  // ends above the threshold (BurnEvaluator::predicted_exceedance), allowed up to `risk`; plan when
+  // that probability of coasting exceeds `risk`, even where the predicted Pc does not.
+  // Only encounters within `belief_horizon_s` are judged so: a later one will be judged again at a
+  // later decision, with a better observation.
+  bool belief = false;
+  double risk = 0.05;
+  double belief_horizon_s = 3600.0;
+  // After the encounters that made it burn: burn to take the deviations back where the reward gains.
+  bool restore = false;
   // Candidate burn times: now, now + spacing, ... while before the last risky TCA (and the window).
   std::vector<double> burn_times(const Observation& observation,
                                  const std::vector<PredictedConjunction>& ahead) const;
