@@ -32,6 +32,7 @@ add_library(cambench_policies
   nlopt/nlopt_planner.cpp
   noop/noop.cpp
   threshold/threshold.cpp
+  operational/operational.cpp
   random/random_policy.cpp
   blind/blind.cpp
 )

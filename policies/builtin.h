@@ -7,6 +7,7 @@ namespace cambench {
 
 PolicyInfo noop_policy_info();
 PolicyInfo threshold_policy_info();
+PolicyInfo operational_policy_info();
 PolicyInfo nlopt_policy_info();
 PolicyInfo cem_policy_info();
 PolicyInfo random_policy_info();

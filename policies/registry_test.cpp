@@ -20,8 +20,9 @@ std::string error_of(const std::function<void()>& f) {
 
 TEST(PolicyRegistryTest, UnknownNamesAndParametersListTheValidOnes) {
   const PolicyRegistry& r = PolicyRegistry::global();
-  EXPECT_EQ(error_of([&] { r.make("nothing"); }),
-            "unknown policy 'nothing' (valid: blind, cem, drqn, nlopt, noop, random, threshold)");
+  EXPECT_EQ(
+      error_of([&] { r.make("nothing"); }),
+      "unknown policy 'nothing' (valid: blind, cem, drqn, nlopt, noop, operational, random, threshold)");
   EXPECT_EQ(error_of([&] { r.make("noop(wait=1)"); }),
             "policy 'noop': unknown parameter 'wait' (valid: wait_days)");
   EXPECT_NE(error_of([&] { r.make("noop(wait_days=soon)"); }).find("wait_days"), std::string::npos);
@@ -40,6 +41,32 @@ TEST(PolicyRegistryTest, PolicyParameterValuesAreChecked) {
             std::string::npos);
   EXPECT_NE(error_of([&] { r.make("cem(elites=100)"); }).find("elites"), std::string::npos);
   EXPECT_NO_THROW(r.make("threshold(direction=-N,pc=1e-5)"));
+  // The planners' belief options, and the operational rule's.
+  for (const char* planner : {"nlopt", "cem"}) {
+    const std::string p = planner;
+    EXPECT_NE(error_of([&] { r.make(p + "(belief=exact)"); }).find("expected covariance or point"),
+              std::string::npos);
+    EXPECT_NE(error_of([&] { r.make(p + "(restore=maybe)"); }).find("expected on or off"), std::string::npos);
+    for (const char* risk : {"0", "1", "-0.1"})
+      EXPECT_NE(error_of([&] { r.make(p + "(risk=" + risk + ")"); }).find("risk must be in (0, 1)"),
+                std::string::npos)
+          << risk;
+    for (const char* hours : {"-1", "9000"})
+      EXPECT_NE(error_of([&] { r.make(p + "(belief_hours=" + hours + ")"); }).find("belief_hours must be in"),
+                std::string::npos)
+          << hours;
+    EXPECT_NE(error_of([&] { r.make(p + "(risk=nan)"); }), "");
+    EXPECT_NE(error_of([&] { r.make(p + "(belief_hours=inf)"); }), "");
+    EXPECT_NO_THROW(r.make(p + "(belief=point,restore=off,belief_hours=0,risk=0.2)"));
+  }
+  for (const auto& [spec, message] : std::vector<std::pair<std::string, std::string>>{
+           {"operational(lead_hours=0)", "lead_hours must be in (0, 8784]"},
+           {"operational(target_miss_m=-5)", "target_miss_m must be in (0, 1e8]"},
+           {"operational(max_dv=0)", "max_dv must be in (0, 10000]"},
+           {"operational(max_burns=4294967297)", "max_burns must be in 0..1000"},
+           {"operational(pc=2)", "pc must be in [0, 1]"},
+           {"operational(wait_days=0)", "wait_days must be at least 1 s"}})
+    EXPECT_NE(error_of([&] { r.make(spec); }).find(message), std::string::npos) << spec;
   // Checked before it is narrowed to int: 2^32 + 1 must not pass as 1.
   for (const char* spec : {"nlopt(candidates=4294967297)", "cem(candidates=4294967297)"})
     EXPECT_NE(error_of([&] { r.make(spec); }).find("candidates must be in 1..50"), std::string::npos) << spec;
@@ -72,8 +99,8 @@ TEST(PolicyRegistryTest, DuplicateAndBadRegistrationsFail) {
                  {{"x", PolicyParameter::Type::kInteger, "1.5", ""}},
                  [](const PolicyConfig&) -> std::unique_ptr<Policy> { return nullptr; }};
   EXPECT_NE(error_of([&] { r.add(bad); }).find("'x'"), std::string::npos);
-  EXPECT_EQ(r.names(),
-            (std::vector<std::string>{"blind", "cem", "drqn", "nlopt", "noop", "random", "threshold"}));
+  EXPECT_EQ(r.names(), (std::vector<std::string>{"blind", "cem", "drqn", "nlopt", "noop", "operational",
+                                                 "random", "threshold"}));
 }
 
 TEST(PolicyRegistryTest, DefaultsAndGivenValues) {
