@@ -5,6 +5,9 @@
 // even a planted hit below the threshold; the episode coasts in base steps until it rises. The
 // observation is made by the episode driver as a benchmark run makes it.
 // The prediction itself (the environment's work, not the policy's) is BM_RelativeFeatures' cost.
+// `noisy`: the paper's noisy observations, at the first decision where a conjunction lies within the
+// planners' belief horizon (1 h) with a final Pc that could exceed the threshold, so that
+// belief=covariance judges it (FinalPcRisk): what that adds is in the time.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -12,15 +15,16 @@
 #include "cambench/core/environment.h"
 #include "cambench/core/format.h"
 #include "cambench/policies/episode.h"
+#include "cambench/policies/final_pc_risk.h"
 #include "cambench/policies/registry.h"
 #include "cambench/scenarios/generator.h"
 
 namespace cambench {
 namespace {
 
-void BM_PolicyDecision(benchmark::State& state, const char* spec) {
+void BM_PolicyDecision(benchmark::State& state, const char* spec, bool noisy) {
   EnvironmentOptions options = EnvironmentOptions::preset_by_name("paper");
-  options.noise = false;
+  options.noise = noisy;
   Environment env(options);
   const Scenario scenario = generate_scenario(GeneratorOptions{}, 1, 0);
   const EpisodeSeeds seeds = EpisodeSeeds::for_scenario(scenario.id, 0);
@@ -31,9 +35,15 @@ void BM_PolicyDecision(benchmark::State& state, const char* spec) {
   Observation scratch;
   double pc_ahead = 0.0;
   while (!env.done()) {
-    for (const PredictedConjunction& c : observation_for(needs, env, &scratch).predictions)
+    bool could_exceed = false;
+    const double threshold = env.options().thresholds[RewardComponent::kPc];
+    for (const PredictedConjunction& c : observation_for(needs, env, &scratch).predictions) {
       pc_ahead = std::max(pc_ahead, c.pc);
-    if (pc_ahead > env.options().thresholds[RewardComponent::kPc]) break;
+      could_exceed = could_exceed ||
+                     (noisy && c.found && c.tca_s > scratch.time_s && c.tca_s - scratch.time_s <= 3600.0 &&
+                      FinalPcRisk(c, env.options(), threshold).expected_excess() > 0.0);
+    }
+    if (noisy ? could_exceed : pc_ahead > threshold) break;
     env.step(Action{});
   }
   if (env.done()) {
@@ -53,12 +63,19 @@ void BM_PolicyDecision(benchmark::State& state, const char* spec) {
     benchmark::DoNotOptimize(policy->act(obs));
   }
 }
-BENCHMARK_CAPTURE(BM_PolicyDecision, noop, "noop")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PolicyDecision, threshold, "threshold(lead_hours=24)")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt, "nlopt")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt_cobyla, "nlopt(algorithm=LN_COBYLA,budget=300)")
+BENCHMARK_CAPTURE(BM_PolicyDecision, noop, "noop", false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyDecision, threshold, "threshold(lead_hours=24)", false)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyDecision, operational, "operational", false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt, "nlopt", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt_cobyla, "nlopt(algorithm=LN_COBYLA,budget=300)", false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PolicyDecision, cem, "cem")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PolicyDecision, cem, "cem", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt_noisy, "nlopt", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt_point_noisy, "nlopt(belief=point,restore=off)", true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PolicyDecision, cem_noisy, "cem", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PolicyDecision, operational_noisy, "operational", true)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace cambench
