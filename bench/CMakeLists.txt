@@ -107,6 +107,13 @@ if(CAMBENCH_BUILD_TESTS)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/run_examples.py $<TARGET_FILE:cambench>
                    ${CAMBENCH_DATA_DIR} ${PROJECT_SOURCE_DIR}/docs/guide.md)
   set_tests_properties(docs_guide_examples PROPERTIES TIMEOUT 1200 LABELS end-to-end)
+  # The planners beside Space Navigator's published methods on its 20 scenarios (docs/policies.md):
+  # nlopt must keep matching or beating the best of them in at least 18.
+  add_test(NAME space_navigator_published
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/analysis/space_navigator_published.py
+                   --cambench $<TARGET_FILE:cambench> --data ${CAMBENCH_DATA_DIR} --policy nlopt --policy cem
+                   --require nlopt=18 --require cem=16)
+  set_tests_properties(space_navigator_published PROPERTIES TIMEOUT 300)
   # The paper reproduction, quick, twice: identical outputs, valid figures, tables equal to the CSVs.
   add_test(NAME reproduce_quick
            COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/reproduce_test.sh $<TARGET_FILE:cambench> ${Python3_EXECUTABLE})
