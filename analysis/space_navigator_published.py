@@ -3,7 +3,7 @@
 
 Space Navigator (Gremyachikh et al., 2019) published the total reward of each of its methods on each
 of `collision_0.env` ... `collision_19.env` in the notebook kept byte for byte in
-data/space-navigator/published/without_returning.ipynb: doing nothing, its baseline, CE, MCTS,
+data/space-navigator-results/without_returning.ipynb: doing nothing, its baseline, CE, MCTS,
 collinear grid search and collinear grid search tuned by CE (its last results table). This script
 imports the scenarios, runs the policies with Space Navigator's model (`--preset space-navigator`:
 two-body, Chen-Bai Pc, exact observations, the same reward), and prints, per scenario, the best
@@ -85,7 +85,7 @@ def main():
     parser.add_argument("--require", action="append", default=[], help="POLICY=N")
     args = parser.parse_args()
     policies = args.policy or ["nlopt", "cem"]
-    published = published_returns(os.path.join(args.data, "space-navigator", "published", "without_returning.ipynb"))
+    published = published_returns(os.path.join(args.data, "space-navigator-results", "without_returning.ipynb"))
     with tempfile.TemporaryDirectory() as folder:
         ours = run(args.cambench, args.data, policies, folder)
     order = sorted(published, key=lambda k: int(k.split("_")[1]))
