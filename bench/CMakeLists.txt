@@ -108,11 +108,11 @@ if(CAMBENCH_BUILD_TESTS)
                    ${CAMBENCH_DATA_DIR} ${PROJECT_SOURCE_DIR}/docs/guide.md)
   set_tests_properties(docs_guide_examples PROPERTIES TIMEOUT 1200 LABELS end-to-end)
   # The planners beside Space Navigator's published methods on its 20 scenarios (docs/policies.md):
-  # nlopt must keep matching or beating the best of them in at least 18.
+  # nlopt must keep matching or beating the best of them in at least 19, cem in 16.
   add_test(NAME space_navigator_published
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/analysis/space_navigator_published.py
                    --cambench $<TARGET_FILE:cambench> --data ${CAMBENCH_DATA_DIR} --policy nlopt --policy cem
-                   --require nlopt=18 --require cem=16)
+                   --require nlopt=19 --require cem=16)
   set_tests_properties(space_navigator_published PROPERTIES TIMEOUT 300)
   # The paper reproduction, quick, twice: identical outputs, valid figures, tables equal to the CSVs.
   add_test(NAME reproduce_quick

@@ -59,7 +59,7 @@ std::vector<std::string> specs() {
   out.emplace_back("nlopt(algorithm=LD_MMA,budget=100)");
   out.emplace_back("nlopt(objective=min-fuel,deviations=ignore)");
   // The planners as they were before belief and restoring burns, and min-fuel's chance constraint.
-  out.emplace_back("nlopt(belief=point,restore=off)");
+  out.emplace_back("nlopt(belief=point,restore=off,starts=3)");
   out.emplace_back("cem(belief=point,restore=off)");
   out.emplace_back("nlopt(objective=min-fuel,risk=0.01)");
   return out;

@@ -72,7 +72,7 @@ BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt_cobyla, "nlopt(algorithm=LN_COBYLA,bu
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PolicyDecision, cem, "cem", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt_noisy, "nlopt", true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt_point_noisy, "nlopt(belief=point,restore=off)", true)
+BENCHMARK_CAPTURE(BM_PolicyDecision, nlopt_point_noisy, "nlopt(belief=point,restore=off,starts=3)", true)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PolicyDecision, cem_noisy, "cem", true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PolicyDecision, operational_noisy, "operational", true)->Unit(benchmark::kMicrosecond);

@@ -221,7 +221,7 @@ PolicyInfo nlopt_policy_info() {
        "min-fuel: limit (keep every element deviation within its threshold) or ignore"},
       {"budget", T::kInteger, "1200", "objective evaluations per decision, shared by the candidate epochs"},
       {"max_dv", T::kNumber, "5", "bound on each delta-v component [m/s]"},
-      {"starts", T::kInteger, "3", "starting points per epoch (the best of a coarse scan of the axes)"}};
+      {"starts", T::kInteger, "6", "starting points per epoch (the best of a coarse scan of the axes)"}};
   for (PolicyParameter& p : schedule_parameters()) parameters.push_back(std::move(p));
   return {"nlopt", "receding-horizon burn optimisation with NLopt on an STM prediction",
           std::move(parameters), [](const PolicyConfig& c) -> std::unique_ptr<Policy> {
