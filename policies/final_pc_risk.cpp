@@ -40,8 +40,8 @@ void final_covariances(const PredictedConjunction& c, const EnvironmentOptions& 
   *protected_m2 = covariance_rtn_to_inertial(protected_var.asDiagonal(), c.protected_at_tca);
 }
 
-// The whitened ellipse's largest semi-axis (1 / smallest sigma) the 256 nodes resolve: the
-// integrand's peak near the mean is about 1 / semi-axis wide in psi.
+// The whitened ellipse's largest semi-axis (1 / smallest sigma) taken by the boundary integral:
+// errors at least a quarter of the disk's radius wide.
 constexpr double kMaxSemiAxis = 4.0;
 constexpr int kTablePoints = 256;
 struct CircleTable {
@@ -58,12 +58,11 @@ const CircleTable kCircle;
 // P(|u| <= 1) for u ~ N(m, diag(sx^2, sy^2)). Whitened (z = (u - m) / sigma), the disk is an
 // ellipse D and z a standard normal, whose mass in D is a line integral over D's boundary in polar
 // angle about the mean, P = (1 / 2 pi) \oint (1 - exp(-r^2 / 2)) d theta (the radial part is
-// closed-form). Parametrised by the ellipse's own angle
-// psi the integrand is smooth and periodic, so the trapezoidal rule converges geometrically: about
-// 1e-9 relative against pc_circle's adaptive quadrature over random planes
-// (FinalPcRiskTest.PolarMassMatchesTheAdaptiveDiskIntegral), at a fraction of its cost for the
-// thousand evaluations a planning decision asks. Errors narrower than a quarter of the disk's
-// radius go to pc_circle.
+// closed-form). Parametrised by the ellipse's own angle psi the integrand is smooth and periodic,
+// so the trapezoidal rule converges geometrically: within 1e-6 relative of pc_circle's adaptive
+// quadrature over 20,000 random planes (FinalPcRiskTest.PolarMassMatchesTheAdaptiveDiskIntegral), at
+// a fraction of its cost for the thousand evaluations a planning decision asks. Errors narrower than
+// a quarter of the disk's radius go to pc_circle.
 double mass_in_unit_disk(const Eigen::Vector2d& m, const Eigen::Vector2d& sigma) {
   const double a = 1.0 / sigma.x(), b = 1.0 / sigma.y();  // the ellipse's semi-axes
   const auto adaptive = [&] {
@@ -89,7 +88,8 @@ double mass_in_unit_disk(const Eigen::Vector2d& m, const Eigen::Vector2d& sigma)
   // boundary is far from the mean. The first serves unless the boundary stays 2 sigma away.
   // Nodes: the integrand's features are about 1 / (semi-axis * max(1, r)) wide in psi, r the
   // boundary's distance from the mean (the tail's Gaussian narrows along a far boundary): 32 per unit
-  // of that (64, 128 or 256), from one table of 256; past 256 the adaptive quadrature takes over.
+  // of that (64, 128 or 256), from one table of 256; past 256 (features above 8) the adaptive
+  // quadrature takes over.
   double nearest_r2 = std::numeric_limits<double>::infinity();
   if (!inside) {
     for (int k = 0; k < kTablePoints; ++k) {
