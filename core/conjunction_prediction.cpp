@@ -50,14 +50,18 @@ ConjunctionPredictor::ConjunctionPredictor(ForceModel model, PropagatorOptions o
       end_margin_s_(end_margin_s),
       screening_distance_m_(screening_distance_m) {}
 
+Vec3 miss_normal_to_relative_velocity(const CartesianState& primary, const CartesianState& secondary) {
+  const Vec3 dv = secondary.velocity_mps - primary.velocity_mps;
+  Vec3 dr = secondary.position_m - primary.position_m;
+  if (dv.squaredNorm() > 0.0) dr -= dr.dot(dv) / dv.squaredNorm() * dv;
+  return dr;
+}
+
 double ConjunctionPredictor::score(const CartesianState& primary, const Mat3& cov_primary_m2,
                                    double radius_primary_m, const CartesianState& secondary,
                                    const Mat3& cov_secondary_m2, double radius_secondary_m, double hbr_m,
                                    PcStatus* status) const {
-  // Linear relative motion near TCA: the closest approach is the miss normal to the relative velocity.
-  const Vec3 dv = secondary.velocity_mps - primary.velocity_mps;
-  Vec3 dr = secondary.position_m - primary.position_m;
-  if (dv.squaredNorm() > 0.0) dr -= dr.dot(dv) / dv.squaredNorm() * dv;
+  const Vec3 dr = miss_normal_to_relative_velocity(primary, secondary);
   if (status) *status = PcStatus::kOk;
   if (!(dr.norm() < screening_distance_m_)) return 0.0;
   CartesianState at_closest = primary;

@@ -40,16 +40,22 @@ RewardBreakdown evaluate_reward(const RewardValues& values, const RewardThreshol
   return b;
 }
 
+RewardValues element_differences(const KeplerianElements& maneuvered, const KeplerianElements& reference) {
+  RewardValues d{};
+  d[static_cast<std::size_t>(RewardComponent::kA)] = maneuvered.a_m - reference.a_m;
+  d[static_cast<std::size_t>(RewardComponent::kE)] = maneuvered.e - reference.e;
+  d[static_cast<std::size_t>(RewardComponent::kI)] = wrap_pi(maneuvered.i_rad - reference.i_rad);
+  d[static_cast<std::size_t>(RewardComponent::kRaan)] = wrap_pi(maneuvered.raan_rad - reference.raan_rad);
+  d[static_cast<std::size_t>(RewardComponent::kArgp)] = wrap_pi(maneuvered.argp_rad - reference.argp_rad);
+  return d;
+}
+
 void set_element_deviations(const KeplerianElements& maneuvered, const KeplerianElements& reference,
                             RewardValues* values) {
-  auto& v = *values;
-  v[static_cast<std::size_t>(RewardComponent::kA)] = std::abs(maneuvered.a_m - reference.a_m);
-  v[static_cast<std::size_t>(RewardComponent::kE)] = std::abs(maneuvered.e - reference.e);
-  v[static_cast<std::size_t>(RewardComponent::kI)] = std::abs(wrap_pi(maneuvered.i_rad - reference.i_rad));
-  v[static_cast<std::size_t>(RewardComponent::kRaan)] =
-      std::abs(wrap_pi(maneuvered.raan_rad - reference.raan_rad));
-  v[static_cast<std::size_t>(RewardComponent::kArgp)] =
-      std::abs(wrap_pi(maneuvered.argp_rad - reference.argp_rad));
+  const RewardValues d = element_differences(maneuvered, reference);
+  for (int c = static_cast<int>(RewardComponent::kA); c < kRewardComponentCount; ++c) {
+    (*values)[static_cast<std::size_t>(c)] = std::abs(d[static_cast<std::size_t>(c)]);
+  }
 }
 
 double ShapedReward::step(const RewardValues& values) {

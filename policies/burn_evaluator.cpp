@@ -18,7 +18,7 @@ namespace cambench {
 
 BurnEvaluator::BurnEvaluator(const EpisodeInfo& info, const Observation& obs,
                              std::vector<double> burn_times_s, const std::vector<PredictedConjunction>& ahead,
-                             double margin, double belief_horizon_s)
+                             double margin, std::span<const std::optional<FinalPcRisk>> risks)
     : predictor_(info.predictor),
       dv_frame_(info.environment->dv_frame),
       thresholds_(info.environment->thresholds),
@@ -27,6 +27,8 @@ BurnEvaluator::BurnEvaluator(const EpisodeInfo& info, const Observation& obs,
       mu_m3ps2_(info.predictor->force_model().constants().mu_m3ps2),
       burn_times_s_(std::move(burn_times_s)) {
   if (burn_times_s_.empty()) throw std::invalid_argument("BurnEvaluator needs at least one burn time");
+  if (!risks.empty() && risks.size() != ahead.size())
+    throw std::invalid_argument("BurnEvaluator: risks must be empty or one per conjunction ahead");
   for (double& t : thresholds_.values) t *= 1.0 - margin;
   // One propagation of the protected object with its STM through every epoch needed, in time order.
   std::vector<double> epochs = burn_times_s_;
@@ -55,11 +57,10 @@ BurnEvaluator::BurnEvaluator(const EpisodeInfo& info, const Observation& obs,
     burn_elements_.push_back(state_to_elements(states[i], mu_m3ps2_));
     phi_burn_inverse.emplace_back(phi[i].inverse());
   }
-  for (const PredictedConjunction& c : ahead) {
+  for (std::size_t i = 0; i < ahead.size(); ++i) {
+    const PredictedConjunction& c = ahead[i];
     if (!c.found || c.tca_s <= obs.time_s) continue;
-    Encounter e{c, {}, std::nullopt};
-    if (c.tca_s - obs.time_s <= belief_horizon_s)
-      e.risk.emplace(c, *info.environment, thresholds_[RewardComponent::kPc]);
+    Encounter e{c, {}, risks.empty() ? std::nullopt : risks[i]};
     const Mat6& phi_tca = phi[index_of(c.tca_s)];
     for (std::size_t b = 0; b < burn_times_s_.size(); ++b) {
       e.phi_from_burn.push_back(burn_times_s_[b] < c.tca_s ? Mat6(phi_tca.lazyProduct(phi_burn_inverse[b]))
@@ -119,12 +120,10 @@ double BurnEvaluator::predicted_miss_m(int k, const Vec3& dv, int debris) const 
     const PredictedConjunction& c = e.conjunction;
     if (c.debris != debris) continue;
     const Mat6& phi = e.phi_from_burn[static_cast<std::size_t>(k)];
-    const Vec3 r =
-        c.debris_at_tca.position_m - c.protected_at_tca.position_m - phi.topRightCorner<3, 3>() * dv_inertial;
-    const Vec3 v = c.debris_at_tca.velocity_mps - c.protected_at_tca.velocity_mps -
-                   phi.bottomRightCorner<3, 3>() * dv_inertial;
-    const double speed = v.norm();
-    smallest = std::min(smallest, speed > 0.0 ? (r - r.dot(v / speed) * (v / speed)).norm() : r.norm());
+    CartesianState moved = c.protected_at_tca;
+    moved.position_m += phi.topRightCorner<3, 3>() * dv_inertial;
+    moved.velocity_mps += phi.bottomRightCorner<3, 3>() * dv_inertial;
+    smallest = std::min(smallest, miss_normal_to_relative_velocity(moved, c.debris_at_tca).norm());
   }
   return smallest;
 }
@@ -164,16 +163,9 @@ RewardValues BurnEvaluator::predict_expected(int k, const Vec3& dv, double* pc_e
 
 RewardValues BurnEvaluator::element_change(int k, const Vec3& dv) const {
   const CartesianState& x = state_at_burn(k);
-  const KeplerianElements after =
-      state_to_elements({x.position_m, x.velocity_mps + to_inertial(k, dv)}, mu_m3ps2_);
-  const KeplerianElements& before = burn_elements_[static_cast<std::size_t>(k)];
-  RewardValues change{};
-  change[static_cast<std::size_t>(RewardComponent::kA)] = after.a_m - before.a_m;
-  change[static_cast<std::size_t>(RewardComponent::kE)] = after.e - before.e;
-  change[static_cast<std::size_t>(RewardComponent::kI)] = wrap_pi(after.i_rad - before.i_rad);
-  change[static_cast<std::size_t>(RewardComponent::kRaan)] = wrap_pi(after.raan_rad - before.raan_rad);
-  change[static_cast<std::size_t>(RewardComponent::kArgp)] = wrap_pi(after.argp_rad - before.argp_rad);
-  return change;
+  return element_differences(
+      state_to_elements({x.position_m, x.velocity_mps + to_inertial(k, dv)}, mu_m3ps2_),
+      burn_elements_[static_cast<std::size_t>(k)]);
 }
 
 RewardValues BurnEvaluator::predict_coast() const { return predict(0, Vec3::Zero()); }
@@ -182,13 +174,16 @@ double BurnEvaluator::predicted_reward(int k, const Vec3& dv) const {
   return evaluate_reward(predict(k, dv), thresholds_).total;
 }
 
+bool PlannerSchedule::judges(const PredictedConjunction& c, double time_s) const {
+  return belief && c.found && c.tca_s > time_s && c.tca_s - time_s <= belief_horizon_s;
+}
+
 std::vector<double> PlannerSchedule::burn_times(const Observation& obs,
                                                 const std::vector<PredictedConjunction>& ahead) const {
   double last_tca = obs.time_s;
   for (const PredictedConjunction& c : ahead) {
     // With belief an encounter whose predicted Pc is diluted below the trigger can still be the risk.
-    if (c.found && (c.pc > trigger_pc || (belief && c.tca_s - obs.time_s <= belief_horizon_s)))
-      last_tca = std::max(last_tca, c.tca_s);
+    if ((c.found && c.pc > trigger_pc) || judges(c, obs.time_s)) last_tca = std::max(last_tca, c.tca_s);
   }
   std::vector<double> times{obs.time_s};
   for (int k = 1; k < candidates; ++k) {

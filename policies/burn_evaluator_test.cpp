@@ -93,9 +93,17 @@ TEST(BurnEvaluatorTest, LinearPredictionMatchesTheFullDynamics) {
   }
 }
 
-// With belief the evaluator judges each encounter within the horizon by its FinalPcRisk, moved by the
-// burn as the point prediction is; outside the horizon, or with an exact observation, it is the point
-// prediction.
+// The FinalPcRisk of every encounter of `predictions` (as the planners build them for those they judge).
+std::vector<std::optional<FinalPcRisk>> every_risk(const std::vector<PredictedConjunction>& predictions,
+                                                   const EnvironmentOptions& o, double threshold) {
+  std::vector<std::optional<FinalPcRisk>> risks(predictions.size());
+  for (std::size_t i = 0; i < predictions.size(); ++i) risks[i].emplace(predictions[i], o, threshold);
+  return risks;
+}
+
+// Given their FinalPcRisk the evaluator judges encounters by it, moved by the burn as the point
+// prediction is; without one (an encounter the planner does not judge), or with an exact observation,
+// it is the point prediction.
 TEST(BurnEvaluatorTest, BeliefJudgesTheMovedEncounterOverTheReportedError) {
   const EnvironmentOptions o = EnvironmentOptions::preset_by_name("paper");  // noise on
   Environment env(o);
@@ -113,8 +121,13 @@ TEST(BurnEvaluatorTest, BeliefJudgesTheMovedEncounterOverTheReportedError) {
   ASSERT_GT(risk.expected_excess(), 0.0);
 
   const BurnEvaluator point(info, obs, {0.0, 1500.0}, obs.predictions, kMargin);
-  const BurnEvaluator belief(info, obs, {0.0, 1500.0}, obs.predictions, kMargin, 86400.0);
-  const BurnEvaluator beyond(info, obs, {0.0, 1500.0}, obs.predictions, kMargin, 3000.0);  // TCA at 4000 s
+  const auto risks = every_risk(obs.predictions, o, threshold);
+  const std::vector<std::optional<FinalPcRisk>> unjudged(obs.predictions.size());
+  const BurnEvaluator belief(info, obs, {0.0, 1500.0}, obs.predictions, kMargin, risks);
+  const BurnEvaluator beyond(info, obs, {0.0, 1500.0}, obs.predictions, kMargin, unjudged);
+  const std::vector<std::optional<FinalPcRisk>> one_too_many(obs.predictions.size() + 1);
+  EXPECT_THROW(BurnEvaluator(info, obs, {0.0}, obs.predictions, kMargin, one_too_many),
+               std::invalid_argument);
   EXPECT_NEAR(belief.predicted_exceedance(0, Vec3::Zero()), risk.exceedance(), 1e-15);
   EXPECT_DOUBLE_EQ(belief.predicted_pc_excess(0, Vec3::Zero()), risk.expected_excess());
   for (const BurnEvaluator* none : {&point, &beyond}) {
@@ -146,7 +159,8 @@ TEST(BurnEvaluatorTest, BeliefJudgesTheMovedEncounterOverTheReportedError) {
   obs_exact.predictions = env_exact.predict(obs_exact);
   info.environment = &env_exact.options();
   info.predictor = &env_exact.predictor();
-  const BurnEvaluator exact_belief(info, obs_exact, {0.0}, obs_exact.predictions, kMargin, 86400.0);
+  const auto exact_risks = every_risk(obs_exact.predictions, exact, threshold);
+  const BurnEvaluator exact_belief(info, obs_exact, {0.0}, obs_exact.predictions, kMargin, exact_risks);
   const BurnEvaluator exact_point(info, obs_exact, {0.0}, obs_exact.predictions, kMargin);
   double excess = -1.0;
   EXPECT_EQ(exact_belief.predict_expected(0, Vec3(0.0, 0.02, 0.0), &excess),
@@ -208,6 +222,18 @@ TEST(BurnEvaluatorTest, CandidateEpochsStopBeforeTheLastRiskyEncounter) {
   harmless.pc = 1e-9;
   EXPECT_EQ(s.burn_times(obs, {risky, harmless}), (std::vector<double>{500.0, 1500.0, 2500.0}));
   EXPECT_EQ(s.burn_times(obs, {harmless}), (std::vector<double>{500.0}));
+  // With belief, an encounter within the horizon is judged over the error, and counts as risky for
+  // the candidate epochs even with a diluted Pc; one beyond it, or passed, is not.
+  s.belief = true;
+  s.belief_horizon_s = 3600.0;
+  PredictedConjunction diluted = harmless;
+  diluted.tca_s = 3900.0;
+  EXPECT_TRUE(s.judges(diluted, obs.time_s));
+  EXPECT_FALSE(s.judges(harmless, obs.time_s));
+  EXPECT_FALSE(s.judges(diluted, 4000.0));
+  EXPECT_EQ(s.burn_times(obs, {diluted, harmless}), (std::vector<double>{500.0, 1500.0, 2500.0, 3500.0}));
+  s.belief = false;
+  EXPECT_FALSE(s.judges(diluted, obs.time_s));
 }
 
 }  // namespace

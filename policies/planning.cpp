@@ -106,7 +106,8 @@ double RecedingHorizonPlanner::score(const BurnEvaluator& e, int burn, const Vec
 
 // Whether coasting risks more than the trigger allows: the predicted Pc ahead over it, or, with
 // belief, an expected Pc reward over the trigger's (a Pc t costs 1; each multiple of t past it 9 more).
-bool RecedingHorizonPlanner::risky(const Observation& obs) const {
+bool RecedingHorizonPlanner::risky(const Observation& obs, std::span<const std::optional<FinalPcRisk>> risks,
+                                   double threshold) const {
   std::vector<double> pcs;
   for (const PredictedConjunction& c : obs.predictions) {
     if (c.found && c.tca_s > obs.time_s) pcs.push_back(c.pc);
@@ -114,11 +115,9 @@ bool RecedingHorizonPlanner::risky(const Observation& obs) const {
   const double pc_ahead = combine_probabilities(pcs);
   if (pc_ahead > schedule_.trigger_pc) return true;
   if (!schedule_.belief) return false;
-  const double threshold = info_.environment->thresholds[RewardComponent::kPc] * (1.0 - schedule_.margin);
   double excess = 0.0;
-  for (const PredictedConjunction& c : obs.predictions) {
-    if (c.found && c.tca_s > obs.time_s && c.tca_s - obs.time_s <= schedule_.belief_horizon_s)
-      excess += FinalPcRisk(c, *info_.environment, threshold).expected_excess();
+  for (const std::optional<FinalPcRisk>& risk : risks) {
+    if (risk) excess += risk->expected_excess();
   }
   return std::min(pc_ahead, threshold) + kPastThresholdSlope * excess * threshold > schedule_.trigger_pc;
 }
@@ -128,12 +127,18 @@ Action RecedingHorizonPlanner::act(const Observation& obs) {
   Action coast;
   coast.wait_s = schedule_.wait_s;
   if (obs.fuel_left_mps <= 0.0) return coast;
-  const bool avoid = risky(obs);
+  // The encounters judged over the observation's error, built once for the trigger and the plan (at
+  // the threshold the evaluator plans against).
+  const double threshold = info_.environment->thresholds[RewardComponent::kPc] * (1.0 - schedule_.margin);
+  std::vector<std::optional<FinalPcRisk>> risks(obs.predictions.size());
+  for (std::size_t i = 0; i < risks.size(); ++i) {
+    if (schedule_.judges(obs.predictions[i], obs.time_s))
+      risks[i].emplace(obs.predictions[i], *info_.environment, threshold);
+  }
+  const bool avoid = risky(obs, risks, threshold);
   if (avoid) {
     for (const PredictedConjunction& c : obs.predictions) {
-      if (c.found && c.tca_s > obs.time_s &&
-          (c.pc > schedule_.trigger_pc ||
-           (schedule_.belief && c.tca_s - obs.time_s <= schedule_.belief_horizon_s)))
+      if ((c.found && c.tca_s > obs.time_s && c.pc > schedule_.trigger_pc) || schedule_.judges(c, obs.time_s))
         risky_until_s_ = std::max(risky_until_s_, c.tca_s);
     }
   }
@@ -143,7 +148,7 @@ Action RecedingHorizonPlanner::act(const Observation& obs) {
   if (!avoid && !restore) return coast;
   BurnEvaluator evaluator(
       info_, obs, restore ? std::vector<double>{obs.time_s} : schedule_.burn_times(obs, obs.predictions),
-      obs.predictions, schedule_.margin, schedule_.belief ? schedule_.belief_horizon_s : 0.0);
+      obs.predictions, schedule_.margin, risks);
   if (schedule_.restore && burned_) {
     // Between burns the elements stay put in two-body; under perturbations a, e, i and RAAN of two
     // close orbits drift alike, but the argument of perigee of a near-circular orbit swings with the

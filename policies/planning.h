@@ -2,6 +2,8 @@
 // the schedule parameters, and the receding-horizon loop around an optimiser.
 #pragma once
 
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -60,7 +62,8 @@ class RecedingHorizonPlanner : public Policy {
   int decision() const { return decision_; }
 
  private:
-  bool risky(const Observation& observation) const;
+  bool risky(const Observation& observation, std::span<const std::optional<FinalPcRisk>> risks,
+             double threshold) const;
 
   PlannerSchedule schedule_;
   bool truth_;

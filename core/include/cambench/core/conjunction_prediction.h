@@ -48,6 +48,10 @@ struct PredictedConjunction {
   double hbr_m = 0.0;
 };
 
+// The miss vector (secondary minus primary) normal to their relative velocity: the closest approach
+// of linear relative motion, for states near TCA (the whole separation when they move together).
+Vec3 miss_normal_to_relative_velocity(const CartesianState& primary, const CartesianState& secondary);
+
 struct ObservedObject;
 
 // Propagates observed states with the scenario's dynamics (at a looser tolerance than the truth) and

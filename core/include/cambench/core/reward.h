@@ -34,8 +34,10 @@ struct RewardBreakdown {
 };
 RewardBreakdown evaluate_reward(const RewardValues& values, const RewardThresholds& thresholds = {});
 
-// The element deviations |da|, |de|, |di|, |dRAAN|, |dargp| of `maneuvered` from `reference` (angles
-// wrapped to [-pi, pi] before taking the magnitude), written into values[kA..kArgp].
+// The signed element differences da, de, di, dRAAN, dargp of `maneuvered` from `reference` (angles
+// wrapped to [-pi, pi]) at [kA..kArgp]; the other entries 0.
+RewardValues element_differences(const KeplerianElements& maneuvered, const KeplerianElements& reference);
+// Their magnitudes |da|, |de|, |di|, |dRAAN|, |dargp|, written into values[kA..kArgp].
 void set_element_deviations(const KeplerianElements& maneuvered, const KeplerianElements& reference,
                             RewardValues* values);
 

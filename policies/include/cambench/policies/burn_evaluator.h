@@ -23,11 +23,12 @@ class BurnEvaluator {
   // `ahead`: the observation's predicted conjunctions (Observation::predictions).
   // `margin`: plan against thresholds this fraction tighter than the reward's, so that the
   // linearisation's error does not carry an outcome just past a threshold.
-  // `belief_horizon_s`: also model the observation's error (FinalPcRisk) for the encounters whose TCA
-  // is at most this far ahead, for predicted_exceedance and predicted_pc_excess (0: none).
+  // `risks`: empty, or one per entry of `ahead`: the FinalPcRisk of each encounter to be judged over
+  // the observation's error (at the margin-tightened threshold), for predicted_exceedance,
+  // predicted_pc_excess and predict_expected.
   BurnEvaluator(const EpisodeInfo& info, const Observation& observation, std::vector<double> burn_times_s,
                 const std::vector<PredictedConjunction>& ahead, double margin = 0.0,
-                double belief_horizon_s = 0.0);
+                std::span<const std::optional<FinalPcRisk>> risks = {});
 
   int burn_time_count() const { return static_cast<int>(burn_times_s_.size()); }
   double burn_time_s(int k) const { return burn_times_s_[static_cast<std::size_t>(k)]; }
@@ -55,10 +56,10 @@ class BurnEvaluator {
   // The predicted miss (normal to the relative velocity) of the encounter with debris `debris` after
   // the burn; infinity when it has none ahead.
   double predicted_miss_m(int k, const Vec3& dv, int debris) const;
-  // With `belief`, over the observation's reported error (FinalPcRisk): the probability that the Pc
-  // the episode scores exceeds the (margin-tightened) Pc threshold t after the burn, 1 - prod(1 - p_i)
-  // over the encounters ahead; and the expected excess E[max(0, Pc - t)] / t, summed over them.
-  // Both 0 without `belief` or when the observation is exact.
+  // Over the observation's reported error, for the encounters given a FinalPcRisk: the probability
+  // that the Pc the episode scores exceeds the (margin-tightened) Pc threshold t after the burn,
+  // 1 - prod(1 - p_i); and the expected excess E[max(0, Pc - t)] / t, summed over them. Both 0
+  // without risks or when the observation is exact.
   double predicted_exceedance(int k, const Vec3& dv) const;
   double predicted_pc_excess(int k, const Vec3& dv) const;
   // predict() for an expected reward: the Pc of each encounter judged by its FinalPcRisk is clipped
@@ -76,7 +77,7 @@ class BurnEvaluator {
   struct Encounter {
     PredictedConjunction conjunction;
     std::vector<Mat6> phi_from_burn;  // Phi(tca, t_b) for each candidate burn before the TCA
-    std::optional<FinalPcRisk> risk;  // with `belief`
+    std::optional<FinalPcRisk> risk;  // when it is judged over the observation's error
   };
   const ConjunctionPredictor* predictor_;
   EnvironmentOptions::DvFrame dv_frame_;
@@ -98,16 +99,18 @@ struct PlannerSchedule {
   int candidates = 4;              // burn epochs considered: now and the next ones, `spacing_s` apart
   double spacing_s = 0.02 * 86400.0;
   double margin = 0.05;  // BurnEvaluator's threshold margin
-  // Belief (docs/policies.md): judge plans also by the probability that the Pc the episode scores
-  // ends above the threshold (BurnEvaluator::predicted_exceedance), allowed up to `risk`; plan when
-  // that probability of coasting exceeds `risk`, even where the predicted Pc does not.
-  // Only encounters within `belief_horizon_s` are judged so: a later one will be judged again at a
-  // later decision, with a better observation.
+  // Belief (docs/policies.md): judge the encounters within `belief_horizon_s` over the observation's
+  // error (FinalPcRisk): plans by their expected reward, and plan when that expectation of coasting
+  // passes the trigger's, even where the predicted Pc does not; with min-fuel, P(final Pc > threshold)
+  // at most `risk`. A later encounter is judged again at a later decision, with a better observation.
   bool belief = false;
   double risk = 0.05;
   double belief_horizon_s = 3600.0;
   // After the encounters that made it burn: burn to take the deviations back where the reward gains.
   bool restore = false;
+  // Whether `conjunction`, seen at `time_s`, is judged over the observation's error (belief, ahead
+  // and within the horizon).
+  bool judges(const PredictedConjunction& conjunction, double time_s) const;
   // Candidate burn times: now, now + spacing, ... while before the last risky TCA (and the window).
   std::vector<double> burn_times(const Observation& observation,
                                  const std::vector<PredictedConjunction>& ahead) const;
