@@ -32,8 +32,11 @@ ROW = re.compile(r"^(collision_\d+)\s+(.*)$")
 
 def published_returns(notebook):
     """{scenario: {method: return}} from the notebook's last table that has every method."""
-    with open(notebook, encoding="utf-8") as f:
-        cells = json.load(f)["cells"]
+    try:
+        with open(notebook, encoding="utf-8") as f:
+            cells = json.load(f)["cells"]
+    except (OSError, ValueError, KeyError) as e:
+        raise SystemExit(f"{notebook}: cannot be read as the published notebook ({e})")
     for cell in reversed(cells):
         for output in cell.get("outputs", []):
             text = "".join(output.get("text") or output.get("data", {}).get("text/plain", []))
@@ -62,6 +65,10 @@ def published_returns(notebook):
 
 def run(cambench, data, policies, folder):
     files = sorted(glob.glob(os.path.join(data, "space-navigator", "collision_*.env")))
+    if len(files) != 20:
+        raise SystemExit(f"{data}/space-navigator: expected the 20 collision_*.env files, found {len(files)}")
+    if not (os.path.isfile(cambench) and os.access(cambench, os.X_OK)):
+        raise SystemExit(f"--cambench {cambench}: not an executable")
     bank = os.path.join(folder, "sn.jsonl")
     subprocess.run([cambench, "import", "--format", "space-navigator", *files, "--out", bank], check=True,
                    stdout=subprocess.DEVNULL)
@@ -87,7 +94,10 @@ def main():
     policies = args.policy or ["nlopt", "cem"]
     published = published_returns(os.path.join(args.data, "space-navigator-results", "without_returning.ipynb"))
     with tempfile.TemporaryDirectory() as folder:
-        ours = run(args.cambench, args.data, policies, folder)
+        try:
+            ours = run(args.cambench, args.data, policies, folder)
+        except subprocess.CalledProcessError as e:
+            raise SystemExit(f"{' '.join(e.cmd[:2])}: exit {e.returncode} (its message is above)")
     order = sorted(published, key=lambda k: int(k.split("_")[1]))
     print("| scenario | best published | return | " + " | ".join(f"`{p}`" for p in policies) + " |")
     print("|---|---|---|" + "---|" * len(policies))
