@@ -41,7 +41,7 @@ if(CAMBENCH_FUZZ)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-# 6 (Debian bookworm) or 7 (core/sundials_compat.h): no version in the call, since 6.4's config refuses
+# 6 (Debian bookworm) or 7 (core/astro/sundials_compat.h): no version in the call, since 6.4's config refuses
 # version ranges.
 find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunnonlinsolfixedpoint sunnonlinsolnewton
              sunlinsoldense sunmatrixdense)
@@ -114,20 +114,26 @@ if(CAMBENCH_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# The installed package, for plug-in authors: find_package(cambench) gives cambench::core,
-# cambench::scenarios, cambench::drqn and cambench::policies (static libraries, position-independent,
-# with headers).
+# The installed package. The component `sdk` is what a plug-in author needs: find_package(cambench)
+# gives cambench::sdk (policies, registry, plug-in entry, episode, conformance) on cambench::core
+# (base, astro, conjunction, env) and cambench::scenarios, static libraries, position-independent,
+# with their headers. The component `cli` is the `cambench` binary. The built-in policies, the DRQN,
+# the runner and the command line's libraries are not installed: a plug-in does not build on them.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS cambench_core cambench_scenarios cambench_drqn cambench_policies EXPORT cambenchTargets
+install(TARGETS cambench_base cambench_astro cambench_conjunction cambench_env cambench_core cambench_scenarios
+                cambench_sdk
+        EXPORT cambenchTargets COMPONENT sdk
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY core/include/ scenarios/include/ policies/drqn/include/ policies/include/
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS cambench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(EXPORT cambenchTargets NAMESPACE cambench:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cambench)
+install(DIRECTORY core/base/include/ core/astro/include/ core/conjunction/include/ core/env/include/
+                  scenarios/include/ policies/sdk/include/
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT sdk)
+install(TARGETS cambench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
+install(EXPORT cambenchTargets NAMESPACE cambench:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cambench
+        COMPONENT sdk)
 configure_package_config_file(cmake/cambenchConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/cambenchConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cambench)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cambenchConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cambenchConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/cambenchConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cambench)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cambench COMPONENT sdk)

@@ -1,5 +1,5 @@
-"""The DRQN study's measures of a policy against noop on the same episodes, and its aim (issue 14,
-docs/drqn.md): an episode is harmless when noop meets every threshold in it, so that a burn there is
+"""The DRQN study's measures of a policy against noop on the same episodes, and its aim
+(docs/drqn.md): an episode is harmless when noop meets every threshold in it, so that a burn there is
 needless. Shared by drqn_ablation.py and reproduce_study.py."""
 
 

@@ -13,7 +13,7 @@ declared configuration is the best by it, the first among ties: the held-out ban
 the held-out return with configurations.csv's crossed-bootstrap interval, collisions, the share of
 harmless episodes with a burn, thresholds met, mean dv, the overestimation in the last fifth of the
 trainings (the Q of the actions taken against the discounted return that followed, scaled units, as
-in training.csv), and whether it meets the issue's aim
+in training.csv), and whether it meets the study's aim
 (collisions at most threshold's, burns in at most 25 % of harmless episodes, every threshold met in
 at least 80 % of episodes, mean dv at most 1 m/s). Controls get the same columns (their interval
 from summary.csv). Writes OUT/ablation.csv and OUT/ablation.md.

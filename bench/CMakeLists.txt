@@ -23,7 +23,8 @@ add_library(cambench_runner STATIC
   runner/training.cpp)
 target_include_directories(cambench_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/runner)
-target_link_libraries(cambench_runner PUBLIC cambench_policies cambench_scenarios PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(cambench_runner PUBLIC cambench_policies cambench_drqn cambench_scenarios
+                      PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 set_target_properties(cambench_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(MPI_CXX_FOUND)
   target_link_libraries(cambench_runner PRIVATE MPI::MPI_CXX)
@@ -44,8 +45,8 @@ add_library(cambench_cli STATIC
   cli/reproduce_command.cpp
   cli/train_command.cpp)
 set_target_properties(cambench_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(cambench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli
-                                        PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(cambench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/include
+                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cambench_cli PUBLIC cambench_core cambench_scenarios cambench_runner CLI11::CLI11)
 # reproduce runs the analysis scripts of this source tree unless told another folder.
 target_compile_definitions(cambench_cli PRIVATE CAMBENCH_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis")
@@ -58,8 +59,11 @@ add_executable(cambench cli/main.cpp)
 target_link_libraries(cambench PRIVATE cambench_cli)
 
 if(CAMBENCH_BUILD_TESTS)
+  # One file of tests per command (cli/*_command_test.cpp), running the executable.
   cambench_add_test(cambench_cli_test
-    SOURCES cli/cli_test.cpp
+    SOURCES cli/cli_main_test.cpp cli/generate_command_test.cpp cli/import_command_test.cpp cli/pc_command_test.cpp
+            cli/propagate_command_test.cpp cli/run_command_test.cpp cli/screen_command_test.cpp
+            cli/train_command_test.cpp
     LIBS cambench_core_testing)
   target_compile_definitions(cambench_cli_test PRIVATE CAMBENCH_EXE="$<TARGET_FILE:cambench>")
   add_dependencies(cambench_cli_test cambench)
@@ -81,7 +85,8 @@ if(CAMBENCH_BUILD_BENCHMARKS)
                  micro/collision_probability_bench.cpp micro/generator_bench.cpp
                  micro/environment_bench.cpp micro/policy_bench.cpp micro/drqn_bench.cpp
                  micro/sgp4_bench.cpp)
-  target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing cambench_scenarios cambench_policies benchmark::benchmark
+  target_link_libraries(cambench_micro_bench PRIVATE cambench_core_testing cambench_scenarios cambench_policies cambench_drqn
+                        benchmark::benchmark
                         SUNDIALS::cvode)
   target_compile_definitions(cambench_micro_bench PRIVATE CAMBENCH_DATA_DIR="${CAMBENCH_DATA_DIR}")
   if(CAMBENCH_BUILD_TESTS)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Python package's costs (issue 16): the overhead of CamEnv.step from Python against the same
+"""The Python package's costs: the overhead of CamEnv.step from Python against the same
 steps made in C++ by a twin environment, and VectorEnv's throughput on 1 and 2 threads.
 
     PYTHONPATH=build/release/python /usr/bin/python3 bench/python_env_bench.py [--quick]

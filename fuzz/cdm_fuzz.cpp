@@ -1,7 +1,7 @@
 // The CCSDS CDM reader, and on what it accepts the covariance checks, the encounter plane and Pc.
 #include <stdexcept>
 
-#include "cambench/core/collision_probability.h"
+#include "cambench/conjunction/collision_probability.h"
 #include "cambench/scenarios/cdm.h"
 #include "fuzz_support.h"
 

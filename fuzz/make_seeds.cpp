@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "cambench/core/environment.h"
+#include "cambench/drqn/drqn.h"
 #include "cambench/drqn/lstm_q_network.h"
-#include "cambench/policies/drqn.h"
-#include "cambench/policies/drqn_model_file.h"
+#include "cambench/drqn/model_file.h"
+#include "cambench/env/environment.h"
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
 
@@ -35,11 +35,17 @@ int main(int argc, char** argv) {
   GeneratorOptions options;
   const std::vector<Scenario> bank = generate_bank(options, 7, 3);
   for (std::size_t k = 0; k < bank.size(); ++k)
-    write(root / "bank_line", "generated-" + std::to_string(k) + ".jsonl", scenario_to_json_line(bank[k]) + "\n");
-  const std::vector<std::string> specs = {
-      "noop", "threshold(pc=1e-4,dv=0.1,direction=-T)", "nlopt(algorithm=LN_COBYLA,objective=min-fuel)",
-      "drqn(model=m.json,q_max=0,q_init=-1)", "j2+drag(cd=2.2,area_to_mass=0.01)", "zonal(degree=4)",
-      "cem(samples=64, elite = 8)", "-1.5e-300", "9223372036854775807"};
+    write(root / "bank_line", "generated-" + std::to_string(k) + ".jsonl",
+          scenario_to_json_line(bank[k]) + "\n");
+  const std::vector<std::string> specs = {"noop",
+                                          "threshold(pc=1e-4,dv=0.1,direction=-T)",
+                                          "nlopt(algorithm=LN_COBYLA,objective=min-fuel)",
+                                          "drqn(model=m.json,q_max=0,q_init=-1)",
+                                          "j2+drag(cd=2.2,area_to_mass=0.01)",
+                                          "zonal(degree=4)",
+                                          "cem(samples=64, elite = 8)",
+                                          "-1.5e-300",
+                                          "9223372036854775807"};
   for (std::size_t k = 0; k < specs.size(); ++k) write(root / "spec", "spec-" + std::to_string(k), specs[k]);
   const auto p = drqn::LstmQParameters<float>::initial(3, 4, kDiscreteActionCount, 1);
   write(root / "drqn_model", "small.json", drqn::model_file_text(p, EnvironmentOptions{}, DrqnOptions{}, ""));

@@ -1,10 +1,10 @@
 // The feature rows of `cambench q-values`, given to a small model made once.
 #include <stdexcept>
 
-#include "cambench/core/environment.h"
+#include "cambench/drqn/drqn.h"
 #include "cambench/drqn/lstm_q_network.h"
-#include "cambench/policies/drqn.h"
-#include "cambench/policies/drqn_model_file.h"
+#include "cambench/drqn/model_file.h"
+#include "cambench/env/environment.h"
 #include "fuzz_support.h"
 
 namespace {

@@ -9,7 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const SpaceNavigatorFile file = parse_space_navigator(fuzz::as_text(data, size), "fuzz.env");
     const Scenario s = scenario_from_space_navigator(file);
-    // What the importer accepts, the bank reader accepts (issue 19: import wrote banks run refused).
+    // What the importer accepts, the bank reader accepts (import once wrote banks that run refused).
     try {
       (void)parse_bank(scenario_to_json_line(s), "imported.jsonl");
     } catch (const BankError&) {

@@ -2,8 +2,8 @@
 // spec built on them. A parsed spec's canonical text parses to itself.
 #include <stdexcept>
 
-#include "cambench/core/force_model.h"
-#include "cambench/core/spec_string.h"
+#include "cambench/astro/force_model.h"
+#include "cambench/base/spec_string.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

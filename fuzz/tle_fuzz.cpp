@@ -2,8 +2,8 @@
 // is fine, and an accepted set's own lines parse again to the same set.
 #include <cmath>
 
-#include "cambench/core/sgp4.h"
-#include "cambench/core/tle.h"
+#include "cambench/astro/sgp4.h"
+#include "cambench/astro/tle.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

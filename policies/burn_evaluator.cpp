@@ -11,8 +11,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "cambench/core/frames.h"
-#include "cambench/core/kepler.h"
+#include "cambench/astro/frames.h"
+#include "cambench/astro/kepler.h"
 
 namespace cambench {
 

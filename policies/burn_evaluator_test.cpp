@@ -6,9 +6,9 @@
 
 #include <limits>
 
-#include "cambench/core/constants.h"
-#include "cambench/core/frames.h"
-#include "cambench/core/kepler.h"
+#include "cambench/astro/constants.h"
+#include "cambench/astro/frames.h"
+#include "cambench/astro/kepler.h"
 #include "cambench/testing/test_support.h"
 
 namespace cambench {

@@ -8,8 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cambench/core/environment.h"
-#include "cambench/policies/drqn_model_file.h"
+#include "cambench/drqn/model_file.h"
+#include "cambench/env/environment.h"
+#include "cambench/policies/builtins.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/policies/registry.h"
 
@@ -174,7 +175,7 @@ TEST(PluginTest, BadPluginsAreRefusedWithTheirReason) {
     return std::string("loaded");
   };
   // Always by path: a bare name is a file in the working directory, never a search of the system's
-  // library path (issue 19).
+  // library path.
   EXPECT_EQ(refusal("libm.so.6"), "libm.so.6: cannot be loaded: no such file");
   EXPECT_EQ(refusal("/tmp"), "/tmp: cannot be loaded: not a regular file");
   // A truncated library is refused before dlopen, which would die of SIGBUS on it; so is a text file.

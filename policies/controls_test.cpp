@@ -6,7 +6,8 @@
 #include <cmath>
 #include <map>
 
-#include "cambench/core/frames.h"
+#include "cambench/astro/frames.h"
+#include "cambench/policies/builtins.h"
 #include "cambench/policies/episode.h"
 #include "cambench/policies/registry.h"
 #include "cambench/scenarios/generator.h"
@@ -29,7 +30,7 @@ struct Played {
 
 Played play(const std::string& spec, const Scenario& s, std::uint64_t seed, const char* preset = "paper") {
   Environment env(EnvironmentOptions::preset_by_name(preset));
-  std::unique_ptr<Policy> policy = PolicyRegistry::global().make(spec);
+  std::unique_ptr<Policy> policy = global_policy_registry().make(spec);
   Played p;
   EpisodeHooks hooks;
   hooks.on_decision = [&](const Observation& obs, const Action& a, const Environment&) {
@@ -78,7 +79,8 @@ TEST(ControlsTest, RandomDrawsTheGridUniformlyFromItsOwnSeed) {
   ASSERT_EQ(a.actions.size(), b.actions.size());
   for (std::size_t k = 0; k < a.actions.size(); ++k) EXPECT_EQ(a.actions[k].dv_mps, b.actions[k].dv_mps);
   bool differs = a.actions.size() != c.actions.size();
-  for (std::size_t k = 0; !differs && k < a.actions.size(); ++k) differs = a.actions[k].dv_mps != c.actions[k].dv_mps;
+  for (std::size_t k = 0; !differs && k < a.actions.size(); ++k)
+    differs = a.actions[k].dv_mps != c.actions[k].dv_mps;
   EXPECT_TRUE(differs);
 }
 
@@ -102,7 +104,7 @@ TEST(ControlsTest, BlindBurnsOnceAtItsTimeThenCoasts) {
 TEST(ControlsTest, BlindBurnsInTheRtnFrameWhateverTheEnvironmentsFrame) {
   const Scenario s = scenario(0.2);
   Environment env(EnvironmentOptions::preset_by_name("space-navigator"));  // inertial dv
-  std::unique_ptr<Policy> policy = PolicyRegistry::global().make("blind(dv=0.2,direction=R)");
+  std::unique_ptr<Policy> policy = global_policy_registry().make("blind(dv=0.2,direction=R)");
   Vec3 burn = Vec3::Zero();
   CartesianState at;
   EpisodeHooks hooks;
@@ -117,7 +119,7 @@ TEST(ControlsTest, BlindBurnsInTheRtnFrameWhateverTheEnvironmentsFrame) {
 }
 
 TEST(ControlsTest, BadParametersAreRefused) {
-  const PolicyRegistry& r = PolicyRegistry::global();
+  const PolicyRegistry& r = global_policy_registry();
   EXPECT_THROW(r.make("blind(dv=0)"), std::invalid_argument);
   EXPECT_THROW(r.make("blind(dv=-1)"), std::invalid_argument);
   EXPECT_THROW(r.make("blind(at_hours=-2)"), std::invalid_argument);

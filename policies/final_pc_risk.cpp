@@ -14,7 +14,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "cambench/core/frames.h"
+#include "cambench/astro/frames.h"
 
 namespace cambench {
 
@@ -22,23 +22,6 @@ namespace {
 
 // Levels t, r t, r^2 t, ...: half a decade apart.
 const double kLevelRatio = std::sqrt(10.0);
-
-// The covariances the episode will score the encounter with at TCA (environment.md): the debris'
-// f_min^2 S_epi + S_ale in its RTN frame and the protected object's own white noise; with chen-bai,
-// its fixed sigmas (taken along RTN: they only orient the danger ellipse, the Pc itself is chen-bai's).
-void final_covariances(const PredictedConjunction& c, const EnvironmentOptions& o, Mat3* protected_m2,
-                       Mat3* debris_m2) {
-  Vec3 debris_var, protected_var;
-  if (o.pc.method == PcMethod::kChenBai) {
-    debris_var = o.pc.sigma_debris_ntw_m.cwiseAbs2();
-    protected_var = o.pc.sigma_protected_ntw_m.cwiseAbs2();
-  } else {
-    debris_var = (o.f_min * o.bias_position_sigma_m).cwiseAbs2() + o.noise_position_sigma_m.cwiseAbs2();
-    protected_var.setConstant(o.own_position_sigma_m * o.own_position_sigma_m);
-  }
-  *debris_m2 = covariance_rtn_to_inertial(debris_var.asDiagonal(), c.debris_at_tca);
-  *protected_m2 = covariance_rtn_to_inertial(protected_var.asDiagonal(), c.protected_at_tca);
-}
 
 // The whitened ellipse's largest semi-axis (1 / smallest sigma) taken by the boundary integral:
 // errors at least a quarter of the disk's radius wide.
@@ -119,6 +102,42 @@ double mass_in_unit_disk(const Eigen::Vector2d& m, const Eigen::Vector2d& sigma)
   return std::clamp(p, 0.0, 1.0);
 }
 
+// Along a principal axis the final Pc falls monotonically from its direct-hit value (a Gaussian
+// smoothing of a disk) and its logarithm almost linearly in r^2: the distance at which it falls to
+// `level`, by regula falsi (Illinois) on u = r^2 from the Gaussian's own estimate, to a millimetre.
+template <typename PcAt>
+double distance_to_level(const PcAt& pc_at, double direct_hit_pc, double level, double variance) {
+  const auto h = [&](double u) { return std::log(std::max(pc_at(std::sqrt(u)), 1e-300)) - std::log(level); };
+  double u_low = 0.0, h_low = std::log(direct_hit_pc) - std::log(level);
+  double u_high = std::max(2.0 * variance * h_low, 1e-6), h_high = h(u_high);
+  for (int k = 0; k < 60 && h_high > 0.0; ++k) {
+    u_low = u_high;
+    h_low = h_high;
+    u_high *= 2.0;
+    h_high = h(u_high);
+  }
+  int side = 0;
+  double root = 0.5 * (u_low + u_high);
+  for (int k = 0; k < 60 && std::sqrt(u_high) - std::sqrt(u_low) > 1e-3; ++k) {
+    const double u = (u_low * h_high - u_high * h_low) / (h_high - h_low);
+    const double hu = h(u);
+    root = u;
+    if (std::abs(hu) < 1e-9) break;  // the level to a part in a billion
+    if (hu > 0.0) {
+      u_low = u;
+      h_low = hu;
+      if (side == 1) h_high *= 0.5;
+      side = 1;
+    } else {
+      u_high = u;
+      h_high = hu;
+      if (side == -1) h_low *= 0.5;
+      side = -1;
+    }
+  }
+  return std::sqrt(std::clamp(root, u_low, u_high));
+}
+
 }  // namespace
 
 double gaussian_mass_in_unit_disk(const Eigen::Vector2d& mean, const Eigen::Vector2d& sigma) {
@@ -139,10 +158,11 @@ FinalPcRisk::FinalPcRisk(const PredictedConjunction& c, const EnvironmentOptions
   plane_axes_ = error.axes.topRows<2>();
   relative_position_m_ = c.debris_at_tca.position_m - c.protected_at_tca.position_m;
 
-  Mat3 final_protected, final_debris;
-  final_covariances(c, o, &final_protected, &final_debris);
+  // What the episode will score the encounter with at TCA; with chen-bai its fixed sigmas only
+  // orient the danger ellipse, the Pc itself being chen-bai's.
+  const EnvironmentOptions::TcaCovariances final = o.covariances_at_tca(c.protected_at_tca, c.debris_at_tca);
   const Eigen::Matrix2d final_plane =
-      plane_axes_ * (final_protected + final_debris) * plane_axes_.transpose();
+      plane_axes_ * (final.protected_m2 + final.debris_m2) * plane_axes_.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> principal(final_plane);
   const Eigen::Matrix2d axes = principal.eigenvectors();  // columns: principal directions in the plane
 
@@ -152,7 +172,7 @@ FinalPcRisk::FinalPcRisk(const PredictedConjunction& c, const EnvironmentOptions
     CartesianState debris = c.debris_at_tca;
     debris.position_m = c.protected_at_tca.position_m + r_m * (plane_axes_.transpose() * axes.col(axis));
     return o.pc
-        .evaluate(c.protected_at_tca, final_protected, c.radius_protected_m, debris, final_debris,
+        .evaluate(c.protected_at_tca, final.protected_m2, c.radius_protected_m, debris, final.debris_m2,
                   c.radius_debris_m, c.hbr_m)
         .pc;
   };
@@ -164,41 +184,9 @@ FinalPcRisk::FinalPcRisk(const PredictedConjunction& c, const EnvironmentOptions
     Level l;
     l.pc = level;
     for (int axis = 0; axis < 2; ++axis) {
-      // Along a principal axis the final Pc falls monotonically (a Gaussian smoothing of a disk) and
-      // its logarithm almost linearly in r^2: regula falsi (Illinois) on u = r^2, from the Gaussian's
-      // own estimate, to a millimetre.
       const double variance = std::max(principal.eigenvalues()[axis], 1e-12);
-      const auto h = [&](double u) {
-        return std::log(std::max(final_pc(axis, std::sqrt(u)), 1e-300)) - std::log(level);
-      };
-      double u_low = 0.0, h_low = std::log(direct_hit_pc_) - std::log(level);
-      double u_high = std::max(2.0 * variance * h_low, 1e-6), h_high = h(u_high);
-      for (int k = 0; k < 60 && h_high > 0.0; ++k) {
-        u_low = u_high;
-        h_low = h_high;
-        u_high *= 2.0;
-        h_high = h(u_high);
-      }
-      int side = 0;
-      double root = 0.5 * (u_low + u_high);
-      for (int k = 0; k < 60 && std::sqrt(u_high) - std::sqrt(u_low) > 1e-3; ++k) {
-        const double u = (u_low * h_high - u_high * h_low) / (h_high - h_low);
-        const double hu = h(u);
-        root = u;
-        if (std::abs(hu) < 1e-9) break;  // the level to a part in a billion
-        if (hu > 0.0) {
-          u_low = u;
-          h_low = hu;
-          if (side == 1) h_high *= 0.5;
-          side = 1;
-        } else {
-          u_high = u;
-          h_high = hu;
-          if (side == -1) h_low *= 0.5;
-          side = -1;
-        }
-      }
-      l.semi_axes_m[axis] = std::sqrt(std::clamp(root, u_low, u_high));
+      const auto pc_at = [&](double r_m) { return final_pc(axis, r_m); };
+      l.semi_axes_m[axis] = distance_to_level(pc_at, direct_hit_pc_, level, variance);
     }
     if (!(l.semi_axes_m.minCoeff() > 0.0)) break;
     l.to_unit_disk = l.semi_axes_m.cwiseInverse().asDiagonal() * axes.transpose();

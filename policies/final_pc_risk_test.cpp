@@ -8,10 +8,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "cambench/core/constants.h"
-#include "cambench/core/frames.h"
-#include "cambench/core/kepler.h"
-#include "cambench/core/random.h"
+#include "cambench/astro/constants.h"
+#include "cambench/astro/frames.h"
+#include "cambench/astro/kepler.h"
+#include "cambench/base/random.h"
 
 namespace cambench {
 namespace {

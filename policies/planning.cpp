@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "cambench/core/format.h"
+#include "cambench/base/format.h"
 
 namespace cambench {
 

@@ -12,10 +12,8 @@
 
 namespace cambench {
 
-// The reward's slope past a threshold, per multiple of the threshold (design §8), and the planners'
-// ranking penalty: that slope raised a hundredfold, so that a plan trades a threshold away only when
-// none can keep them all.
-inline constexpr double kPastThresholdSlope = 9.0;
+// The planners' ranking penalty: the reward's slope past a threshold (kPastThresholdSlope, reward.h)
+// raised a hundredfold, so that a plan trades a threshold away only when none can keep them all.
 inline constexpr double kExcessWeight = 100.0 * kPastThresholdSlope;
 // A restoring burn is made only when it gains at least this much reward (a metre of semi-major axis
 // is 0.01): below it, a burn is not worth an operator's manoeuvre.

@@ -53,7 +53,7 @@ if(CAMBENCH_BUILD_TESTS)
   add_test(NAME python_examples COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/examples_test.py)
   set_tests_properties(python_examples PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
     ENVIRONMENT "PYTHONPATH=${CAMBENCH_PYTHON_PATH}")
-  # The costs of issue 16 at smoke sizes: the script runs and its figures are numbers.
+  # The Python package's costs (bench/python_env_bench.py) at smoke sizes: the script runs and its figures are numbers.
   add_test(NAME python_env_bench_smoke COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python_env_bench.py --quick)
   set_tests_properties(python_env_bench_smoke PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONPATH=${CAMBENCH_PYTHON_PATH}")
 endif()

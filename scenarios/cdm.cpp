@@ -7,12 +7,12 @@
 #include <set>
 #include <sstream>
 
-#include "cambench/core/covariance.h"
-#include "cambench/core/files.h"
-#include "cambench/core/format.h"
-#include "cambench/core/frames.h"
-#include "cambench/core/spec_string.h"
-#include "cambench/core/time.h"
+#include "cambench/astro/frames.h"
+#include "cambench/astro/time.h"
+#include "cambench/base/files.h"
+#include "cambench/base/format.h"
+#include "cambench/base/spec_string.h"
+#include "cambench/conjunction/covariance.h"
 #include "text_file.h"
 
 namespace cambench {
@@ -333,7 +333,7 @@ class Parser {
     std::string unit;
     if (!split_unit(&rest, &unit)) fail(line_number, "COMMENT HBR", "unit without '['");
     const Entry e{std::string(rest), unit, line_number};
-    // Two radii in one CDM: which one is meant cannot be told, so neither silently wins (issue 19).
+    // Two radii in one CDM: which one is meant cannot be told, so neither silently wins.
     if (comment_hbr_) fail(line_number, "COMMENT HBR", "given a second time");
     comment_hbr_ = number(e, "COMMENT HBR", {"m"});
     if (!(*comment_hbr_ > 0.0)) fail(line_number, "COMMENT HBR", "must be positive");

@@ -7,8 +7,8 @@
 #include <set>
 #include <sstream>
 
-#include "cambench/core/collision_probability.h"
-#include "cambench/core/files.h"
+#include "cambench/base/files.h"
+#include "cambench/conjunction/collision_probability.h"
 #include "cambench/scenarios/importers.h"
 
 namespace cambench {
@@ -158,7 +158,7 @@ TEST(CdmTest, BadTextIsRejected) {
   } catch (const CdmError& e) {
     EXPECT_NE(std::string(e.what()).find("version '3.0'"), std::string::npos) << e.what();
   }
-  {  // a CDM cut inside its last number reads as another number: refused (issue 19)
+  {  // a CDM cut inside its last number reads as another number: refused
     const std::string whole =
         read_text_file(data_dir() / "ccsds-examples" / "CDMExample1.txt").value();  // ends "... [m**2/s**2]"
     EXPECT_NO_THROW(parse_cdm(whole, "whole.cdm"));
@@ -171,7 +171,7 @@ TEST(CdmTest, BadTextIsRejected) {
           << e.what();
     }
   }
-  try {  // two radii: neither silently wins (issue 19)
+  try {  // two radii: neither silently wins
     parse_cdm(header + "COMMENT HBR = 10 [m]\nCOMMENT HBR = 20 [m]\n", "t.cdm");
     FAIL();
   } catch (const CdmError& e) {
@@ -182,7 +182,7 @@ TEST(CdmTest, BadTextIsRejected) {
   EXPECT_THROW(parse_cdm(header + "this line has no equals sign\n", "t"), CdmError);
 }
 
-// What no covariance holds is refused at its line (issue 19: a negative CR_R gave Pc 3.0e-6 "ok",
+// What no covariance holds is refused at its line (a negative CR_R once gave Pc 3.0e-6 "ok",
 // the message's own is 6.1e-4); what Pc can remediate is read and reported by cdm_covariance_notes.
 TEST(CdmTest, CovariancesThatAreNoneAreRefused) {
   const fs::path file = data_dir() / "cara" / "000020580_conj_000022015_20210315_212955_20210313_065123.cdm";

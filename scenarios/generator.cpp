@@ -6,14 +6,14 @@
 #include <span>
 #include <stdexcept>
 
-#include "cambench/core/constants.h"
-#include "cambench/core/format.h"
-#include "cambench/core/kepler.h"
-#include "cambench/core/parallel.h"
-#include "cambench/core/propagator.h"
-#include "cambench/core/random.h"
-#include "cambench/core/seed_purposes.h"
-#include "cambench/core/spec_string.h"
+#include "cambench/astro/constants.h"
+#include "cambench/astro/kepler.h"
+#include "cambench/astro/propagator.h"
+#include "cambench/base/format.h"
+#include "cambench/base/parallel.h"
+#include "cambench/base/random.h"
+#include "cambench/base/spec_string.h"
+#include "cambench/env/seed_purposes.h"
 
 namespace cambench {
 namespace {

@@ -8,9 +8,9 @@
 #include <numbers>
 #include <set>
 
-#include "cambench/core/constants.h"
-#include "cambench/core/kepler.h"
-#include "cambench/core/propagator.h"
+#include "cambench/astro/constants.h"
+#include "cambench/astro/kepler.h"
+#include "cambench/astro/propagator.h"
 
 namespace cambench {
 namespace {
@@ -61,9 +61,10 @@ TEST(GeneratorTest, PlantedDebrisHitTheProtectedObject) {
     for (int k = 1; k <= 4; ++k) {
       // The hit happens at the time the scenario records as the debris' nominal TCA.
       const double tca = *s.objects[static_cast<std::size_t>(k)].nominal_tca_s;
-      EXPECT_TRUE(std::any_of(hits.begin(), hits.end(), [&](const ClosestApproach& c) {
-        return c.object == k && std::abs(c.tca_s - tca) < 1e-3;
-      })) << "scenario " << index << " debris " << k;
+      EXPECT_TRUE(std::any_of(
+          hits.begin(), hits.end(),
+          [&](const ClosestApproach& c) { return c.object == k && std::abs(c.tca_s - tca) < 1e-3; }))
+          << "scenario " << index << " debris " << k;
     }
   }
 }

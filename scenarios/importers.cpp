@@ -7,13 +7,13 @@
 #include <optional>
 #include <set>
 
-#include "cambench/core/collision_probability.h"
-#include "cambench/core/constants.h"
-#include "cambench/core/force_model.h"
-#include "cambench/core/format.h"
-#include "cambench/core/kepler.h"
-#include "cambench/core/propagator.h"
-#include "cambench/core/time.h"
+#include "cambench/astro/constants.h"
+#include "cambench/astro/force_model.h"
+#include "cambench/astro/kepler.h"
+#include "cambench/astro/propagator.h"
+#include "cambench/astro/time.h"
+#include "cambench/base/format.h"
+#include "cambench/conjunction/collision_probability.h"
 
 namespace cambench {
 
@@ -54,8 +54,48 @@ Scenario scenario_from_space_navigator(const SpaceNavigatorFile& f) {
   return s;
 }
 
+namespace {
+
+// The ranges both importers share; a refusal names the field.
+bool import_options_valid(double lead_days, const std::string& force_model, std::optional<double> hbr_m,
+                          double fuel_mps, std::string* error) {
+  const auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!(lead_days > 0.0 && lead_days <= 30.0)) return fail("lead_days: must be in (0, 30] days");
+  if (hbr_m && !(*hbr_m > 0.0 && *hbr_m < 1e4)) return fail("hbr_m: must be in (0, 1e4) m");
+  if (!(fuel_mps >= 0.0 && fuel_mps <= 1e4)) return fail("fuel_mps: must be in [0, 1e4] m/s");
+  try {
+    (void)ForceModel::parse(force_model);
+  } catch (const std::invalid_argument& e) {
+    return fail(std::string("force_model: ") + e.what());
+  }
+  return true;
+}
+
+void check_import_options(const char* what, bool valid, const std::string& why) {
+  if (!valid) throw std::invalid_argument(std::string(what) + ": " + why);
+}
+
+}  // namespace
+
+bool CdmImportOptions::IsValid(std::string* error) const {
+  return import_options_valid(lead_days, force_model, hbr_m, fuel_mps, error);
+}
+
+bool TleImportOptions::IsValid(std::string* error) const {
+  if (!import_options_valid(lead_days, force_model, hbr_m, fuel_mps, error)) return false;
+  if (debris_motion != "force-model" && debris_motion != "sgp4") {
+    if (error) *error = "debris_motion: " + quoted_value(debris_motion) + " is not force-model or sgp4";
+    return false;
+  }
+  return true;
+}
+
 Scenario scenario_from_cdm(const Cdm& cdm, const CdmImportOptions& options) {
-  if (!(options.lead_days > 0.0)) throw std::invalid_argument("CDM import: the lead must be positive");
+  std::string why;
+  check_import_options("CDM import", options.IsValid(&why), why);
   const std::optional<double> hbr = cdm.hbr_m(options.hbr_m);
   if (!hbr) throw CdmError(cdm.source + ": no hard-body radius (no HBR key, no COMMENT HBR line): give one");
   // What Pc would refuse is not written to a bank (docs/collision_probability.md).
@@ -123,16 +163,9 @@ std::vector<Scenario> scenarios_from_screening(const TwoLineElementSet& protecte
                                                const std::vector<std::string>& candidate_files,
                                                const std::vector<ScreenedConjunction>& conjunctions,
                                                Sgp4Mode mode, const TleImportOptions& options) {
-  if (!(options.lead_days > 0.0 && options.lead_days <= 30.0))
-    throw std::invalid_argument("TLE import: the lead must be in (0, 30] days");
-  if (!(options.hbr_m > 0.0 && options.hbr_m < 1e4))
-    throw std::invalid_argument("TLE import: hbr_m must be in (0, 1e4) m");
-  if (!(options.fuel_mps >= 0.0 && options.fuel_mps <= 1e4))
-    throw std::invalid_argument("TLE import: fuel_mps must be in [0, 1e4] m/s");
+  std::string why;
+  check_import_options("TLE import", options.IsValid(&why), why);
   const bool sgp4_debris = options.debris_motion == "sgp4";
-  if (!sgp4_debris && options.debris_motion != "force-model")
-    throw std::invalid_argument("TLE import: debris_motion must be force-model or sgp4, got " +
-                                quoted_value(options.debris_motion));
   const Constants& constants = constants_by_name("wgs72");
   const ForceModel model = ForceModel::parse(options.force_model, constants);
   const double lead_s = options.lead_days * 86400.0;

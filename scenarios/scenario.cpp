@@ -5,12 +5,12 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "cambench/core/files.h"
-#include "cambench/core/format.h"
-#include "cambench/core/kepler.h"
-#include "cambench/core/spec_string.h"
-#include "cambench/core/time.h"
-#include "cambench/core/tle.h"
+#include "cambench/astro/kepler.h"
+#include "cambench/astro/time.h"
+#include "cambench/astro/tle.h"
+#include "cambench/base/files.h"
+#include "cambench/base/format.h"
+#include "cambench/base/spec_string.h"
 #include "text_file.h"
 
 namespace cambench {

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cambench/core/constants.h"
-#include "cambench/core/kepler.h"
-#include "cambench/core/propagator.h"
+#include "cambench/astro/constants.h"
+#include "cambench/astro/kepler.h"
+#include "cambench/astro/propagator.h"
 #include "cambench/scenarios/importers.h"
 #include "cambench/scenarios/space_navigator.h"
 
@@ -133,16 +133,17 @@ TEST(ScenarioTest, BadLinesNameLineAndField) {
        "bank.jsonl:7: objects[1].role: expected 'debris'"},
       {replaced("\"a_m\":7100000.0", "\"a_m\":7100100.0"),
        "bank.jsonl:7: objects[0].elements: disagree with the state"},
-      {replaced("\"kind\":\"generated\"", "\"kind\":\"sgp4\""), "bank.jsonl:7: source.kind: 'sgp4' is not generated, cdm, space-navigator or tle"},
+      {replaced("\"kind\":\"generated\"", "\"kind\":\"sgp4\""),
+       "bank.jsonl:7: source.kind: 'sgp4' is not generated, cdm, space-navigator or tle"},
       {replaced("\"id\":\"gen-7-000003\",", ""), "bank.jsonl:7: id: missing"},
-      // Ids that would cut or split a CSV row (issue 19).
+      // Ids that would cut or split a CSV row.
       {replaced("\"id\":\"gen-7-000003\"", "\"id\":\"gen\\u0000x\""),
        "bank.jsonl:7: id: holds a control character (byte 0)"},
       {replaced("\"id\":\"gen-7-000003\"", "\"id\":\"gen\\nx\""),
        "bank.jsonl:7: id: holds a control character (byte 10)"},
       {replaced("\"id\":\"gen-7-000003\"", "\"id\":\"" + std::string(300, 'x') + "\""),
        "bank.jsonl:7: id: longer than 256 bytes"},
-      // A key given twice would lose one of its values silently (issue 19), at any depth.
+      // A key given twice would lose one of its values silently, at any depth.
       {replaced("\"id\":\"gen-7-000003\"", "\"id\":\"gen-7-000003\",\"id\":\"other\""),
        "bank.jsonl:7: id: given twice in one object"},
       {replaced("\"a_m\":7100000.0", "\"a_m\":7100000.0,\"a_m\":7100000.0"),

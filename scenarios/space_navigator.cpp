@@ -1,8 +1,8 @@
 #include "cambench/scenarios/space_navigator.h"
 
-#include "cambench/core/files.h"
-#include "cambench/core/format.h"
-#include "cambench/core/spec_string.h"
+#include "cambench/base/files.h"
+#include "cambench/base/format.h"
+#include "cambench/base/spec_string.h"
 #include "text_file.h"
 
 namespace cambench {

@@ -9,10 +9,10 @@
 #include <iostream>
 #include <limits>
 
-#include "cambench/core/environment.h"
-#include "cambench/core/force_model.h"
-#include "cambench/core/propagator.h"
-#include "cambench/core/screening.h"
+#include "cambench/astro/force_model.h"
+#include "cambench/astro/propagator.h"
+#include "cambench/astro/screening.h"
+#include "cambench/env/environment.h"
 #include "cambench/scenarios/importers.h"
 #include "cambench/scenarios/scenario.h"
 
@@ -271,6 +271,36 @@ TEST(TleImportTest, OptionsOutsideTheirRangesAreRefused) {
   options = {};
   options.debris_motion = "kepler";
   EXPECT_THROW(imported(options), std::invalid_argument);
+}
+
+// Both importers' options say what is out of range, naming the field, before anything is imported.
+TEST(ImportOptionsTest, IsValidNamesTheField) {
+  const auto why = [](const auto& options) {
+    std::string error;
+    return options.IsValid(&error) ? std::string("valid") : error;
+  };
+  EXPECT_EQ(why(CdmImportOptions{}), "valid");
+  EXPECT_EQ(why(TleImportOptions{}), "valid");
+  CdmImportOptions cdm;
+  cdm.lead_days = 31.0;
+  EXPECT_EQ(why(cdm), "lead_days: must be in (0, 30] days");
+  cdm.lead_days = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(why(cdm), "lead_days: must be in (0, 30] days");
+  cdm = {};
+  cdm.hbr_m = 0.0;
+  EXPECT_EQ(why(cdm), "hbr_m: must be in (0, 1e4) m");
+  cdm = {};
+  cdm.fuel_mps = -1.0;
+  EXPECT_EQ(why(cdm), "fuel_mps: must be in [0, 1e4] m/s");
+  cdm = {};
+  cdm.force_model = "j9x";
+  EXPECT_EQ(why(cdm).rfind("force_model: ", 0), 0u) << why(cdm);
+  TleImportOptions tle;
+  tle.debris_motion = "kepler";
+  EXPECT_EQ(why(tle), "debris_motion: 'kepler' is not force-model or sgp4");
+  tle = {};
+  tle.hbr_m = 1e4;
+  EXPECT_EQ(why(tle), "hbr_m: must be in (0, 1e4) m");
 }
 
 }  // namespace

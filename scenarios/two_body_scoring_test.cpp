@@ -1,4 +1,4 @@
-// Issue 20: an episode on two-body scenarios scores what Kepler's solution says, to the millimetre in
+// An episode on two-body scenarios scores what Kepler's solution says, to the millimetre in
 // miss distance and 1e-6 relative in Pc, against a closest-approach computation of this file's own:
 // the trajectories through the elements (kepler_propagate, not the closed form the propagator uses),
 // a fixed 10 s scan for the sign changes of dr.dv and bisection, on generated scenarios whose debris
@@ -9,8 +9,8 @@
 #include <cmath>
 #include <vector>
 
-#include "cambench/core/environment.h"
-#include "cambench/core/kepler.h"
+#include "cambench/astro/kepler.h"
+#include "cambench/env/environment.h"
 #include "cambench/scenarios/generator.h"
 
 namespace cambench {

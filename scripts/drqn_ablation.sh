@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The DRQN ablation of docs/drqn.md ("Ablation", issue 14): from the paper's defaults, one factor at a
+# The DRQN ablation of docs/drqn.md ("Ablation"): from the paper's defaults, one factor at a
 # time, several training seeds each, on the full task (preset paper, the randomised bank of
 # `cambench reproduce`). Every model is evaluated greedily on a validation bank (eval.csv, which picks
 # the declared configuration) and on a held-out bank beside the controls; analysis/drqn_ablation.py

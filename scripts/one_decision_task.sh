@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The one-decision task of docs/drqn.md ("The one-decision task", issue 14): one observation an hour
+# The one-decision task of docs/drqn.md ("The one-decision task"): one observation an hour
 # before the first nominal TCA, then burn or coast to the end. Trains the DRQN in a few
 # configurations (several training seeds each) on a randomised bank, evaluates every model with the
 # Pc-threshold rules, noop and a blind burner on a held-out bank, and writes the agreement table

@@ -1,7 +1,7 @@
 #include "cli_common.h"
 
-#include "cambench/core/format.h"
-#include "cambench/core/spec_string.h"
+#include "cambench/base/format.h"
+#include "cambench/base/spec_string.h"
 #include "cambench_version.h"
 
 namespace cambench::cli {

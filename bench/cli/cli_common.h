@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "cambench/cli/main.h"
 #include "cambench/runner/common.h"
 
 namespace cambench::cli {
@@ -35,9 +36,6 @@ std::vector<double> parse_number_list(std::string_view text, std::string_view op
 // Each text split by split_key_value.
 std::vector<std::pair<std::string, std::string>> key_values(const std::vector<std::string>& texts,
                                                             std::string_view option);
-
-// This binary: version, commit, compiler, build type and flags.
-BuildInfo this_build();
 
 // The options of the commands that run episodes (run, train): --preset, --env, --threads, --no-timings,
 // --quiet, and the environment they give.

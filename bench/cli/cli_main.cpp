@@ -1,8 +1,6 @@
 // The command line as a function (design §12), so that the Python module runs the very same
 // commands (`python3 -m cambench ...`, which can also run Python policies). Exit 0 ok, 1 failure,
 // 2 usage.
-#include "cli_main.h"
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -11,7 +9,8 @@
 #include <iostream>
 #include <map>
 
-#include "cambench/core/format.h"
+#include "cambench/base/format.h"
+#include "cambench/cli/main.h"
 #include "cambench/runner/cluster.h"
 #include "cambench_version.h"
 #include "cli_common.h"

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "cambench/core/spec_string.h"
+#include "cambench/base/spec_string.h"
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
 #include "cli_common.h"

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "cambench/core/force_model.h"
-#include "cambench/core/format.h"
-#include "cambench/core/spec_string.h"
+#include "cambench/astro/force_model.h"
+#include "cambench/base/format.h"
+#include "cambench/base/spec_string.h"
 #include "cambench/scenarios/cdm.h"
 #include "cambench/scenarios/importers.h"
 #include "cambench/scenarios/scenario.h"
@@ -36,17 +36,11 @@ struct ImportArgs {
 int run_tle_import(const ImportArgs& args) {
   TleImportOptions options;
   options.lead_days = parse_number(args.lead_days, "--lead-days");
-  if (!(options.lead_days > 0.0 && options.lead_days <= 30.0))
-    throw UsageError("--lead-days: must be in (0, 30]");
   options.force_model = args.force_model;
   if (!args.hbr.empty()) options.hbr_m = parse_number(args.hbr, "--hbr");
-  if (!(options.hbr_m > 0.0 && options.hbr_m < 1e4)) throw UsageError("--hbr: must be in (0, 1e4) m");
   options.fuel_mps = parse_number(args.fuel, "--fuel");
-  if (!(options.fuel_mps >= 0.0 && options.fuel_mps <= 1e4))
-    throw UsageError("--fuel: must be in [0, 1e4] m/s");
-  if (args.debris_motion != "force-model" && args.debris_motion != "sgp4")
-    throw UsageError("--debris-motion: " + quoted_value(args.debris_motion) + " is not force-model or sgp4");
   options.debris_motion = args.debris_motion;
+  if (std::string why; !options.IsValid(&why)) throw UsageError("import: " + why);
   ScreeningArgs screening = args.screening;
   screening.against = args.files;
   const ScreeningJob job = run_screening(screening);
@@ -83,12 +77,9 @@ int run_import(const ImportArgs& args, const CLI::App& command) {
   if (!tle_only.empty()) throw UsageError(tle_only.front() + " applies to --format tle");
   CdmImportOptions cdm_options;
   cdm_options.lead_days = parse_number(args.lead_days, "--lead-days");
-  if (!(cdm_options.lead_days > 0.0)) throw UsageError("--lead-days: must be positive");
   cdm_options.force_model = args.force_model;
-  if (!args.hbr.empty()) {
-    cdm_options.hbr_m = parse_number(args.hbr, "--hbr");
-    if (!(*cdm_options.hbr_m > 0.0)) throw UsageError("--hbr: must be positive");
-  }
+  if (!args.hbr.empty()) cdm_options.hbr_m = parse_number(args.hbr, "--hbr");
+  if (std::string why; !cdm_options.IsValid(&why)) throw UsageError("import: " + why);
   std::vector<Scenario> bank;
   std::map<std::string, std::string> file_of_id;
   for (const std::string& file : args.files) {
@@ -104,7 +95,7 @@ int run_import(const ImportArgs& args, const CLI::App& command) {
     } else {
       bank.push_back(scenario_from_space_navigator(read_space_navigator_file(file)));
     }
-    // A bank `run` would refuse is not written (issue 19).
+    // A bank `run` would refuse is not written: a bank that can be written can be run.
     const auto [at, fresh] = file_of_id.emplace(bank.back().id, file);
     if (!fresh)
       throw UsageError("scenario id '" + bank.back().id + "' comes from two files (" + at->second + " and " +

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "cambench/core/collision_probability.h"
-#include "cambench/core/format.h"
-#include "cambench/core/spec_string.h"
+#include "cambench/base/format.h"
+#include "cambench/base/spec_string.h"
+#include "cambench/conjunction/collision_probability.h"
 #include "cambench/scenarios/cdm.h"
 #include "cli_common.h"
 
@@ -61,8 +61,8 @@ int run_pc(const PcArgs& args) {
   }
   MonteCarloOptions mc;
   mc.samples = parse_whole_number(args.samples, "--samples");
-  if (mc.samples <= 0) throw UsageError("--samples: must be positive");
   mc.seed = parse_seed(args.seed);
+  if (std::string why; !mc.IsValid(&why)) throw UsageError("pc: monte-carlo " + why);
   std::optional<double> hbr_override;
   if (!args.hbr.empty()) {
     hbr_override = parse_number(args.hbr, "--hbr");

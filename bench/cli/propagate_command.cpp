@@ -5,13 +5,13 @@
 #include <memory>
 #include <string>
 
-#include "cambench/core/constants.h"
-#include "cambench/core/force_model.h"
-#include "cambench/core/format.h"
-#include "cambench/core/propagator.h"
-#include "cambench/core/sgp4.h"
-#include "cambench/core/time.h"
-#include "cambench/core/tle.h"
+#include "cambench/astro/constants.h"
+#include "cambench/astro/force_model.h"
+#include "cambench/astro/propagator.h"
+#include "cambench/astro/sgp4.h"
+#include "cambench/astro/time.h"
+#include "cambench/astro/tle.h"
+#include "cambench/base/format.h"
 #include "cli_common.h"
 #include "screen_command.h"
 

@@ -10,15 +10,16 @@
 #include <stdexcept>
 #include <vector>
 
-#include "cambench/core/environment.h"
-#include "cambench/core/format.h"
-#include "cambench/core/spec_string.h"
+#include "cambench/base/format.h"
+#include "cambench/base/spec_string.h"
+#include "cambench/cli/main.h"
+#include "cambench/env/environment.h"
+#include "cambench/policies/builtins.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/policies/registry.h"
 #include "cambench/runner/cluster.h"
 #include "cambench/runner/runner.h"
 #include "cli_common.h"
-#include "cli_main.h"
 
 namespace cambench::cli {
 namespace {
@@ -96,13 +97,13 @@ int run_run(const RunArgs& args, const std::string& command_line) {
 int run_policies(const std::vector<std::string>& plugins) {
   for (const std::string& plugin : plugins) {
     try {
-      load_plugin(plugin, PolicyRegistry::global());
+      load_plugin(plugin, global_policy_registry());
     } catch (const PluginError& e) {
       throw UsageError(std::string("--plugin: ") + e.what());
     }
   }
   std::cout << "policy,parameter,type,default,doc\n";
-  for (const PolicyInfo* p : PolicyRegistry::global().policies()) {
+  for (const PolicyInfo* p : global_policy_registry().policies()) {
     std::cout << p->name << ",,,," << csv_field(p->doc) << "\n";
     for (const PolicyParameter& q : p->parameters) {
       std::cout << p->name << "," << q.name << "," << to_string(q.type) << "," << csv_field(q.default_value)

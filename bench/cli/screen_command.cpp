@@ -4,9 +4,9 @@
 #include <map>
 #include <memory>
 
-#include "cambench/core/files.h"
-#include "cambench/core/format.h"
-#include "cambench/core/time.h"
+#include "cambench/astro/time.h"
+#include "cambench/base/files.h"
+#include "cambench/base/format.h"
 #include "cli_common.h"
 
 namespace cambench::cli {

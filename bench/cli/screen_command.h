@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "cambench/core/screening.h"
-#include "cambench/core/tle.h"
+#include "cambench/astro/screening.h"
+#include "cambench/astro/tle.h"
 
 namespace cambench::cli {
 

@@ -7,12 +7,12 @@
 #include <sstream>
 #include <vector>
 
-#include "cambench/core/environment.h"
-#include "cambench/core/files.h"
-#include "cambench/core/format.h"
-#include "cambench/core/spec_string.h"
-#include "cambench/policies/drqn.h"
-#include "cambench/policies/drqn_model_file.h"
+#include "cambench/base/files.h"
+#include "cambench/base/format.h"
+#include "cambench/base/spec_string.h"
+#include "cambench/drqn/drqn.h"
+#include "cambench/drqn/model_file.h"
+#include "cambench/env/environment.h"
 #include "cambench/runner/training.h"
 #include "cli_common.h"
 

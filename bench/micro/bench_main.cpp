@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "cambench/core/build_info.h"
+#include "cambench/astro/build_info.h"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // forms, and Monte Carlo throughput.
 #include <benchmark/benchmark.h>
 
-#include "cambench/core/collision_probability.h"
+#include "cambench/conjunction/collision_probability.h"
 
 namespace cambench {
 namespace {

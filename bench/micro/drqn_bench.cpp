@@ -1,4 +1,4 @@
-// DRQN speed (issue targets: a learning step, batch 64 x unroll 32, hidden 128, 625 actions, <= 10 ms
+// DRQN speed (the aims: a learning step, batch 64 x unroll 32, hidden 128, 625 actions, <= 10 ms
 // on one core; a greedy act <= 10 us). Inputs are the paper preset's 43 relative features (3 slots).
 // bench/drqn_torch_bench.py times the same learning step in PyTorch.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -11,12 +11,12 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cambench/core/environment.h"
-#include "cambench/core/random.h"
+#include "cambench/base/random.h"
+#include "cambench/drqn/drqn.h"
 #include "cambench/drqn/lstm_q_network.h"
+#include "cambench/drqn/model_file.h"
 #include "cambench/drqn/td_learning.h"
-#include "cambench/policies/drqn.h"
-#include "cambench/policies/drqn_model_file.h"
+#include "cambench/env/environment.h"
 
 namespace cambench {
 namespace {

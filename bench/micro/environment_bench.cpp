@@ -1,4 +1,4 @@
-// Episodes of the environment (design §9). The issue's target: a noop episode (1 day, 3 debris, J2,
+// Episodes of the environment (design §9). The aim: a noop episode (1 day, 3 debris, J2,
 // noise on, 100 decisions) in <= 5 ms on one core. The baseline in the same run is the bare truth
 // propagation of the same scenarios (one propagate_to over the window, closest approaches watched),
 // so the ratio is the environment's own overhead.
@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cambench/core/environment.h"
+#include "cambench/env/environment.h"
 #include "cambench/scenarios/generator.h"
 
 namespace cambench {
@@ -56,7 +56,7 @@ void BM_RelativeFeatures(benchmark::State& state) {
 }
 BENCHMARK(BM_RelativeFeatures)->Unit(benchmark::kMillisecond);
 
-// What a prediction's tolerance buys (issue 20): the first observation of 16 scenarios predicted at
+// What a prediction's tolerance buys: the first observation of 16 scenarios predicted at
 // prediction_rtol 10^-range(0) and at 1e-13 (the reference, not timed). Counters: the largest miss
 // difference of a conjunction within the screening distance and the largest relative Pc difference
 // where the reference Pc is above 1e-10 (smaller Pc carry no decision: the threshold policy's is 1e-4).

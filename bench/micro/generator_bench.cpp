@@ -1,10 +1,10 @@
-// Scenario generation (3 debris, J2, 1-day window). The target is 10,000 scenarios in 10 s on
+// Scenario generation (3 debris, J2, 1-day window). The aim is 10,000 scenarios in 10 s on
 // one core: 1,000 scenarios per second.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 
-#include "cambench/core/propagator.h"
+#include "cambench/astro/propagator.h"
 #include "cambench/scenarios/generator.h"
 
 namespace cambench {

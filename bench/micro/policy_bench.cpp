@@ -12,8 +12,9 @@
 
 #include <string>
 
-#include "cambench/core/environment.h"
-#include "cambench/core/format.h"
+#include "cambench/base/format.h"
+#include "cambench/env/environment.h"
+#include "cambench/policies/builtins.h"
 #include "cambench/policies/episode.h"
 #include "cambench/policies/final_pc_risk.h"
 #include "cambench/policies/registry.h"
@@ -29,7 +30,7 @@ void BM_PolicyDecision(benchmark::State& state, const char* spec, bool noisy) {
   const Scenario scenario = generate_scenario(GeneratorOptions{}, 1, 0);
   const EpisodeSeeds seeds = EpisodeSeeds::for_scenario(scenario.id, 0);
   env.reset(scenario, seeds.noise);
-  const PolicyRegistry& registry = PolicyRegistry::global();
+  const PolicyRegistry& registry = global_policy_registry();
   ObservationNeeds needs = registry.make(spec)->needs();
   needs.predictions = true;  // for the check below; the planners ask for them anyway
   Observation scratch;

@@ -1,11 +1,11 @@
-// Propagation micro-benchmarks (issue "Foundation"): force-model evaluation, one-day propagations with
+// Propagation micro-benchmarks: force-model evaluation, one-day propagations with
 // their accuracy, and the episode pattern (1 protected + 3 debris, closest approaches, 100 stops).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
-#include "cambench/core/kepler.h"
-#include "cambench/core/propagator.h"
+#include "cambench/astro/kepler.h"
+#include "cambench/astro/propagator.h"
 #include "cambench/testing/test_support.h"
 
 namespace cambench {
@@ -77,8 +77,8 @@ BENCHMARK_CAPTURE(propagate_day, two_body, "two-body", PropagatorOptions::Iterat
     ->Arg(10)
     ->Arg(12)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(propagate_day, two_body_closed_form, "two-body", PropagatorOptions::Iteration::kFixedPoint, true,
-                  PropagatorOptions::Method::kAutomatic)
+BENCHMARK_CAPTURE(propagate_day, two_body_closed_form, "two-body", PropagatorOptions::Iteration::kFixedPoint,
+                  true, PropagatorOptions::Method::kAutomatic)
     ->Arg(12)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(propagate_day, j2, "j2", PropagatorOptions::Iteration::kFixedPoint)

@@ -1,12 +1,12 @@
-// SGP4 micro-benchmarks (issue "Real catalog objects"): evaluations per second for a near-earth and
+// SGP4 micro-benchmarks: evaluations per second for a near-earth and
 // a resonant deep-space element set of Vallado's verification set, the initialisation, and screening
 // one object against the whole Fengyun-1C debris cloud over a day.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 
-#include "cambench/core/screening.h"
-#include "cambench/core/sgp4.h"
+#include "cambench/astro/screening.h"
+#include "cambench/astro/sgp4.h"
 
 namespace cambench {
 namespace {

@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
-#include "cambench/core/format.h"
-#include "cambench/core/spec_string.h"
+#include "cambench/base/format.h"
+#include "cambench/base/spec_string.h"
 
 namespace cambench {
 

@@ -4,7 +4,7 @@
 
 #include <ctime>
 
-#include "cambench/core/build_info.h"
+#include "cambench/astro/build_info.h"
 
 namespace cambench {
 

@@ -7,8 +7,8 @@
 #include <regex>
 #include <utility>
 
-#include "cambench/core/files.h"
-#include "cambench/core/format.h"
+#include "cambench/base/files.h"
+#include "cambench/base/format.h"
 
 namespace cambench {
 

@@ -14,8 +14,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "cambench/core/collision_probability.h"
-#include "cambench/core/files.h"
+#include "cambench/base/files.h"
+#include "cambench/conjunction/collision_probability.h"
+#include "cambench/policies/builtins.h"
 #include "cambench/runner/cluster.h"
 #include "cambench/runner/training.h"
 #include "cambench/scenarios/generator.h"
@@ -95,7 +96,7 @@ void run_script(const ReproduceOptions& o, const fs::path& analysis_dir, const s
 std::string encounter_geometry_json(const Scenario& scenario, const std::string& policy_spec,
                                     std::uint64_t seed, const EnvironmentOptions& environment, bool* burned,
                                     const std::string& base_dir) {
-  const PolicyRegistry& registry = PolicyRegistry::global();
+  const PolicyRegistry& registry = global_policy_registry();
   Environment env(environment);
   *burned = false;
   Json j;
@@ -363,9 +364,16 @@ void write_record(const Reproduction& r, double wall_s) {
 
 }  // namespace
 
+bool ReproduceOptions::IsValid(std::string* error) const {
+  JobOptions job;
+  job.threads = threads;
+  if (!out_dir.empty()) return job.IsValid(error);
+  if (error) *error = "--out: a folder is needed";
+  return false;
+}
+
 void run_reproduction(const ReproduceOptions& o) {
-  if (o.out_dir.empty()) throw UsageError("--out: a folder is needed");
-  if (o.threads < 1) throw UsageError("--threads: must be at least 1");
+  if (std::string why; !o.IsValid(&why)) throw UsageError(why);
   const ReproducePlan plan = o.quick ? ReproducePlan::quick() : ReproducePlan::full();
   Reproduction r{o,
                  plan,

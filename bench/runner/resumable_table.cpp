@@ -1,6 +1,6 @@
 #include "resumable_table.h"
 
-#include "cambench/core/files.h"
+#include "cambench/base/files.h"
 #include "cambench/runner/common.h"
 
 namespace cambench {

@@ -8,10 +8,11 @@
 #include <optional>
 #include <set>
 
-#include "cambench/core/files.h"
-#include "cambench/core/format.h"
-#include "cambench/core/parallel.h"
-#include "cambench/core/random.h"
+#include "cambench/base/files.h"
+#include "cambench/base/format.h"
+#include "cambench/base/parallel.h"
+#include "cambench/base/random.h"
+#include "cambench/policies/builtins.h"
 #include "cambench/policies/episode.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/runner/cluster.h"
@@ -36,7 +37,7 @@ struct Task {
 };
 
 PolicyRegistry& registry_of(const RunOptions& o) {
-  return o.registry ? *o.registry : PolicyRegistry::global();
+  return o.registry ? *o.registry : global_policy_registry();
 }
 
 // Everything a run needs, loaded and checked before anything is written.
@@ -50,16 +51,6 @@ struct RunPlan {
   std::vector<Task> tasks;
   Json fingerprint;
 };
-
-void check_options(const RunOptions& o) {
-  if (o.policies.empty()) throw UsageError("--policy: at least one policy is needed");
-  if (o.threads < 1) throw UsageError("--threads: must be at least 1");
-  if (o.last_seed < o.first_seed) throw UsageError("--seeds: the last seed is before the first");
-  if (o.out_dir.empty()) throw UsageError("--out: a folder is needed");
-  if (o.shard_count < 1 || o.shard_count > kMaxRunShards || o.shard_index < 0 ||
-      o.shard_index >= o.shard_count)
-    throw UsageError("--shard: K/N with 0 <= K < N <= " + std::to_string(kMaxRunShards));
-}
 
 void configure_policies(const RunOptions& o, PolicyRegistry& registry, RunPlan* plan) {
   for (const std::string& plugin : o.plugins) {
@@ -141,7 +132,7 @@ Json run_fingerprint(const RunOptions& o, const RunPlan& plan) {
 }
 
 RunPlan plan_run(const RunOptions& o) {
-  check_options(o);
+  if (std::string why; !o.IsValid(&why)) throw UsageError(why);
   RunPlan plan;
   configure_policies(o, registry_of(o), &plan);
   plan.environment = environment_options(o.preset, o.environment);
@@ -328,6 +319,26 @@ EpisodeRow run_episode(Environment& env, const PolicyRegistry& registry, const P
     row.message = e.what();
   }
   return row;
+}
+
+bool JobOptions::IsValid(std::string* error) const {
+  if (threads >= 1 && threads <= kMaxJobThreads) return true;
+  if (error) *error = "--threads: must be in 1.." + std::to_string(kMaxJobThreads);
+  return false;
+}
+
+bool RunOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (policies.empty()) return fail("--policy: at least one policy is needed");
+  if (!JobOptions::IsValid(error)) return false;
+  if (last_seed < first_seed) return fail("--seeds: the last seed is before the first");
+  if (out_dir.empty()) return fail("--out: a folder is needed");
+  if (shard_count < 1 || shard_count > kMaxRunShards || shard_index < 0 || shard_index >= shard_count)
+    return fail("--shard: K/N with 0 <= K < N <= " + std::to_string(kMaxRunShards));
+  return bootstrap.IsValid(error);
 }
 
 EnvironmentOptions environment_options(const std::string& preset,

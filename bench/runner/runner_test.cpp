@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cambench/policies/builtins.h"
 #include "cambench/runner/reproduce.h"
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
@@ -76,7 +77,7 @@ class Burner final : public Policy {
 
 void register_test_policy() {
   static const bool once = [] {
-    PolicyRegistry::global().add(
+    global_policy_registry().add(
         {"test-burner", "test only", {}, [](const PolicyConfig&) -> std::unique_ptr<Policy> {
            return std::make_unique<Burner>();
          }});

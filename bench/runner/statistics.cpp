@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "cambench/core/random.h"
+#include "cambench/base/random.h"
 
 namespace cambench {
 
@@ -14,6 +14,16 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 int uniform_index(Random& rng, int n) { return std::min(n - 1, static_cast<int>(rng.uniform() * n)); }
 }  // namespace
+
+bool BootstrapOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const char* why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (resamples < 1 || resamples > 1'000'000) return fail("bootstrap resamples: must be in 1..1e6");
+  if (!(level > 0.0 && level < 1.0)) return fail("bootstrap level: must be in (0, 1)");
+  return true;
+}
 
 double mean(std::span<const double> values) {
   if (values.empty()) return kNaN;

@@ -12,12 +12,13 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "cambench/core/files.h"
-#include "cambench/core/format.h"
-#include "cambench/core/parallel.h"
-#include "cambench/core/random.h"
-#include "cambench/core/spec_string.h"
-#include "cambench/policies/drqn.h"
+#include "cambench/base/files.h"
+#include "cambench/base/format.h"
+#include "cambench/base/parallel.h"
+#include "cambench/base/random.h"
+#include "cambench/base/spec_string.h"
+#include "cambench/drqn/drqn.h"
+#include "cambench/policies/builtins.h"
 #include "cambench/policies/episode.h"
 #include "cambench/runner/cluster.h"
 #include "cambench/scenarios/scenario.h"
@@ -235,13 +236,28 @@ Grid parse_sweep(const std::string& text) {
   return grid;
 }
 
+bool TrainOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const char* why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (episodes < 1) return fail("--episodes: must be at least 1");
+  if (model_path.empty()) return fail("--out: a model file is needed");
+  if (seeds < 1 || seeds > 1000) return fail("--seeds: between 1 and 1000 training seeds");
+  if (eval_every < 0) return fail("--eval-every: must be positive");
+  if (eval_bank_path.empty() != (eval_every == 0))
+    return fail("--eval-bank and --eval-every go together (every K >= 1 episodes)");
+  if (checkpoint_every < 0) return fail("--checkpoint-every: must not be negative");
+  return JobOptions::IsValid(error);
+}
+
 namespace {
 
 // A drqn spec with training parameters, checked, and its options.
 std::pair<Spec, DrqnOptions> configure_drqn(const std::string& spec_text) {
   PolicyConfig c = [&] {
     try {
-      return PolicyRegistry::global().configure(spec_text);
+      return global_policy_registry().configure(spec_text);
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--policy: ") + e.what());
     }
@@ -385,13 +401,7 @@ void report_sweep(const TrainOptions& o, const Grid& grid, const std::vector<Job
 }
 
 void check_train_options(const TrainOptions& o) {
-  if (o.episodes < 1) throw UsageError("--episodes: must be at least 1");
-  if (o.model_path.empty()) throw UsageError("--out: a model file is needed");
-  if (o.threads < 1) throw UsageError("--threads: must be at least 1");
-  if (o.seeds < 1 || o.seeds > 1000) throw UsageError("--seeds: between 1 and 1000 training seeds");
-  if (o.eval_bank_path.empty() != (o.eval_every == 0))
-    throw UsageError("--eval-bank and --eval-every go together (every K >= 1 episodes)");
-  if (o.eval_every < 0) throw UsageError("--eval-every: must be positive");
+  if (std::string why; !o.IsValid(&why)) throw UsageError(why);
 }
 
 // What every rank reads: the environment and the bank.

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <numbers>
 
-#include "cambench/core/files.h"
+#include "cambench/base/files.h"
 
 namespace cambench::testing {
 

@@ -6,9 +6,9 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "builtin.h"
-#include "cambench/core/random.h"
-#include "cambench/core/seed_purposes.h"
+#include "builtin_entries.h"
+#include "cambench/base/random.h"
+#include "cambench/env/seed_purposes.h"
 #include "planning.h"
 
 namespace cambench {

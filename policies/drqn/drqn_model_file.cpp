@@ -4,8 +4,6 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // Eigen's AVX-512 code, see lstm_q_network.cpp
 #endif
 
-#include "cambench/policies/drqn_model_file.h"
-
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -16,12 +14,13 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "cambench/core/files.h"
-#include "cambench/core/random.h"
-#include "cambench/core/spec_string.h"
-#include "discrete_actions.h"
-#include "drqn/hyperparameters.h"
-#include "drqn/inputs.h"
+#include "cambench/base/files.h"
+#include "cambench/base/random.h"
+#include "cambench/base/spec_string.h"
+#include "cambench/drqn/model_file.h"
+#include "cambench/env/discrete_actions.h"
+#include "hyperparameters.h"
+#include "inputs.h"
 
 namespace cambench {
 
@@ -162,40 +161,20 @@ namespace {
   throw std::runtime_error(m);
 }
 
-std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::string& path) {
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const Json::exception& e) {  // parse_error, and out_of_range for a number past double
-    throw std::runtime_error(path + ": not JSON (" + e.what() + ")");
-  }
-  const auto field = [&](const Json& parent, const char* name, const std::string& where) -> const Json& {
-    if (!parent.is_object() || !parent.contains(name))
-      throw std::runtime_error(path + ": field '" + where + name + "' is missing");
-    return parent.at(name);
-  };
-  const auto integer = [&](const Json& parent, const char* name, const std::string& where) {
-    const Json& v = field(parent, name, where);
-    if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 1000000)
-      throw std::runtime_error(path + ": field '" + where + name + "' must be a positive integer");
-    return v.get<int>();
-  };
-  const Json& schema = field(j, "schema", "");
-  if (!schema.is_string() || schema.get<std::string>() != kModelSchema)
-    throw std::runtime_error(path + ": field 'schema' must be \"" + kModelSchema + "\"");
-  const Json& arch = field(j, "architecture", "");
-  const int inputs = integer(arch, "input_size", "architecture.");
-  const int hidden = integer(arch, "hidden_size", "architecture.");
-  const int actions = integer(arch, "action_count", "architecture.");
-  if (actions != kDiscreteActionCount)
-    throw std::runtime_error(path + ": field 'architecture.action_count' must be " +
-                             std::to_string(kDiscreteActionCount));
-  auto loaded = std::make_shared<LoadedModel>();
-  loaded->parameters = LstmQParameters<float>::zeros(inputs, hidden, actions);
-  const Json& dict = field(j, "state_dict", "");
-  for (const auto& v : loaded->parameters.views()) {
+// A field of a model file, or a runtime_error naming it ("where" is its parent's path and a dot).
+const Json& model_field(const Json& parent, const char* name, const std::string& where,
+                        const std::string& path) {
+  if (!parent.is_object() || !parent.contains(name))
+    throw std::runtime_error(path + ": field '" + where + name + "' is missing");
+  return parent.at(name);
+}
+
+// The network's weights from `state_dict`, each tensor checked for its shape and for finite numbers
+// within float's range.
+void read_state_dict(const Json& dict, const std::string& path, LstmQParameters<float>* parameters) {
+  for (const auto& v : parameters->views()) {
     const std::string where = std::string("state_dict.") + v.name;
-    const Json& a = field(dict, v.name, "state_dict.");
+    const Json& a = model_field(dict, v.name, "state_dict.", path);
     Eigen::Map<MatrixX<float>> out(v.data, v.rows, v.cols);
     const bool matrix = v.matrix;
     const std::string shape = shape_text(v.rows, v.cols, matrix);
@@ -222,6 +201,37 @@ std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::
       }
     }
   }
+}
+
+std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::string& path) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::exception& e) {  // parse_error, and out_of_range for a number past double
+    throw std::runtime_error(path + ": not JSON (" + e.what() + ")");
+  }
+  const auto field = [&](const Json& parent, const char* name, const std::string& where) -> const Json& {
+    return model_field(parent, name, where, path);
+  };
+  const auto integer = [&](const Json& parent, const char* name, const std::string& where) {
+    const Json& v = field(parent, name, where);
+    if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 1000000)
+      throw std::runtime_error(path + ": field '" + where + name + "' must be a positive integer");
+    return v.get<int>();
+  };
+  const Json& schema = field(j, "schema", "");
+  if (!schema.is_string() || schema.get<std::string>() != kModelSchema)
+    throw std::runtime_error(path + ": field 'schema' must be \"" + kModelSchema + "\"");
+  const Json& arch = field(j, "architecture", "");
+  const int inputs = integer(arch, "input_size", "architecture.");
+  const int hidden = integer(arch, "hidden_size", "architecture.");
+  const int actions = integer(arch, "action_count", "architecture.");
+  if (actions != kDiscreteActionCount)
+    throw std::runtime_error(path + ": field 'architecture.action_count' must be " +
+                             std::to_string(kDiscreteActionCount));
+  auto loaded = std::make_shared<LoadedModel>();
+  loaded->parameters = LstmQParameters<float>::zeros(inputs, hidden, actions);
+  read_state_dict(field(j, "state_dict", ""), path, &loaded->parameters);
   const Json& features = field(j, "features", "");
   const Json& env = field(features, "environment", "features.");
   if (!env.is_object()) throw std::runtime_error(path + ": field 'features.environment' must be an object");

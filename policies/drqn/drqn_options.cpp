@@ -3,11 +3,11 @@
 #include <optional>
 #include <stdexcept>
 
-#include "cambench/core/format.h"
-#include "cambench/core/spec_string.h"
-#include "cambench/policies/drqn.h"
-#include "discrete_actions.h"
-#include "drqn/hyperparameters.h"
+#include "cambench/base/format.h"
+#include "cambench/base/spec_string.h"
+#include "cambench/drqn/drqn.h"
+#include "cambench/env/discrete_actions.h"
+#include "hyperparameters.h"
 
 namespace cambench {
 

@@ -1,9 +1,9 @@
 // The policy drqn(model=FILE) (design §15): a trained model acting greedily on the learning features.
 #include <stdexcept>
 
-#include "cambench/policies/drqn.h"
-#include "discrete_actions.h"
-#include "drqn/inputs.h"
+#include "cambench/drqn/drqn.h"
+#include "cambench/env/discrete_actions.h"
+#include "inputs.h"
 
 namespace cambench {
 

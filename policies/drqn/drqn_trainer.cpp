@@ -12,17 +12,17 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "cambench/core/format.h"
-#include "cambench/core/random.h"
-#include "cambench/core/seed_purposes.h"
+#include "cambench/base/format.h"
+#include "cambench/base/random.h"
+#include "cambench/drqn/drqn.h"
 #include "cambench/drqn/episode_replay.h"
 #include "cambench/drqn/lstm_q_network.h"
+#include "cambench/drqn/model_file.h"
 #include "cambench/drqn/td_learning.h"
-#include "cambench/policies/drqn.h"
-#include "cambench/policies/drqn_model_file.h"
+#include "cambench/env/discrete_actions.h"
+#include "cambench/env/seed_purposes.h"
 #include "cambench/policies/episode.h"
-#include "discrete_actions.h"
-#include "drqn/inputs.h"
+#include "inputs.h"
 
 namespace cambench {
 
@@ -108,7 +108,9 @@ struct DrqnTrainer::Impl {
            .value_rescale = o.value_rescale,
            .q_max = o.q_max.value_or(std::numeric_limits<double>::infinity())},
         replay(o.replay_episodes, o.replay_in_transitions),
-        replay_random(derive_seed(s, 0, seed_purpose::kDrqnReplay)) {}
+        replay_random(derive_seed(s, 0, seed_purpose::kDrqnReplay)) {
+    if (std::string why; !td.IsValid(&why)) throw std::invalid_argument("drqn training: " + why);
+  }
 
   double epsilon(int episode) const {
     const double span = std::max(1.0, options.epsilon_decay * episodes);

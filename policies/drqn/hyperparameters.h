@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cambench/policies/drqn.h"
+#include "cambench/drqn/drqn.h"
 
 namespace cambench::drqn {
 

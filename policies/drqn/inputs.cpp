@@ -1,6 +1,6 @@
-#include "drqn/inputs.h"
+#include "inputs.h"
 
-#include "cambench/core/environment.h"
+#include "cambench/env/environment.h"
 
 namespace cambench::drqn {
 

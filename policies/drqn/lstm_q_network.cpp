@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "cambench/core/random.h"
+#include "cambench/base/random.h"
 
 namespace cambench::drqn {
 

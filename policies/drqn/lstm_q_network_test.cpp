@@ -14,7 +14,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cambench/core/random.h"
+#include "cambench/base/random.h"
 #include "cambench/drqn/td_learning.h"
 
 namespace cambench::drqn {
@@ -206,7 +206,8 @@ TEST_P(TdGradientTest, SlicedBatchesAddUpToTheWholeBatch) {
   const double float_difference = largest_difference(sliced_f.cast<double>(), whole_f.cast<double>());
   EXPECT_LT(float_difference, 1e-5);
   EXPECT_LT(largest_difference(whole_f.cast<double>(), whole), 1e-5);  // float against double
-  ::testing::Test::RecordProperty("float_slices_relative_difference", ::testing::PrintToString(float_difference));
+  ::testing::Test::RecordProperty("float_slices_relative_difference",
+                                  ::testing::PrintToString(float_difference));
   LstmQParameters<double> grads = LstmQParameters<double>::zeros(kInput, kHidden, kActions);
   EXPECT_THROW(td_loss_and_gradient_sliced(online, target, batch, options, 0, 1, &grads),
                std::invalid_argument);

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cambench/core/random.h"
+#include "cambench/base/random.h"
 #include "cambench/drqn/episode_replay.h"
 #include "cambench/drqn/lstm_q_network.h"
 #include "cambench/drqn/td_learning.h"

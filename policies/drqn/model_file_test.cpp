@@ -4,11 +4,12 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // Eigen's AVX-512 code, see lstm_q_network.cpp
 #endif
 
+#include "cambench/drqn/model_file.h"
+
 #include <gtest/gtest.h>
 
-#include "cambench/core/random.h"
-#include "cambench/policies/drqn.h"
-#include "cambench/policies/drqn_model_file.h"
+#include "cambench/base/random.h"
+#include "cambench/drqn/drqn.h"
 
 namespace cambench::drqn {
 namespace {

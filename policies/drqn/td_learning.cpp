@@ -11,9 +11,25 @@
 #include <stdexcept>
 #include <string>
 
-#include "cambench/core/parallel.h"
+#include "cambench/base/parallel.h"
 
 namespace cambench::drqn {
+
+bool TdOptions::IsValid(std::string* error) const {
+  const auto fail = [&](const char* why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!(gamma >= 0.0 && gamma <= 1.0)) return fail("gamma: must be in [0, 1]");
+  if (!(huber_delta > 0.0 && std::isfinite(huber_delta)))
+    return fail("huber_delta: must be positive and finite");
+  if (std::isnan(q_max)) return fail("q_max: must be a number");
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    if (actions[k] < 0 || (k > 0 && actions[k] <= actions[k - 1]))
+      return fail("actions: must be distinct non-negative indices in increasing order");
+  }
+  return true;
+}
 
 namespace {
 
@@ -243,7 +259,9 @@ TdResult td_loss_and_gradient_sliced(const LstmQParameters<Scalar>& online,
   if (threads <= 1) {
     for (std::size_t k = 0; k < w.parts.size(); ++k) work(k);
   } else {
-    parallel_for(w.parts.size(), std::min(threads, slices), work);
+    const int wanted = std::min(threads, slices);
+    if (!w.pool || w.pool->threads() != wanted) w.pool = std::make_shared<WorkerPool>(wanted);
+    w.pool->run(w.parts.size(), work);
   }
   // In slice order, whatever thread computed which.
   for (const auto& part : w.parts) {

@@ -14,8 +14,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cambench/drqn/model_file.h"
 #include "cambench/drqn/td_learning.h"
-#include "cambench/policies/drqn_model_file.h"
 
 int main(int argc, char** argv) {
   using namespace cambench;

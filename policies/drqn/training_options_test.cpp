@@ -1,4 +1,4 @@
-// The DRQN's options the paper leaves open (issue 14): factored exploration, time-limit bootstrapping,
+// The DRQN's options the paper leaves open (docs/drqn.md): factored exploration, time-limit bootstrapping,
 // the previous action as an input, replay counted in transitions, the head's initial values, action
 // sets; and training.csv's diagnostics.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -10,14 +10,15 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cambench/core/random.h"
+#include "cambench/base/random.h"
+#include "cambench/drqn/drqn.h"
 #include "cambench/drqn/episode_replay.h"
-#include "cambench/policies/drqn.h"
+#include "cambench/env/discrete_actions.h"
+#include "cambench/policies/builtins.h"
 #include "cambench/policies/episode.h"
 #include "cambench/policies/registry.h"
 #include "cambench/scenarios/generator.h"
-#include "discrete_actions.h"
-#include "drqn/inputs.h"
+#include "inputs.h"
 
 namespace cambench {
 namespace {
@@ -101,7 +102,7 @@ std::vector<Scenario> small_bank() {
 }
 
 DrqnOptions small_options(const std::string& extra) {
-  PolicyConfig c = PolicyRegistry::global().configure(
+  PolicyConfig c = global_policy_registry().configure(
       "drqn(hidden=8,batch=4,unroll=4,learning_starts=1,train_every=1" + extra + ")");
   return DrqnOptions::from_config(c);
 }
@@ -131,7 +132,10 @@ TEST(DrqnOptionsTest, EveryOptionTrainsDeterministicallyIsRecordedAndMatters) {
     std::string model_a, model_b;
     const auto a = train(extra, 4, &model_a);
     const auto b = train(extra, 4, &model_b);
-    EXPECT_TRUE(weights_of(model_a) != weights_of(defaults)) << extra << " changed nothing";
+    // Slicing a batch changes only the order of a float sum, which on some processors leaves every
+    // weight of so small a network as it was; what it must keep is determinism and its record.
+    if (std::string(extra) != ",slices=2")
+      EXPECT_TRUE(weights_of(model_a) != weights_of(defaults)) << extra << " changed nothing";
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].episode_return, b[k].episode_return) << extra;
     EXPECT_EQ(model_a, model_b) << extra;
@@ -265,7 +269,7 @@ TEST(DrqnOptionsTest, AModelWithThePreviousActionRunsAsAPolicy) {
     std::fputs(text.c_str(), f);
     std::fclose(f);
   }
-  std::unique_ptr<Policy> policy = PolicyRegistry::global().make("drqn(model=" + path + ")");
+  std::unique_ptr<Policy> policy = global_policy_registry().make("drqn(model=" + path + ")");
   const EpisodeSummary played = play_episode(env, *policy, s, {1, 2});
   EXPECT_GE(played.outcome->n_decisions, 1);
   std::remove(path.c_str());

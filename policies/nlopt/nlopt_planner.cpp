@@ -8,11 +8,11 @@
 #include <nlopt.hpp>
 #include <stdexcept>
 
-#include "builtin.h"
-#include "cambench/core/format.h"
-#include "cambench/core/random.h"
-#include "cambench/core/seed_purposes.h"
-#include "cambench/core/spec_string.h"
+#include "builtin_entries.h"
+#include "cambench/base/format.h"
+#include "cambench/base/random.h"
+#include "cambench/base/spec_string.h"
+#include "cambench/env/seed_purposes.h"
 #include "planning.h"
 
 namespace cambench {

@@ -2,7 +2,7 @@
 // risk.
 #include <stdexcept>
 
-#include "builtin.h"
+#include "builtin_entries.h"
 
 namespace cambench {
 

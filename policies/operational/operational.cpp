@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "builtin.h"
+#include "builtin_entries.h"
 #include "cambench/policies/burn_evaluator.h"
 #include "planning.h"
 

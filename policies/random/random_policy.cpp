@@ -1,10 +1,10 @@
 // random: a control for learned policies. At each decision a uniformly random action of the paper's
 // 625-action grid among those whose burn fits in the fuel left, from the policy's own seeded stream:
 // what a DRQN that learned nothing would do, on the same paired scenarios and noise.
-#include "builtin.h"
-#include "cambench/core/random.h"
-#include "cambench/core/seed_purposes.h"
-#include "discrete_actions.h"
+#include "builtin_entries.h"
+#include "cambench/base/random.h"
+#include "cambench/env/discrete_actions.h"
+#include "cambench/env/seed_purposes.h"
 
 namespace cambench {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "builtin.h"
-#include "cambench/core/frames.h"
+#include "builtin_entries.h"
+#include "cambench/astro/frames.h"
 #include "planning.h"
 
 namespace cambench {

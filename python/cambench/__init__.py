@@ -15,11 +15,15 @@ from ._native import (
     CdmError,
     EpisodeInfo,
     Observation,
+    PluginError,
     PredictedConjunction,
     PropagationError,
     Registry,
     Scenario,
+    ScenarioError,
+    Sgp4Error,
     SpaceNavigatorError,
+    TleError,
     UsageError,
     build_info,
     environment_keys,
@@ -39,8 +43,9 @@ from .run import run
 __version__ = build_info()["version"]
 
 __all__ = [
-    "Bank", "BankError", "CamEnv", "CdmError", "EpisodeInfo", "Observation", "PredictedConjunction",
-    "PropagationError", "Registry", "Scenario", "SpaceNavigatorError", "UsageError", "VectorEnv",
+    "Bank", "BankError", "CamEnv", "CdmError", "EpisodeInfo", "Observation", "PluginError",
+    "PredictedConjunction", "PropagationError", "Registry", "Scenario", "ScenarioError", "Sgp4Error",
+    "SpaceNavigatorError", "TleError", "UsageError", "VectorEnv",
     "build_info", "check_policy", "environment_keys", "environment_options", "episode_seeds", "generate",
     "import_cdm", "import_space_navigator", "load_bank", "parse_bank", "policies", "presets", "run",
 ]

@@ -60,9 +60,7 @@ py::dict object_dict(const ScenarioObject& o) {
   return d;
 }
 
-}  // namespace
-
-void bind_banks(py::module_& m) {
+void bind_scenario(py::module_& m) {
   py::class_<Scenario>(m, "Scenario", "One conjunction episode's objects, window and dynamics (read-only).")
       .def_readonly("id", &Scenario::id)
       .def_readonly("epoch_mjd2000", &Scenario::epoch_mjd2000)
@@ -89,7 +87,9 @@ void bind_banks(py::module_& m) {
         return "<cambench.Scenario '" + s.id + "': " + std::to_string(s.objects.size() - 1) + " debris, " +
                std::to_string(s.duration_s) + " s>";
       });
+}
 
+void bind_bank(py::module_& m) {
   py::class_<Bank>(m, "Bank", "An ordered bank of scenarios with unique ids (read-only).")
       .def(py::init([](std::vector<Scenario> scenarios) {
              for (const Scenario& s : scenarios) validate(s);
@@ -132,7 +132,10 @@ void bind_banks(py::module_& m) {
       .def("__repr__", [](const Bank& b) {
         return "<cambench.Bank " + b.name + ": " + std::to_string(b.scenarios->size()) + " scenarios>";
       });
+}
 
+// load_bank, parse_bank and generate.
+void bind_bank_sources(py::module_& m) {
   m.def(
       "load_bank",
       [](const py::handle& path) {
@@ -173,6 +176,9 @@ void bind_banks(py::module_& m) {
       py::arg("count"), py::arg("seed"), py::kw_only(), py::arg("threads") = 1,
       "the bank `cambench generate --count COUNT --seed SEED --param key=value` writes, from the generator's "
       "parameters as keywords (n_debris=5, randomised=1, ...)");
+}
+
+void bind_importers(py::module_& m) {
   m.def(
       "import_space_navigator",
       [](const py::handle& paths) {
@@ -187,13 +193,11 @@ void bind_banks(py::module_& m) {
       [](const py::handle& paths, double lead_days, const std::string& force_model,
          std::optional<double> hbr_m, double fuel_mps) {
         CdmImportOptions o;
-        if (!(lead_days > 0.0 && lead_days <= 30.0)) throw py::value_error("lead_days must be in (0, 30]");
-        if (hbr_m && !(*hbr_m > 0.0 && *hbr_m <= 1e4)) throw py::value_error("hbr_m must be in (0, 10000]");
-        if (!(fuel_mps >= 0.0 && fuel_mps <= 1e4)) throw py::value_error("fuel_mps must be in [0, 10000]");
         o.lead_days = lead_days;
         o.force_model = force_model;
         o.hbr_m = hbr_m;
         o.fuel_mps = fuel_mps;
+        if (std::string why; !o.IsValid(&why)) throw py::value_error(why);
         std::vector<Scenario> s;
         for (const std::string& p : paths_from(paths)) {
           const Cdm cdm = read_cdm_file(p);
@@ -209,6 +213,15 @@ void bind_banks(py::module_& m) {
       py::arg("paths"), py::kw_only(), py::arg("lead_days") = 1.0, py::arg("force_model") = "j2",
       py::arg("hbr_m") = py::none(), py::arg("fuel_mps") = 10.0,
       "a bank of CCSDS CDMs, OBJECT1 protected (as `cambench import --cdm`)");
+}
+
+}  // namespace
+
+void bind_banks(py::module_& m) {
+  bind_scenario(m);
+  bind_bank(m);
+  bind_bank_sources(m);
+  bind_importers(m);
 }
 
 }  // namespace cambench::python

@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "cambench/core/environment.h"
-#include "cambench/core/scenario.h"
+#include "cambench/env/environment.h"
+#include "cambench/env/scenario.h"
 
 namespace cambench::python {
 

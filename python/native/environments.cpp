@@ -7,13 +7,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "bindings.h"
-#include "cambench/core/random.h"
+#include "cambench/base/parallel.h"
+#include "cambench/base/random.h"
+#include "cambench/env/seed_purposes.h"
 #include "cambench/policies/episode.h"
 #include "cambench/policies/policy.h"
 
@@ -136,87 +134,6 @@ py::dict step_info(const Episode& e) {
   return d;
 }
 
-// Runs work(k) for k in [0, count) on the calling thread and threads - 1 workers kept between calls
-// (starting threads for every step would cost more than a short step). Items are claimed in any
-// order; each writes only its own slot, so results do not depend on the thread count.
-class StepPool {
- public:
-  explicit StepPool(int threads) {
-    for (int k = 1; k < threads; ++k) workers_.emplace_back([this] { serve(); });
-  }
-  ~StepPool() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    for (std::thread& t : workers_) t.join();
-  }
-  StepPool(const StepPool&) = delete;
-  StepPool& operator=(const StepPool&) = delete;
-
-  void run(std::size_t count, const std::function<void(std::size_t)>& work) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      work_ = &work;
-      count_ = count;
-      next_ = 0;
-      error_ = nullptr;
-      busy_ = static_cast<int>(workers_.size());
-      ++generation_;
-    }
-    wake_.notify_all();
-    claim();
-    std::unique_lock<std::mutex> lock(mutex_);
-    finished_.wait(lock, [this] { return busy_ == 0; });
-    work_ = nullptr;
-    if (error_) std::rethrow_exception(error_);
-  }
-
- private:
-  void claim() {
-    for (std::size_t k; (k = next_.fetch_add(1)) < count_;) {
-      try {
-        (*work_)(k);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (!error_) error_ = std::current_exception();
-      }
-    }
-  }
-  void serve() {
-    std::uint64_t seen = 0;
-    for (;;) {
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-        if (stop_) return;
-        seen = generation_;
-      }
-      claim();
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        --busy_;
-      }
-      finished_.notify_one();
-    }
-  }
-
-  std::vector<std::thread> workers_;
-  std::mutex mutex_;
-  std::condition_variable wake_, finished_;
-  const std::function<void(std::size_t)>* work_ = nullptr;
-  std::size_t count_ = 0;
-  std::atomic<std::size_t> next_{0};
-  int busy_ = 0;
-  std::uint64_t generation_ = 0;
-  bool stop_ = false;
-  std::exception_ptr error_;
-};
-
-// The seed purposes of a vector environment's streams (scenario and noise draws of sub-environment i).
-constexpr std::uint64_t kVectorEnvStream = 0x7665637465726e76ULL;
-
 class VectorEpisodes {
  public:
   VectorEpisodes(Bank bank, const EnvironmentOptions& options, int n, int threads, bool index_actions)
@@ -233,7 +150,8 @@ class VectorEpisodes {
 
   py::tuple reset(std::uint64_t seed) {
     const Exclusive exclusive(busy_);
-    for (std::size_t k = 0; k < size(); ++k) streams_[k] = Random(derive_seed(seed, k, kVectorEnvStream));
+    for (std::size_t k = 0; k < size(); ++k)
+      streams_[k] = Random(derive_seed(seed, k, seed_purpose::kVectorEnvStream));
     {
       py::gil_scoped_release unlocked;
       pool_.run(size(), [&](std::size_t k) { start(k); });
@@ -374,7 +292,7 @@ class VectorEpisodes {
   std::vector<char> pending_reset_;
   bool started_ = false;
   std::atomic<bool> busy_{false};
-  StepPool pool_;
+  WorkerPool pool_;
 };
 
 }  // namespace
@@ -452,7 +370,9 @@ void bind_observations(py::module_& m) {
       });
 }
 
-void bind_environments(py::module_& m) {
+namespace {
+
+void bind_env(py::module_& m) {
   py::class_<Episode>(m, "_Env", "One environment (cambench.CamEnv wraps it)")
       .def(py::init([](Bank bank, const std::string& preset, const py::dict& env) {
              return std::make_unique<Episode>(std::move(bank), environment_from(preset, env));
@@ -517,7 +437,9 @@ void bind_environments(py::module_& m) {
         if (!e.started() || !e.done()) throw py::value_error("outcome() before the episode ended");
         return outcome_dict(e.environment().outcome());
       });
+}
 
+void bind_vector_env(py::module_& m) {
   py::class_<VectorEpisodes>(m, "_VectorEnv", "n environments stepped on C++ threads (cambench.VectorEnv)")
       .def(py::init([](Bank bank, const std::string& preset, const py::dict& env, int n, int threads,
                        bool index_actions) {
@@ -532,6 +454,13 @@ void bind_environments(py::module_& m) {
       .def("__len__", &VectorEpisodes::size)
       .def("reset", &VectorEpisodes::reset, py::arg("seed"))
       .def("step", &VectorEpisodes::step, py::arg("actions"));
+}
+
+}  // namespace
+
+void bind_environments(py::module_& m) {
+  bind_env(m);
+  bind_vector_env(m);
 }
 
 }  // namespace cambench::python

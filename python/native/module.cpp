@@ -5,16 +5,18 @@
 #include <cmath>
 
 #include "bindings.h"
-#include "cambench/core/frames.h"
-#include "cambench/core/propagator.h"
+#include "cambench/astro/frames.h"
+#include "cambench/astro/propagator.h"
+#include "cambench/astro/sgp4.h"
+#include "cambench/astro/tle.h"
+#include "cambench/cli/main.h"
 #include "cambench/policies/episode.h"
+#include "cambench/policies/plugin.h"
 #include "cambench/runner/common.h"
 #include "cambench/runner/runner.h"
 #include "cambench/scenarios/cdm.h"
 #include "cambench/scenarios/scenario.h"
 #include "cambench/scenarios/space_navigator.h"
-#include "cli_common.h"
-#include "cli_main.h"
 
 namespace cambench::python {
 
@@ -177,26 +179,23 @@ py::dict run_benchmark_from_python(RunOptions options) {
   return d;
 }
 
-}  // namespace
-
-}  // namespace cambench::python
-
-PYBIND11_MODULE(_native, m) {
-  using namespace cambench;
-  using namespace cambench::python;
-  m.doc() = "cambench's C++ library (the environment, banks, policies and runner) for Python";
-
+// Every kind of error the library raises and the Python exception it becomes, in one table: what
+// was given is wrong (a file, a scenario, a plug-in, an argument): ValueError; a computation failed:
+// RuntimeError.
+void register_errors(py::module_& m) {
   py::register_exception<BankError>(m, "BankError", PyExc_ValueError);
   py::register_exception<CdmError>(m, "CdmError", PyExc_ValueError);
   py::register_exception<SpaceNavigatorError>(m, "SpaceNavigatorError", PyExc_ValueError);
-  py::register_exception<PropagationError>(m, "PropagationError", PyExc_RuntimeError);
+  py::register_exception<TleError>(m, "TleError", PyExc_ValueError);
+  py::register_exception<InvalidScenario>(m, "ScenarioError", PyExc_ValueError);
+  py::register_exception<PluginError>(m, "PluginError", PyExc_ValueError);
   py::register_exception<UsageError>(m, "UsageError", PyExc_ValueError);
+  py::register_exception<PropagationError>(m, "PropagationError", PyExc_RuntimeError);
+  py::register_exception<Sgp4Error>(m, "Sgp4Error", PyExc_RuntimeError);
+}
 
-  bind_banks(m);
-  bind_observations(m);
-  bind_environments(m);
-  bind_policies(m);
-
+// Frames, presets, environment keys and episode seeds.
+void bind_environment_helpers(py::module_& m) {
   m.def(
       "rtn_to_inertial",
       [](const py::array_t<double, py::array::forcecast>& v,
@@ -227,6 +226,10 @@ PYBIND11_MODULE(_native, m) {
       py::arg("scenario_id"), py::arg("seed"),
       "(noise seed, policy seed) of a benchmark's episode (scenario, seed): the same noise `cambench run "
       "--seeds` shows");
+}
+
+// The build, cambench.run's runner and the command line.
+void bind_runs(py::module_& m) {
   m.def(
       "build_info",
       [] {
@@ -279,4 +282,22 @@ PYBIND11_MODULE(_native, m) {
         return cli::main_with_args(static_cast<int>(args.size()), argv.data());
       },
       py::arg("argv"), "the cambench command line in this process (python3 -m cambench ...)");
+}
+
+}  // namespace
+
+}  // namespace cambench::python
+
+PYBIND11_MODULE(_native, m) {
+  using namespace cambench;
+  using namespace cambench::python;
+  m.doc() = "cambench's C++ library (the environment, banks, policies and runner) for Python";
+
+  register_errors(m);
+  bind_banks(m);
+  bind_observations(m);
+  bind_environments(m);
+  bind_policies(m);
+  bind_environment_helpers(m);
+  bind_runs(m);
 }

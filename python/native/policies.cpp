@@ -4,47 +4,34 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <optional>
+
 #include "bindings.h"
-#include "cambench/core/random.h"
-#include "cambench/core/spec_string.h"
+#include "cambench/base/random.h"
+#include "cambench/base/spec_string.h"
+#include "cambench/cli/main.h"
+#include "cambench/policies/builtins.h"
 #include "cambench/policies/conformance.h"
 #include "cambench/policies/plugin.h"
 #include "cambench/policies/registry.h"
-#include "cli_main.h"
 
 namespace cambench::python {
 
 namespace {
 
-// What a Python policy is told before its first decision: a copy (nothing in it points into the
-// environment, so a policy may keep it).
-struct PythonEpisodeInfo {
-  std::string scenario_id;
-  double duration_s = 0.0;
-  int n_debris = 0;
-  double fuel_budget_mps = 0.0;
-  std::uint64_t seed = 0;
-  int feature_count = 0;
-  double base_step_s = 0.0;
-  std::string dv_frame;
-  std::string preset;
-};
-
-PythonEpisodeInfo copy_of(const EpisodeInfo& info) {
-  PythonEpisodeInfo p;
-  p.scenario_id = info.scenario_id;
-  p.duration_s = info.duration_s;
-  p.n_debris = info.n_debris;
-  p.fuel_budget_mps = info.fuel_budget_mps;
-  p.seed = info.seed;
-  p.feature_count = info.feature_count;
-  if (info.environment) {
-    p.base_step_s = info.environment->base_step_s;
-    p.dv_frame = info.environment->dv_frame == EnvironmentOptions::DvFrame::kRtn ? "rtn" : "inertial";
-    p.preset = info.environment->preset;
+// What a Python policy is told before its first decision: the C++ EpisodeInfo with a copy of the
+// environment's options in place of the pointers into the environment, so that a policy may keep it.
+struct PythonEpisodeInfo : EpisodeInfo {
+  explicit PythonEpisodeInfo(const EpisodeInfo& info) : EpisodeInfo(info) {
+    if (info.environment) options = *info.environment;
+    environment = options ? &*options : nullptr;
+    predictor = nullptr;
   }
-  return p;
-}
+  PythonEpisodeInfo(const PythonEpisodeInfo& other)
+      : PythonEpisodeInfo(static_cast<const EpisodeInfo&>(other)) {}
+  PythonEpisodeInfo& operator=(const PythonEpisodeInfo&) = delete;
+  std::optional<EnvironmentOptions> options;
+};
 
 // What a Python error says, for a row's message or a C++ exception.
 std::string describe_python_error(const std::string& policy, py::error_already_set& e) {
@@ -92,7 +79,7 @@ class PythonPolicy final : public Policy {
   void reset(const EpisodeInfo& info) override {
     py::gil_scoped_acquire locked;
     try {
-      policy_.attr("reset")(copy_of(info));
+      policy_.attr("reset")(PythonEpisodeInfo(info));
     } catch (py::error_already_set& e) {
       throw std::runtime_error(describe_python_error(name_, e));
     }
@@ -129,36 +116,81 @@ py::object& cli_registry() {
   return *r;
 }
 
-}  // namespace
+// Registers a Python policy class: its factory called with the spec's parameters as keywords.
+void add_python_policy(
+    PolicyRegistry& r, const std::string& name, const std::string& doc,
+    const std::vector<std::tuple<std::string, std::string, std::string, std::string>>& parameters,
+    py::object factory, const std::string& details) {
+  PolicyInfo info;
+  info.name = name;
+  info.doc = doc;
+  for (const auto& [pname, type, default_value, pdoc] : parameters)
+    info.parameters.push_back({pname, parameter_type(type), default_value, pdoc});
+  // Released with the registry, which Python owns (so under the GIL).
+  auto shared_factory = std::make_shared<py::object>(std::move(factory));
+  const std::vector<PolicyParameter> params = info.parameters;
+  info.make = [shared_factory, params, name](const PolicyConfig& c) -> std::unique_ptr<Policy> {
+    py::gil_scoped_acquire locked;
+    py::dict kwargs;
+    for (const PolicyParameter& p : params) {
+      const py::str key(p.name);
+      switch (p.type) {
+        case PolicyParameter::Type::kNumber:
+          kwargs[key] = c.number(p.name);
+          break;
+        case PolicyParameter::Type::kInteger:
+          kwargs[key] = c.integer(p.name);
+          break;
+        case PolicyParameter::Type::kString:
+          kwargs[key] = c.string(p.name);
+          break;
+        case PolicyParameter::Type::kFile:
+          kwargs[key] = c.file(p.name);
+          break;
+      }
+    }
+    try {
+      return std::make_unique<PythonPolicy>((*shared_factory)(**kwargs), name);
+    } catch (py::error_already_set& e) {
+      throw std::invalid_argument(describe_python_error(name, e));
+    }
+  };
+  if (!details.empty()) info.describe = [details](const PolicyConfig&) { return details; };
+  r.add(std::move(info));
+}
 
-void bind_policies(py::module_& m) {
+void bind_episode_info(py::module_& m) {
   py::class_<PythonEpisodeInfo>(m, "EpisodeInfo", "What a policy is told before its first decision")
-      .def_readonly("scenario_id", &PythonEpisodeInfo::scenario_id)
-      .def_readonly("duration_s", &PythonEpisodeInfo::duration_s)
-      .def_readonly("n_debris", &PythonEpisodeInfo::n_debris)
-      .def_readonly("fuel_budget_mps", &PythonEpisodeInfo::fuel_budget_mps)
-      .def_readonly("seed", &PythonEpisodeInfo::seed, "the policy's own random stream for this episode")
-      .def_readonly("feature_count", &PythonEpisodeInfo::feature_count)
-      .def_readonly("base_step_s", &PythonEpisodeInfo::base_step_s)
-      .def_readonly("dv_frame", &PythonEpisodeInfo::dv_frame, "rtn or inertial: the frame of an action's dv")
-      .def_readonly("preset", &PythonEpisodeInfo::preset)
+      .def_readonly("scenario_id", &EpisodeInfo::scenario_id)
+      .def_readonly("duration_s", &EpisodeInfo::duration_s)
+      .def_readonly("n_debris", &EpisodeInfo::n_debris)
+      .def_readonly("fuel_budget_mps", &EpisodeInfo::fuel_budget_mps)
+      .def_readonly("seed", &EpisodeInfo::seed, "the policy's own random stream for this episode")
+      .def_readonly("feature_count", &EpisodeInfo::feature_count)
+      .def_property_readonly(
+          "base_step_s", [](const PythonEpisodeInfo& i) { return i.options ? i.options->base_step_s : 0.0; })
+      .def_property_readonly(
+          "dv_frame",
+          [](const PythonEpisodeInfo& i) -> std::string {
+            if (!i.options) return "";
+            return i.options->dv_frame == EnvironmentOptions::DvFrame::kRtn ? "rtn" : "inertial";
+          },
+          "rtn or inertial: the frame of an action's dv")
+      .def_property_readonly(
+          "preset", [](const PythonEpisodeInfo& i) { return i.options ? i.options->preset : std::string(); })
       .def("__repr__",
            [](const PythonEpisodeInfo& i) { return "<cambench.EpisodeInfo '" + i.scenario_id + "'>"; });
+}
 
+void bind_registry(py::module_& m) {
   py::class_<PolicyRegistry>(m, "Registry", "Policies by name: the built-in ones and those added here")
-      .def(py::init([] { return PolicyRegistry(PolicyRegistry::global()); }))
+      .def(py::init([] { return PolicyRegistry(global_policy_registry()); }))
       .def("names", &PolicyRegistry::names)
       .def("__contains__",
            [](const PolicyRegistry& r, const std::string& name) { return r.find(name) != nullptr; })
       .def(
           "load_plugin",
-          [](PolicyRegistry& r, const std::string& path) {
-            try {
-              load_plugin(path, r);
-            } catch (const PluginError& e) {
-              throw py::value_error(e.what());
-            }
-          },
+          [](PolicyRegistry& r, const std::string& path) { load_plugin(path, r); },
           py::arg("path"))
       .def(
           "canonical",
@@ -167,50 +199,12 @@ void bind_policies(py::module_& m) {
           },
           py::arg("spec"),
           "the spec as the runner writes it; ValueError listing the valid names or parameters")
-      .def(
-          "_add_python",
-          [](PolicyRegistry& r, const std::string& name, const std::string& doc,
-             const std::vector<std::tuple<std::string, std::string, std::string, std::string>>& parameters,
-             py::object factory, const std::string& details) {
-            PolicyInfo info;
-            info.name = name;
-            info.doc = doc;
-            for (const auto& [pname, type, default_value, pdoc] : parameters)
-              info.parameters.push_back({pname, parameter_type(type), default_value, pdoc});
-            // Released with the registry, which Python owns (so under the GIL).
-            auto shared_factory = std::make_shared<py::object>(std::move(factory));
-            const std::vector<PolicyParameter> params = info.parameters;
-            info.make = [shared_factory, params, name](const PolicyConfig& c) -> std::unique_ptr<Policy> {
-              py::gil_scoped_acquire locked;
-              py::dict kwargs;
-              for (const PolicyParameter& p : params) {
-                const py::str key(p.name);
-                switch (p.type) {
-                  case PolicyParameter::Type::kNumber:
-                    kwargs[key] = c.number(p.name);
-                    break;
-                  case PolicyParameter::Type::kInteger:
-                    kwargs[key] = c.integer(p.name);
-                    break;
-                  case PolicyParameter::Type::kString:
-                    kwargs[key] = c.string(p.name);
-                    break;
-                  case PolicyParameter::Type::kFile:
-                    kwargs[key] = c.file(p.name);
-                    break;
-                }
-              }
-              try {
-                return std::make_unique<PythonPolicy>((*shared_factory)(**kwargs), name);
-              } catch (py::error_already_set& e) {
-                throw std::invalid_argument(describe_python_error(name, e));
-              }
-            };
-            if (!details.empty()) info.describe = [details](const PolicyConfig&) { return details; };
-            r.add(std::move(info));
-          },
-          py::arg("name"), py::arg("doc"), py::arg("parameters"), py::arg("factory"), py::arg("details"));
+      .def("_add_python", &add_python_policy, py::arg("name"), py::arg("doc"), py::arg("parameters"),
+           py::arg("factory"), py::arg("details"));
+}
 
+// The conformance checks, spec strings, hashes and the command line's loader of Python policies.
+void bind_policy_functions(py::module_& m) {
   m.def(
       "_check_policy",
       [](const PolicyRegistry& r, const std::string& spec) {
@@ -263,6 +257,14 @@ void bind_policies(py::module_& m) {
         });
       },
       py::arg("load"));
+}
+
+}  // namespace
+
+void bind_policies(py::module_& m) {
+  bind_episode_info(m);
+  bind_registry(m);
+  bind_policy_functions(m);
 }
 
 }  // namespace cambench::python

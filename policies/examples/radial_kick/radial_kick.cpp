@@ -3,7 +3,7 @@
 // encounter plane while barely changing its semi-major axis.
 #include <memory>
 
-#include "cambench/core/frames.h"
+#include "cambench/astro/frames.h"
 #include "cambench/policies/plugin.h"
 
 namespace {

@@ -9,9 +9,9 @@
 #include <span>
 #include <vector>
 
-#include "cambench/core/conjunction_prediction.h"
-#include "cambench/core/environment.h"
-#include "cambench/core/reward.h"
+#include "cambench/conjunction/conjunction_prediction.h"
+#include "cambench/env/environment.h"
+#include "cambench/env/reward.h"
 #include "cambench/policies/final_pc_risk.h"
 #include "cambench/policies/policy.h"
 

@@ -10,8 +10,8 @@
 
 #include <vector>
 
-#include "cambench/core/conjunction_prediction.h"
-#include "cambench/core/environment.h"
+#include "cambench/conjunction/conjunction_prediction.h"
+#include "cambench/env/environment.h"
 
 namespace cambench {
 

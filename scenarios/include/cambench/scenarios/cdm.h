@@ -12,15 +12,16 @@
 #include <string_view>
 #include <vector>
 
-#include "cambench/core/collision_probability.h"
-#include "cambench/core/types.h"
+#include "cambench/base/error.h"
+#include "cambench/base/types.h"
+#include "cambench/conjunction/collision_probability.h"
 
 namespace cambench {
 
 // "FILE:LINE: KEY: what is wrong".
-class CdmError : public std::runtime_error {
+class CdmError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 struct CdmObject {

@@ -1,7 +1,7 @@
 // Scenarios from other sources' files.
 #pragma once
 
-#include "cambench/core/screening.h"
+#include "cambench/astro/screening.h"
 #include "cambench/scenarios/cdm.h"
 #include "cambench/scenarios/scenario.h"
 #include "cambench/scenarios/space_navigator.h"
@@ -16,16 +16,21 @@ namespace cambench {
 Scenario scenario_from_space_navigator(const SpaceNavigatorFile& file);
 
 struct CdmImportOptions {
-  double lead_days = 1.0;          // the TCA falls this long after the scenario's epoch
+  double lead_days = 1.0;          // the TCA falls this long after the scenario's epoch, (0, 30] days
   std::string force_model = "j2";  // used to carry both objects back from the TCA
-  std::optional<double> hbr_m;     // overrides the CDM's hard-body radius
-  double fuel_mps = 10.0;          // the protected object's budget
+  std::optional<double> hbr_m;     // overrides the CDM's hard-body radius, (0, 1e4) m
+  double fuel_mps = 10.0;          // the protected object's budget, [0, 1e4] m/s
+
+  // False, with the field and what is wrong in *error, for values outside those ranges or a force
+  // model that does not parse.
+  bool IsValid(std::string* error) const;
 };
 
 // A CDM: OBJECT1 is the protected object, OBJECT2 the debris; both are propagated back from the TCA
 // to the epoch, the window is [0, 2 lead] (the TCA in its middle), the covariances are kept as the
 // CDM gives them, holding at the TCA (covariance_epoch_s = lead), and the HBR is recorded, each
-// object's radius being half of it. Throws CdmError when the CDM has no HBR and none is given.
+// object's radius being half of it. Throws CdmError when the CDM has no HBR and none is given,
+// std::invalid_argument for invalid options.
 Scenario scenario_from_cdm(const Cdm& cdm, const CdmImportOptions& options = {});
 
 struct TleImportOptions {
@@ -38,9 +43,12 @@ struct TleImportOptions {
   // the protected object is integrated from its SGP4 state at the start; the encounters are then what
   // these mixed dynamics give (the protected object drifts from its SGP4 path by about 1 km a day).
   std::string debris_motion = "force-model";
+
+  // As CdmImportOptions::IsValid, and debris_motion one of the two.
+  bool IsValid(std::string* error) const;
 };
 
-// The scenarios of a screening (cambench/core/screening.h), one per conjunction: its window is
+// The scenarios of a screening (cambench/astro/screening.h), one per conjunction: its window is
 // [TCA - lead, TCA + lead] and it holds the protected object and every screened debris with a TCA
 // inside the window (a debris twice in a window: for the TCA nearest the middle). The protected object
 // starts at its SGP4 state at the window's start, in TEME of that time (quasi-inertial over days);

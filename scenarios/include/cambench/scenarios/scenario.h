@@ -1,4 +1,4 @@
-// The bank: one scenario (cambench/core/scenario.h) per JSON line (design §11, schema
+// The bank: one scenario (cambench/env/scenario.h) per JSON line (design §11, schema
 // cambench.scenario/1).
 #pragma once
 
@@ -10,14 +10,15 @@
 #include <utility>
 #include <vector>
 
-#include "cambench/core/scenario.h"
+#include "cambench/base/error.h"
+#include "cambench/env/scenario.h"
 
 namespace cambench {
 
 // "FILE:LINE: FIELD: what is wrong".
-class BankError : public std::runtime_error {
+class BankError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 inline constexpr std::string_view kScenarioSchema = "cambench.scenario/1";

@@ -8,13 +8,14 @@
 #include <string_view>
 #include <vector>
 
-#include "cambench/core/kepler.h"
+#include "cambench/base/error.h"
+#include "cambench/astro/kepler.h"
 
 namespace cambench {
 
-class SpaceNavigatorError : public std::runtime_error {
+class SpaceNavigatorError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 struct SpaceNavigatorObject {

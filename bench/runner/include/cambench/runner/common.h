@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "cambench/core/environment.h"
+#include "cambench/env/environment.h"
 
 namespace cambench {
 
@@ -47,6 +47,9 @@ void apply_overrides(const std::vector<std::pair<std::string, std::string>>& ove
   if (!options->IsValid(&why)) throw UsageError(option + ": " + why);
 }
 
+// The most threads a job runs on.
+inline constexpr int kMaxJobThreads = 256;
+
 // What a command that plays episodes (run, train) is told besides its own work.
 struct JobOptions {
   std::string preset = "paper";
@@ -59,6 +62,9 @@ struct JobOptions {
   bool progress = true;  // on stderr
   std::string command_line;
   BuildInfo build;
+
+  // threads in 1..kMaxJobThreads; the error names the command-line option.
+  bool IsValid(std::string* error) const;
 
   // A path as the job reads it: relative ones are in base_dir.
   std::filesystem::path path(const std::string& given) const {

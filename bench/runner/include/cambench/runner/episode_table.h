@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "cambench/core/reward.h"
+#include "cambench/env/reward.h"
 
 namespace cambench {
 

@@ -26,6 +26,8 @@ struct ReproduceOptions {
   std::string analysis_dir;  // the scripts' folder (the source tree's analysis/)
   std::string command_line;
   BuildInfo build;
+
+  bool IsValid(std::string* error) const;  // an output folder, threads in 1..kMaxJobThreads
 };
 
 // The sizes of a reproduction.

@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "cambench/core/environment.h"
-#include "cambench/core/scenario.h"
+#include "cambench/env/environment.h"
+#include "cambench/env/scenario.h"
 #include "cambench/policies/episode.h"
 #include "cambench/policies/registry.h"
 #include "cambench/runner/common.h"
@@ -44,6 +44,10 @@ struct RunOptions : JobOptions {
   // stay, and the same run resumes after them) and run_benchmark throws RunInterrupted. Python's
   // cambench.run checks for Ctrl-C here.
   std::function<bool()> keep_going;
+
+  // What can be checked before reading anything: policies given, seeds in order, an output folder,
+  // the shard in range, the job's and the bootstrap's options. The error names the option.
+  bool IsValid(std::string* error) const;
 };
 
 // Thrown by run_benchmark when RunOptions::keep_going said stop.
@@ -77,6 +81,7 @@ RunReport run_benchmark(const RunOptions& options);
 struct MergeOptions : JobOptions {
   std::vector<std::string> shard_dirs;
   std::string out_dir;
+  bool IsValid(std::string* error) const;  // shards and an output folder given
 };
 RunReport merge_runs(const MergeOptions& options);
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace cambench {
@@ -41,9 +42,10 @@ double probability_of_improvement(std::span<const double> a, std::span<const dou
 // bootstrap, gives a zero-width interval with one seed per scenario; resampling at both levels
 // overstates the variance, by 1.75x for 4 independent seeds per scenario.)
 struct BootstrapOptions {
-  int resamples = 2000;
+  int resamples = 2000;           // 1..1e6
   std::uint64_t seed = 20231002;  // fixed: the CIs of a result table do not move between runs
-  double level = 0.95;
+  double level = 0.95;            // in (0, 1)
+  bool IsValid(std::string* error) const;
 };
 struct Pick {
   int group;

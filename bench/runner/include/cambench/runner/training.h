@@ -32,6 +32,10 @@ struct TrainOptions : JobOptions {
   std::string eval_bank_path;
   int eval_every = 0;
   std::uint64_t eval_seed = 0;
+
+  // What can be checked before reading anything: episodes, seeds, a model path, evaluation given
+  // whole, the job's options. The error names the option.
+  bool IsValid(std::string* error) const;
 };
 
 struct SweepPoint {

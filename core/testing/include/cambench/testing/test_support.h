@@ -5,8 +5,8 @@
 #include <random>
 #include <string>
 
-#include "cambench/core/kepler.h"
-#include "cambench/core/types.h"
+#include "cambench/astro/kepler.h"
+#include "cambench/base/types.h"
 
 namespace cambench::testing {
 

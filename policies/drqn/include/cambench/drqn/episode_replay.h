@@ -4,7 +4,7 @@
 #include <deque>
 #include <vector>
 
-#include "cambench/core/random.h"
+#include "cambench/base/random.h"
 #include "cambench/drqn/td_learning.h"
 
 namespace cambench::drqn {

@@ -4,8 +4,11 @@
 #pragma once
 
 #include <limits>
+#include <memory>
+#include <string>
 #include <vector>
 
+#include "cambench/base/parallel.h"
 #include "cambench/drqn/lstm_q_network.h"
 
 namespace cambench::drqn {
@@ -41,6 +44,10 @@ struct TdOptions {
   bool value_rescale = false;
   // The next state's value is at most this (unrescaled units; +inf: no bound).
   double q_max = std::numeric_limits<double>::infinity();
+
+  // gamma in [0, 1], huber_delta positive and finite, q_max not NaN, actions distinct non-negative
+  // indices in increasing order.
+  bool IsValid(std::string* error) const;
 };
 
 // h(x) = sign(x) (sqrt(|x| + 1) - 1) + eps x with eps = 1e-3, and its inverse.
@@ -85,6 +92,9 @@ struct SlicedTdWorkspace {
     TdResult result;
   };
   std::vector<Part> parts;
+  // The threads of the learning steps, kept from one step to the next (made on first use with more
+  // than one thread; shared by copies of the workspace, which must not step at the same time).
+  std::shared_ptr<WorkerPool> pool;
 };
 
 // td_loss_and_gradient with the batch's sequences cut into `slices` consecutive groups (sizes

@@ -1,0 +1,302 @@
+#include "cambench/astro/screening.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "cambench/base/parallel.h"
+
+namespace cambench {
+namespace {
+
+constexpr double kMuWgs72 = 398600.8e9;  // m^3/s^2, SGP4's
+constexpr double kMaxWindowS = 30.0 * 86400.0;
+
+// One object over the window: where SGP4 puts it relative to its own epoch.
+struct Track {
+  Sgp4 sgp4;
+  double start_min;  // the window's start in minutes from the set's epoch
+
+  Sgp4State at(double t_s, long* evaluations) const {
+    ++*evaluations;
+    return sgp4.evaluate_minutes(start_min + t_s / 60.0);
+  }
+};
+
+// The radii an object can reach in the window and a bound on its speed.
+struct Shell {
+  double r_low_m = 0.0, r_high_m = 0.0, speed_bound_mps = 0.0;
+};
+
+// From the osculating orbits at the window's start, middle and end: their perigee and apogee radii
+// (SGP4's short-period terms move the radius by about 10 km in LEO, drag lowers it over the window;
+// the filter's margin covers the first, the three samples the second) and perigee speeds.
+std::optional<Shell> shell_over_window(const Track& track, double duration_s, long* evaluations, int* error,
+                                       double* failed_at_s) {
+  Shell shell{std::numeric_limits<double>::infinity(), 0.0, 0.0};
+  for (const double t : {0.0, 0.5 * duration_s, duration_s}) {
+    const Sgp4State s = track.at(t, evaluations);
+    if (!s.ok()) {
+      *error = s.error_code;
+      *failed_at_s = t;
+      return std::nullopt;
+    }
+    const double r = s.teme.position_m.norm();
+    const double v = s.teme.velocity_mps.norm();
+    const double energy = 0.5 * v * v - kMuWgs72 / r;
+    const double h = s.teme.position_m.cross(s.teme.velocity_mps).norm();
+    const double e = std::sqrt(std::max(0.0, 1.0 + 2.0 * energy * h * h / (kMuWgs72 * kMuWgs72)));
+    const double perigee = h * h / (kMuWgs72 * (1.0 + e));
+    const double apogee = energy < 0.0 && e < 1.0 ? -kMuWgs72 / (2.0 * energy) * (1.0 + e)
+                                                  : std::numeric_limits<double>::infinity();
+    shell.r_low_m = std::min({shell.r_low_m, perigee, r});
+    shell.r_high_m = std::max({shell.r_high_m, apogee, r});
+    // Vis-viva at perigee: the orbit's highest speed.
+    shell.speed_bound_mps = std::max(shell.speed_bound_mps, std::sqrt(2.0 * (energy + kMuWgs72 / perigee)));
+  }
+  // SGP4's periodic terms change the speed by parts in a thousand: a 2 % margin and 50 m/s.
+  shell.speed_bound_mps = 1.02 * shell.speed_bound_mps + 50.0;
+  return shell;
+}
+
+struct PairSample {
+  Sgp4State primary, secondary;
+  Vec3 dr = Vec3::Zero(), dv = Vec3::Zero();
+  double distance_m = 0.0, g = 0.0;  // g = dr.dv, the closest-approach switching function
+};
+
+class PairWalk {
+ public:
+  PairWalk(const Track& primary, const Track& secondary, double vmax, const ScreeningOptions& options)
+      : primary_(primary), secondary_(secondary), vmax_(vmax), options_(options) {}
+
+  long evaluations = 0;
+  bool came_close = false;
+  int error = 0;
+
+  // The closest approaches within the threshold, in time order; stops at an SGP4 failure (error set).
+  std::vector<ScreenedConjunction> run() {
+    std::vector<ScreenedConjunction> found;
+    const double end_s = options_.duration_s;
+    const double h = options_.fine_step_s;
+    const double threshold = options_.threshold_m;
+    double t = 0.0;
+    std::optional<PairSample> now = sample(t);
+    if (!now) return found;
+    bool previous_close = false;
+    double previous_t = 0.0, previous_g = 0.0;
+    for (;;) {
+      const bool close = now->distance_m - threshold <= vmax_ * h;
+      came_close = came_close || close;
+      // A rising zero of g between two fine samples is a local minimum of the distance. Across a
+      // coarse step the distance stayed above the threshold by construction.
+      if (previous_close && previous_g < 0.0 && now->g >= 0.0) {
+        const std::optional<ScreenedConjunction> c = refine(previous_t, previous_g, t, now->g);
+        if (error != 0) return found;
+        if (c && c->miss_m <= threshold) found.push_back(*c);
+      }
+      if (t >= end_s) break;
+      const double step = close ? h : (now->distance_m - threshold) / vmax_;
+      previous_close = close;
+      previous_t = t;
+      previous_g = now->g;
+      t = std::min(end_s, t + step);
+      now = sample(t);
+      if (!now) return found;
+    }
+    return found;
+  }
+
+ private:
+  std::optional<PairSample> sample(double t) {
+    PairSample s;
+    s.primary = primary_.at(t, &evaluations);
+    s.secondary = secondary_.at(t, &evaluations);
+    if (!s.primary.ok() || !s.secondary.ok()) {
+      error = s.secondary.ok() ? -s.primary.error_code : s.secondary.error_code;
+      return std::nullopt;
+    }
+    s.dr = s.secondary.teme.position_m - s.primary.teme.position_m;
+    s.dv = s.secondary.teme.velocity_mps - s.primary.teme.velocity_mps;
+    s.distance_m = s.dr.norm();
+    s.g = s.dr.dot(s.dv);
+    return s;
+  }
+
+  // The zero of g in [a, b] (g(a) < 0 <= g(b)) to 1 us, by the Illinois variant of regula falsi.
+  std::optional<ScreenedConjunction> refine(double a, double ga, double b, double gb) {
+    std::optional<PairSample> at;
+    double c = b;
+    int side = 0;
+    for (int iteration = 0; iteration < 100; ++iteration) {
+      const double previous_c = c;
+      c = (a * gb - b * ga) / (gb - ga);
+      if (!(c > a && c < b)) c = 0.5 * (a + b);
+      at = sample(c);
+      if (!at) return std::nullopt;
+      if (at->g < 0.0) {
+        a = c;
+        ga = at->g;
+        if (side == -1) gb *= 0.5;
+        side = -1;
+      } else {
+        b = c;
+        gb = at->g;
+        if (side == +1) ga *= 0.5;
+        side = +1;
+      }
+      if (std::fabs(c - previous_c) < 1e-6 || b - a < 1e-6 || at->g == 0.0) break;
+    }
+    ScreenedConjunction conjunction;
+    conjunction.tca_s = c;
+    conjunction.miss_m = at->distance_m;
+    conjunction.relative_speed_mps = at->dv.norm();
+    const Vec3& r = at->primary.teme.position_m;
+    const Vec3 radial = r.normalized();
+    const Vec3 cross_track = r.cross(at->primary.teme.velocity_mps).normalized();
+    const Vec3 in_track = cross_track.cross(radial);
+    conjunction.miss_rtn_m = Vec3(at->dr.dot(radial), at->dr.dot(in_track), at->dr.dot(cross_track));
+    conjunction.protected_teme = at->primary.teme;
+    conjunction.secondary_teme = at->secondary.teme;
+    return conjunction;
+  }
+
+  const Track& primary_;
+  const Track& secondary_;
+  double vmax_;
+  const ScreeningOptions& options_;
+};
+
+std::string label(const TwoLineElementSet& tle) {
+  std::string s = std::to_string(tle.catalog_number);
+  if (!tle.name.empty()) s += " (" + tle.name + ")";
+  return s;
+}
+
+}  // namespace
+
+bool ScreeningOptions::IsValid(std::string* error) const {
+  const auto fail = [error](const std::string& what) {
+    if (error != nullptr) *error = what;
+    return false;
+  };
+  if (!std::isfinite(start_mjd2000) || std::fabs(start_mjd2000) > 36525.0)
+    return fail("start_mjd2000 must be a time within a century of 2000");
+  if (!(duration_s > 0.0 && duration_s <= kMaxWindowS)) return fail("duration_s must be in (0, 30 days]");
+  if (!(threshold_m > 0.0 && threshold_m <= 1e7)) return fail("threshold_m must be in (0, 1e7] m");
+  if (!(fine_step_s >= 0.1 && fine_step_s <= 60.0)) return fail("fine_step_s must be in [0.1, 60] s");
+  if (!(shell_margin_m >= 0.0 && shell_margin_m <= 1e7)) return fail("shell_margin_m must be in [0, 1e7] m");
+  if (threads < 1 || threads > 256) return fail("threads must be in [1, 256]");
+  return true;
+}
+
+std::string ScreeningSummary::BriefReport() const {
+  std::ostringstream out;
+  out << candidates << " candidates: " << same_object << " the protected object itself, " << failed
+      << " not propagable in the window, " << passed_shell_filter << " past the apogee/perigee filter, "
+      << pairs_with_close_time << " within reach in time, " << conjunctions << " conjunctions ("
+      << sgp4_evaluations << " SGP4 evaluations)";
+  return out.str();
+}
+
+ScreeningResult screen_conjunctions(const TwoLineElementSet& protected_object,
+                                    const std::vector<TwoLineElementSet>& candidates,
+                                    const ScreeningOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("screening: " + why);
+  const auto start_min = [&](const TwoLineElementSet& tle) {
+    return (options.start_mjd2000 - tle.epoch_mjd2000) * 1440.0;
+  };
+  const Track primary{Sgp4(protected_object, options.mode), start_min(protected_object)};
+  long primary_evaluations = 0;
+  int primary_error = 0;
+  double primary_failed_at_s = 0.0;
+  const std::optional<Shell> primary_shell = shell_over_window(
+      primary, options.duration_s, &primary_evaluations, &primary_error, &primary_failed_at_s);
+  if (!primary_shell) throw primary.sgp4.error(primary_error, primary.start_min + primary_failed_at_s / 60.0);
+
+  // One slot per candidate, filled by whichever thread screens it: the result is in candidate order.
+  struct Outcome {
+    enum Kind { kSame, kFailed, kFarShell, kScreened } kind = kScreened;
+    bool came_close = false;
+    long evaluations = 0;
+    std::string failure;
+    std::vector<ScreenedConjunction> conjunctions;
+  };
+  std::vector<Outcome> outcomes(candidates.size());
+  parallel_for(candidates.size(), options.threads, [&](std::size_t k) {
+    const TwoLineElementSet& tle = candidates[k];
+    Outcome& out = outcomes[k];
+    if (tle.catalog_number == protected_object.catalog_number) {
+      out.kind = Outcome::kSame;
+      return;
+    }
+    const Track secondary{Sgp4(tle, options.mode), start_min(tle)};
+    int error = 0;
+    double failed_at_s = 0.0;
+    const std::optional<Shell> shell =
+        shell_over_window(secondary, options.duration_s, &out.evaluations, &error, &failed_at_s);
+    if (!shell) {
+      out.kind = Outcome::kFailed;
+      out.failure = label(tle) + ": " + sgp4_error_meaning(error) + " (code " + std::to_string(error) + ")";
+      return;
+    }
+    const double reach = options.threshold_m + options.shell_margin_m;
+    if (shell->r_low_m - primary_shell->r_high_m > reach ||
+        primary_shell->r_low_m - shell->r_high_m > reach) {
+      out.kind = Outcome::kFarShell;
+      return;
+    }
+    PairWalk walk(primary, secondary, shell->speed_bound_mps + primary_shell->speed_bound_mps, options);
+    out.conjunctions = walk.run();
+    out.evaluations += walk.evaluations;
+    out.came_close = walk.came_close;
+    if (walk.error != 0) {
+      out.kind = Outcome::kFailed;
+      const int code = walk.error < 0 ? -walk.error : walk.error;
+      out.failure = label(tle) + ": " + sgp4_error_meaning(code) + " (code " + std::to_string(code) +
+                    (walk.error < 0 ? ", the protected object's" : "") + ")";
+      out.conjunctions.clear();
+    }
+    for (ScreenedConjunction& c : out.conjunctions) {
+      c.candidate = k;
+      c.catalog_number = tle.catalog_number;
+      c.tca_mjd2000 = options.start_mjd2000 + c.tca_s / 86400.0;
+    }
+  });
+
+  ScreeningResult result;
+  ScreeningSummary& summary = result.summary;
+  summary.candidates = candidates.size();
+  summary.sgp4_evaluations = primary_evaluations;
+  for (Outcome& out : outcomes) {
+    summary.sgp4_evaluations += out.evaluations;
+    switch (out.kind) {
+      case Outcome::kSame:
+        ++summary.same_object;
+        break;
+      case Outcome::kFailed:
+        ++summary.failed;
+        summary.failures.push_back(out.failure);
+        break;
+      case Outcome::kFarShell:
+        break;
+      case Outcome::kScreened:
+        ++summary.passed_shell_filter;
+        summary.pairs_with_close_time += out.came_close ? 1 : 0;
+        for (const ScreenedConjunction& c : out.conjunctions) result.conjunctions.push_back(c);
+        break;
+    }
+  }
+  std::stable_sort(result.conjunctions.begin(), result.conjunctions.end(),
+                   [](const ScreenedConjunction& a, const ScreenedConjunction& b) {
+                     return a.tca_s != b.tca_s ? a.tca_s < b.tca_s : a.catalog_number < b.catalog_number;
+                   });
+  summary.conjunctions = result.conjunctions.size();
+  return result;
+}
+
+}  // namespace cambench

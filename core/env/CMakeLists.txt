@@ -1,0 +1,10 @@
+cambench_add_core_library(env
+  SOURCES discrete_actions.cpp environment.cpp environment_features.cpp environment_options.cpp environment_scoring.cpp
+          observation_model.cpp reward.cpp scenario.cpp
+  PUBLIC cambench_conjunction)
+
+if(CAMBENCH_BUILD_TESTS)
+  cambench_add_test(cambench_env_test
+    SOURCES environment_test.cpp reward_test.cpp scenario_test.cpp
+    LIBS cambench_env cambench_core_testing)
+endif()
