@@ -63,9 +63,11 @@ std::vector<std::vector<EpisodeRow>> read_pairs(const fs::path& dir) {
   return pairs;
 }
 
-// The shards named, checked to be the N shards of one run, each once, every one finished.
-struct ShardSet {
-  Json run;  // the run's record without the shard: the same in every shard, and the merged folder's
+// The shards named, checked to be the N shards of one run, each once, every one finished. (Its
+// implicit constructor may only fail to allocate.)
+struct ShardSet {  // NOLINT(bugprone-exception-escape)
+  // The run's record without the shard: the same in every shard, and the merged folder's.
+  Json run;
   int count = 0;
   std::map<int, Shard> shards;
 };

@@ -152,7 +152,7 @@ Scripted play_scripted(Environment& env, const Scenario& scenario, std::uint64_t
     const std::vector<CartesianState> truth = env.truth();
     std::vector<Vec6> error;
     for (std::size_t k = 0; k < obs.debris.size(); ++k)
-      error.push_back(obs.debris[k].state.as_vector() - truth[k + 1].as_vector());
+      error.emplace_back(obs.debris[k].state.as_vector() - truth[k + 1].as_vector());
     out.debris_error.push_back(std::move(error));
     Action a;
     a.wait_s = 864.0;
