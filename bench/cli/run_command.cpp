@@ -87,10 +87,8 @@ int run_run(const RunArgs& args, const std::string& command_line) {
   if (!args.python_policies.empty()) python_policy_loader()(args.python_policies, &o);
   const RunReport report = run_benchmark(o);
   if (report.served) return kExitOk;  // a worker of an MPI job: rank 0 reports
-  std::cerr << "cambench run: " << report.episodes << " episode(s) in " << args.out << "/episodes.csv";
-  if (report.resumed > 0) std::cerr << " (" << report.resumed << " found finished)";
-  if (report.errors > 0) std::cerr << ", " << report.errors << " failed (status=error)";
-  std::cerr << "\n";
+  // The full report unless --quiet; its first line is the brief one.
+  std::cerr << "cambench run: " << (args.episode.quiet ? report.BriefReport() + "\n" : report.FullReport());
   return kExitOk;
 }
 

@@ -378,12 +378,51 @@ RunReport run_here(const RunOptions& o) {
     farm_items({}, nullptr);  // nothing left to do: the workers are told so
   }
   report.episodes = static_cast<long>(table.rows().size());
-  for (const EpisodeRow& r : table.rows()) report.errors += !r.ok;
+  report.out_dir = o.out_dir;
+  report.policies = plan.policies;
+  report.scenarios = static_cast<long>(plan.bank.size());
+  report.seeds = static_cast<long>(o.last_seed - o.first_seed + 1);
+  report.shard_index = o.shard_index;
+  report.shard_count = o.shard_count;
+  report.errors_by_policy.assign(plan.policies.size(), 0);
+  for (const EpisodeRow& r : table.rows()) {
+    if (r.ok) continue;
+    ++report.errors;
+    const auto at = std::find(plan.policies.begin(), plan.policies.end(), r.policy);
+    if (at != plan.policies.end())
+      ++report.errors_by_policy[static_cast<std::size_t>(at - plan.policies.begin())];
+  }
   write_reports(o, plan, dir, report, table.rows());
   return report;
 }
 
 }  // namespace
+
+std::string RunReport::BriefReport() const {
+  std::string s = std::to_string(episodes) + " episode(s) in " + out_dir + "/episodes.csv";
+  if (resumed > 0) s += " (" + std::to_string(resumed) + " found finished)";
+  if (errors > 0) s += ", " + std::to_string(errors) + " failed (status=error)";
+  return s;
+}
+
+std::string RunReport::FullReport() const {
+  std::string s = BriefReport() + "\n";
+  s += "  " + std::to_string(policies.size()) + " policies x " + std::to_string(scenarios) + " scenarios x " +
+       std::to_string(seeds) + " seeds";
+  if (shard_count > 1)
+    s += ", shard " + std::to_string(shard_index) + " of " + std::to_string(shard_count) +
+         " (its share of them)";
+  s += "\n";
+  for (std::size_t k = 0; k < policies.size(); ++k) {
+    s += "  " + policies[k];
+    const long failed = k < errors_by_policy.size() ? errors_by_policy[k] : 0;
+    if (failed > 0) s += ": " + std::to_string(failed) + " failed";
+    s += "\n";
+  }
+  for (const char* file : {"episodes.csv", "summary.csv", "pairwise.csv", "provenance.json"})
+    s += "  " + out_dir + "/" + file + "\n";
+  return s;
+}
 
 RunReport run_benchmark(const RunOptions& o) {
   return lead_or_serve<RunReport>(

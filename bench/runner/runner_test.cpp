@@ -155,6 +155,25 @@ TEST(RunnerTest, ResumesFromACutTable) {
   for (const char* f : kFiles) EXPECT_EQ(slurp(whole / f), slurp(cut / f)) << f;
 }
 
+// What a run reports: one line, or that line with the run's shape, each policy's failures and the
+// files written.
+TEST(RunnerTest, TheReportIsBriefOrFull) {
+  register_test_policy();
+  const fs::path dir = fresh_dir("report");
+  const RunReport r = run_benchmark(options(dir, 2));
+  EXPECT_EQ(r.BriefReport(), "24 episode(s) in " + dir.string() + "/episodes.csv, 2 failed (status=error)");
+  const std::string full = r.FullReport();
+  EXPECT_EQ(full.rfind(r.BriefReport() + "\n", 0), 0u) << full;
+  EXPECT_NE(full.find("\n  3 policies x 4 scenarios x 2 seeds\n"), std::string::npos) << full;
+  EXPECT_NE(full.find("\n  noop\n  noop(wait_days=0.05)\n  test-burner: 2 failed\n"), std::string::npos)
+      << full;
+  EXPECT_NE(full.find("\n  " + dir.string() + "/provenance.json\n"), std::string::npos) << full;
+  // Found finished the second time.
+  EXPECT_EQ(
+      run_benchmark(options(dir, 1)).BriefReport(),
+      "24 episode(s) in " + dir.string() + "/episodes.csv (24 found finished), 2 failed (status=error)");
+}
+
 TEST(RunnerTest, AnotherConfigurationInTheSameFolderIsRefused) {
   register_test_policy();
   const fs::path dir = fresh_dir("other");

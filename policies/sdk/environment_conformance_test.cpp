@@ -8,6 +8,7 @@
 #include "cambench/policies/conformance.h"
 
 namespace cambench {
+
 namespace {
 
 struct Variant {

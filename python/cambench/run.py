@@ -32,7 +32,7 @@ def run(bank, policies, out, seeds=0, preset="paper", env=None, threads=1, timin
     Python policies (classes, factories or instances; cambench.policies) and Python classes by name
     with their parameters ("mymodule:MyPolicy(k=1)", as --python-policy). seeds: an int, (first,
     last) both included, or a range. env: {key: value} as --env. Returns {"episodes", "resumed",
-    "errors"}. Ctrl-C stops the run after the (scenario, seed) being finished (KeyboardInterrupt); the rows
+    "errors", "report"} (report: the run's full report, as `cambench run` prints it). Ctrl-C stops the run after the (scenario, seed) being finished (KeyboardInterrupt); the rows
     so far are kept and the same call resumes."""
     if isinstance(policies, (str, bytes)) or not hasattr(policies, "__iter__"):
         raise TypeError("policies: a list of spec strings and Python policies is expected")

@@ -176,6 +176,7 @@ py::dict run_benchmark_from_python(RunOptions options) {
   d["episodes"] = report.episodes;
   d["resumed"] = report.resumed;
   d["errors"] = report.errors;
+  d["report"] = report.FullReport();
   return d;
 }
 

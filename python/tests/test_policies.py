@@ -211,6 +211,8 @@ class PythonPolicyTest(unittest.TestCase):
         report = cambench.run(self.bank, [Interrupts], out=out, seeds=(0, 1), timings=False)
         self.assertGreater(report["resumed"], 0)
         self.assertEqual(report["episodes"], 8)
+        brief = "8 episode(s) in " + out + "/episodes.csv ("
+        self.assertTrue(report["report"].startswith(brief), report["report"])
         whole = self.run_folder([Interrupts])
         with open(os.path.join(out, "episodes.csv"), "rb") as a, open(os.path.join(whole, "episodes.csv"), "rb") as b:
             self.assertEqual(a.read(), b.read())

@@ -66,8 +66,19 @@ struct RunReport {
   long resumed = 0;   // found finished in the output folder
   long errors = 0;    // rows with status=error
   // This process was a worker of an MPI job (docs/cluster.md): it played episodes for rank 0, which
-  // wrote every file; nothing above is counted here.
+  // wrote every file; nothing above or below is filled here.
   bool served = false;
+  std::string out_dir;                // the folder of the tables, as the run was given it
+  std::vector<std::string> policies;  // canonical specs, in the table's order
+  long scenarios = 0;
+  long seeds = 0;
+  int shard_index = 0, shard_count = 1;
+  std::vector<long> errors_by_policy;  // beside `policies`
+
+  // One line: the episodes, where they are, how many were found finished and how many failed.
+  std::string BriefReport() const;
+  // The brief line, then the run's shape, the failures of each policy and the files written.
+  std::string FullReport() const;
 };
 
 // Throws UsageError for input that cannot run (exit 2), other exceptions for failures; nothing is
