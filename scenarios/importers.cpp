@@ -74,8 +74,9 @@ bool import_options_valid(double lead_days, const std::string& force_model, std:
   return true;
 }
 
-void check_import_options(const char* what, bool valid, const std::string& why) {
-  if (!valid) throw std::invalid_argument(std::string(what) + ": " + why);
+template <typename Options>
+void require_valid(const char* what, const Options& options) {
+  if (std::string why; !options.IsValid(&why)) throw std::invalid_argument(std::string(what) + ": " + why);
 }
 
 }  // namespace
@@ -94,8 +95,7 @@ bool TleImportOptions::IsValid(std::string* error) const {
 }
 
 Scenario scenario_from_cdm(const Cdm& cdm, const CdmImportOptions& options) {
-  std::string why;
-  check_import_options("CDM import", options.IsValid(&why), why);
+  require_valid("CDM import", options);
   const std::optional<double> hbr = cdm.hbr_m(options.hbr_m);
   if (!hbr) throw CdmError(cdm.source + ": no hard-body radius (no HBR key, no COMMENT HBR line): give one");
   // What Pc would refuse is not written to a bank (docs/collision_probability.md).
@@ -163,8 +163,7 @@ std::vector<Scenario> scenarios_from_screening(const TwoLineElementSet& protecte
                                                const std::vector<std::string>& candidate_files,
                                                const std::vector<ScreenedConjunction>& conjunctions,
                                                Sgp4Mode mode, const TleImportOptions& options) {
-  std::string why;
-  check_import_options("TLE import", options.IsValid(&why), why);
+  require_valid("TLE import", options);
   const bool sgp4_debris = options.debris_motion == "sgp4";
   const Constants& constants = constants_by_name("wgs72");
   const ForceModel model = ForceModel::parse(options.force_model, constants);

@@ -229,8 +229,7 @@ namespace {
 Mat3 position_covariance_in_inertial(const Vec3& variances_rtn, const CartesianState& object) {
   if (variances_rtn[0] == variances_rtn[1] && variances_rtn[1] == variances_rtn[2])
     return variances_rtn.asDiagonal();
-  const Mat3 to_inertial = rtn_basis(object.position_m, object.velocity_mps);
-  return to_inertial * variances_rtn.asDiagonal() * to_inertial.transpose();
+  return covariance_rtn_to_inertial(variances_rtn.asDiagonal(), object);
 }
 
 }  // namespace

@@ -184,16 +184,12 @@ bool same_play(const Scripted& a, const Scripted& b) {
          a.outcome.dv_mps == b.outcome.dv_mps;
 }
 
-std::string where(const EnvironmentOptions& o, const Scenario& s, std::uint64_t seed) {
-  return where(o.preset, s, seed);
-}
-
 void check_environment(const EnvironmentOptions& options, EnvironmentCheck c,
                        std::vector<std::string>* problems) {
   const std::uint64_t seed = 4;
   for (const Scenario& s : conformance_scenarios()) {
     Environment env(options);
-    const std::string at = where(options, s, seed);
+    const std::string at = where(options.preset, s, seed);
     switch (c) {
       case EnvironmentCheck::kResetReproducible: {
         const Scripted first = play_scripted(env, s, seed, true);
