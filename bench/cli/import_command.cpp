@@ -40,7 +40,7 @@ int run_tle_import(const ImportArgs& args) {
   if (!args.hbr.empty()) options.hbr_m = parse_number(args.hbr, "--hbr");
   options.fuel_mps = parse_number(args.fuel, "--fuel");
   options.debris_motion = args.debris_motion;
-  if (std::string why; !options.IsValid(&why)) throw UsageError("import: " + why);
+  if (std::string why; !options.IsValid(&why)) throw UsageError(why);
   ScreeningArgs screening = args.screening;
   screening.against = args.files;
   const ScreeningJob job = run_screening(screening);
@@ -79,7 +79,7 @@ int run_import(const ImportArgs& args, const CLI::App& command) {
   cdm_options.lead_days = parse_number(args.lead_days, "--lead-days");
   cdm_options.force_model = args.force_model;
   if (!args.hbr.empty()) cdm_options.hbr_m = parse_number(args.hbr, "--hbr");
-  if (std::string why; !cdm_options.IsValid(&why)) throw UsageError("import: " + why);
+  if (std::string why; !cdm_options.IsValid(&why)) throw UsageError(why);
   std::vector<Scenario> bank;
   std::map<std::string, std::string> file_of_id;
   for (const std::string& file : args.files) {

@@ -62,7 +62,7 @@ int run_pc(const PcArgs& args) {
   MonteCarloOptions mc;
   mc.samples = parse_whole_number(args.samples, "--samples");
   mc.seed = parse_seed(args.seed);
-  if (std::string why; !mc.IsValid(&why)) throw UsageError("pc: monte-carlo " + why);
+  if (std::string why; !mc.IsValid(&why)) throw UsageError("monte-carlo " + why);
   std::optional<double> hbr_override;
   if (!args.hbr.empty()) {
     hbr_override = parse_number(args.hbr, "--hbr");
