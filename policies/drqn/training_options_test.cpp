@@ -134,8 +134,9 @@ TEST(DrqnOptionsTest, EveryOptionTrainsDeterministicallyIsRecordedAndMatters) {
     const auto b = train(extra, 4, &model_b);
     // Slicing a batch changes only the order of a float sum, which on some processors leaves every
     // weight of so small a network as it was; what it must keep is determinism and its record.
-    if (std::string(extra) != ",slices=2")
+    if (std::string(extra) != ",slices=2") {
       EXPECT_TRUE(weights_of(model_a) != weights_of(defaults)) << extra << " changed nothing";
+    }
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].episode_return, b[k].episode_return) << extra;
     EXPECT_EQ(model_a, model_b) << extra;
