@@ -106,26 +106,32 @@ std::vector<PredictedConjunction> ConjunctionPredictor::predict(double time_s,
     p.debris_at_tca = ca.secondary;
   }
   for (PredictedConjunction& p : out) {
-    if (!p.found) continue;
-    const CartesianState& primary = p.protected_at_tca;
-    const CartesianState& secondary = p.debris_at_tca;
-    const Mat3 rtn = rtn_basis(primary.position_m, primary.velocity_mps);
-    p.miss_rtn_m = rtn.transpose() * (secondary.position_m - primary.position_m);
-    p.relative_velocity_rtn_mps = rtn.transpose() * (secondary.velocity_mps - primary.velocity_mps);
-    const ObservedObject& d = debris[static_cast<std::size_t>(p.debris)];
-    // What is uncertain now, carried to the TCA: a velocity error of 0.5 m/s is kilometres a few
-    // hours on. The two-body STM (by differences of the analytic solution) maps the errors well
-    // enough for this over a day and costs microseconds, where variational equations would triple the
-    // prediction's cost.
-    p.cov_protected_m2 = covariance_at(protected_object, p.tca_s - time_s);
-    p.cov_debris_m2 = covariance_at(d, p.tca_s - time_s);
-    p.radius_protected_m = protected_object.radius_m;
-    p.radius_debris_m = d.radius_m;
-    p.hbr_m = hbr_m[static_cast<std::size_t>(p.debris)];
-    p.pc = score(p.protected_at_tca, p.cov_protected_m2, p.radius_protected_m, p.debris_at_tca,
-                 p.cov_debris_m2, p.radius_debris_m, p.hbr_m, &p.pc_status);
+    if (p.found)
+      describe_encounter(time_s, protected_object, debris[static_cast<std::size_t>(p.debris)],
+                         hbr_m[static_cast<std::size_t>(p.debris)], &p);
   }
   return out;
+}
+
+void ConjunctionPredictor::describe_encounter(double time_s, const ObservedObject& protected_object,
+                                              const ObservedObject& debris, double hbr_m,
+                                              PredictedConjunction* p) const {
+  const CartesianState& primary = p->protected_at_tca;
+  const CartesianState& secondary = p->debris_at_tca;
+  const Mat3 rtn = rtn_basis(primary.position_m, primary.velocity_mps);
+  p->miss_rtn_m = rtn.transpose() * (secondary.position_m - primary.position_m);
+  p->relative_velocity_rtn_mps = rtn.transpose() * (secondary.velocity_mps - primary.velocity_mps);
+  // What is uncertain now, carried to the TCA: a velocity error of 0.5 m/s is kilometres a few
+  // hours on. The two-body STM (by differences of the analytic solution) maps the errors well
+  // enough for this over a day and costs microseconds, where variational equations would triple the
+  // prediction's cost.
+  p->cov_protected_m2 = covariance_at(protected_object, p->tca_s - time_s);
+  p->cov_debris_m2 = covariance_at(debris, p->tca_s - time_s);
+  p->radius_protected_m = protected_object.radius_m;
+  p->radius_debris_m = debris.radius_m;
+  p->hbr_m = hbr_m;
+  p->pc = score(p->protected_at_tca, p->cov_protected_m2, p->radius_protected_m, p->debris_at_tca,
+                p->cov_debris_m2, p->radius_debris_m, p->hbr_m, &p->pc_status);
 }
 
 }  // namespace cambench

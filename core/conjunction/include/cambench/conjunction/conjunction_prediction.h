@@ -72,6 +72,10 @@ class ConjunctionPredictor {
   std::vector<PredictedConjunction> predict(double time_s, const ObservedObject& protected_object,
                                             const std::vector<ObservedObject>& debris,
                                             const std::vector<double>& hbr_m) const;
+  // What predict() adds to a closest approach found (debris, found, tca_s, miss_m and the states at
+  // TCA set): the RTN miss and relative velocity, the covariances carried from time_s, the radii and Pc.
+  void describe_encounter(double time_s, const ObservedObject& protected_object, const ObservedObject& debris,
+                          double hbr_m, PredictedConjunction* p) const;
   const ForceModel& force_model() const { return model_; }
   const PcModel& pc_model() const { return pc_model_; }
   const PropagatorOptions& propagator_options() const { return options_; }
