@@ -7,4 +7,8 @@ if(CAMBENCH_BUILD_TESTS)
   cambench_add_test(cambench_env_test
     SOURCES environment_test.cpp reward_test.cpp scenario_test.cpp
     LIBS cambench_env cambench_core_testing)
+  # The fast features are measured on a generated bank: the generator is a room above, for this test only.
+  cambench_add_test(cambench_fast_features_test
+    SOURCES fast_features_test.cpp
+    LIBS cambench_env cambench_scenarios)
 endif()

@@ -68,6 +68,7 @@ void Environment::reset(const Scenario& scenario, std::uint64_t episode_seed) {
   s.outcome = {};
   s.outcome.min_miss_m = std::numeric_limits<double>::quiet_NaN();
   s.reference.reset();
+  s.linearized.reset();
   const ForceModel model = scenario_force_model(scenario);
   s.predictor = std::make_unique<ConjunctionPredictor>(model, s.propagator_options(s.options.prediction_rtol),
                                                        s.options.pc, s.end_s, s.options.end_margin_s,

@@ -14,6 +14,35 @@ int Environment::feature_count() const {
   return impl_->options.features == EnvironmentOptions::FeatureSet::kRelative ? 7 + 12 * k : 6 * (1 + k);
 }
 
+std::vector<PredictedConjunction> Environment::feature_predictions(const Observation& obs) const {
+  const Impl& s = *impl_;
+  const ConjunctionPredictor& exact = predictor();
+  const ForceModel& model = exact.force_model();
+  const bool closed_form = model.zonal_degree() < 2 && !model.has_drag() &&
+                           exact.propagator_options().method == PropagatorOptions::Method::kAutomatic;
+  if (s.options.feature_prediction == EnvironmentOptions::FeaturePrediction::kExact || closed_form ||
+      obs.debris.size() + 1 != s.scenario.objects.size())
+    return predict(obs);
+  if (!s.linearized)
+    s.linearized =
+        std::make_unique<LinearizedConjunctionPredictor>(exact, static_cast<int>(obs.debris.size()));
+  LinearizedConjunctionPredictor& fast = *s.linearized;
+  if (!fast.can_anchor(obs.time_s)) return predict(obs);
+  for (std::size_t k = 0; k <= obs.debris.size(); ++k) {
+    const int object = static_cast<int>(k);
+    const CartesianState& seen = k == 0 ? obs.protected_object.state : obs.debris[k - 1].state;
+    if (fast.covers(object, obs.time_s, seen)) continue;
+    try {
+      fast.anchor(object, obs.time_s, seen);
+    } catch (const PropagationError&) {
+      return predict(obs);  // the integration says why, the same way
+    }
+  }
+  return fast.predict(obs.time_s, obs.protected_object, obs.debris, obs.hbr_m);
+}
+
+int Environment::feature_anchors() const { return impl_->linearized ? impl_->linearized->anchors_made() : 0; }
+
 std::vector<double> Environment::features(const Observation& obs) const {
   const EnvironmentOptions& o = impl_->options;
   const auto slots = static_cast<std::size_t>(o.feature_slots);
@@ -42,8 +71,9 @@ std::vector<double> Environment::features(const Observation& obs) const {
         clip(obs.known_values[static_cast<std::size_t>(c)] / o.thresholds.values[static_cast<std::size_t>(c)],
              o.deviation_clip));
   }
-  std::vector<PredictedConjunction> ahead =
-      obs.predictions.size() == obs.debris.size() && !obs.debris.empty() ? obs.predictions : predict(obs);
+  std::vector<PredictedConjunction> ahead = obs.predictions.size() == obs.debris.size() && !obs.debris.empty()
+                                                ? obs.predictions
+                                                : feature_predictions(obs);
   // Most dangerous first: higher Pc, then smaller miss, then debris order.
   std::stable_sort(ahead.begin(), ahead.end(),
                    [](const PredictedConjunction& a, const PredictedConjunction& b) {

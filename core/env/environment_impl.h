@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cambench/astro/propagator.h"
+#include "cambench/conjunction/linearized_prediction.h"
 #include "cambench/env/environment.h"
 
 namespace cambench {
@@ -14,6 +15,9 @@ struct Environment::Impl {
   EnvironmentOptions options;
   Scenario scenario;
   std::unique_ptr<ConjunctionPredictor> predictor;
+  // The features' fast predictions, anchored on the first call of an episode (features are
+  // computed from a const Environment, and only for policies that ask).
+  mutable std::unique_ptr<LinearizedConjunctionPredictor> linearized;
   std::unique_ptr<Propagator> truth;
   std::unique_ptr<Propagator> reference;  // the protected object without burns, from the first burn on
   std::uint64_t seed = 0;

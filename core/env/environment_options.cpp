@@ -140,6 +140,8 @@ const std::vector<OptionKey>& option_keys() {
       number_key("prediction_rtol", &O::prediction_rtol),
       choice_key("two_body", &O::two_body, "closed-form", PropagatorOptions::Method::kAutomatic, "cvode",
                  PropagatorOptions::Method::kNumerical),
+      choice_key("features", &O::feature_prediction, "exact", O::FeaturePrediction::kExact, "fast",
+                 O::FeaturePrediction::kFast),
   };
   return keys;
 }

@@ -79,8 +79,14 @@ const Observation& observation_for(const ObservationNeeds& needs, const Environm
     for (std::size_t k = 0; k < scratch->debris.size(); ++k)
       scratch->debris[k].state = (*scratch->truth)[k + 1];
   }
-  if (needs.predictions || needs.features)
+  // Planners decide with the exact predictions (shared by the policies of a scenario and seed); the
+  // features may be made from the fast ones (`features=fast`).
+  const bool fast_features =
+      environment.options().feature_prediction == EnvironmentOptions::FeaturePrediction::kFast;
+  if (needs.predictions || (needs.features && !fast_features))
     scratch->predictions = memo ? memo->predict(environment, *scratch) : environment.predict(*scratch);
+  else if (needs.features)
+    scratch->predictions = environment.feature_predictions(*scratch);
   if (needs.features) scratch->features = environment.features(*scratch);
   return *scratch;
 }

@@ -80,6 +80,14 @@ struct EnvironmentOptions {
   // closed form (exact; `two_body=closed-form`), kNumerical by CVODE at the tolerances above
   // (`two_body=cvode`, to measure it). Other force models always go through CVODE.
   PropagatorOptions::Method two_body = PropagatorOptions::Method::kAutomatic;
+  // How the learning features predict the encounters ahead (Environment::feature_predictions).
+  // kExact (`features=exact`, the default): integrated from every observation, as the planners'
+  // predict(). kFast (`features=fast`): linearised about references integrated from observations
+  // and kept while the observations stay near them (LinearizedConjunctionPredictor): closer to a
+  // tight integration than kExact at its default tolerance (Pc within 1 %, the miss within 15 % of
+  // the encounter plane's smallest sigma), at 0.5 to 1.2 times its cost (docs/environment.md).
+  enum class FeaturePrediction { kExact, kFast };
+  FeaturePrediction feature_prediction = FeaturePrediction::kExact;
 
   // "space-navigator" or "paper"; throws std::invalid_argument listing the valid ones.
   static EnvironmentOptions preset_by_name(std::string_view name);
@@ -193,8 +201,17 @@ class Environment {
   // The closest approach ahead of each debris, predicted from the observation's states and
   // covariances by predictor().
   std::vector<PredictedConjunction> predict(const Observation& observation) const;
+  // The predictions the learning features are made from: predict()'s, or with `features=fast` the
+  // same encounters linearised about references integrated from an earlier observation of the
+  // episode, anchored again where an object has moved too far from its reference (the observation
+  // bias drifting, a burn). predict()'s where the fast one does not apply: point-mass scenarios in
+  // closed form, horizons beyond its span. The references are kept in the environment: like step(),
+  // not to be called on one environment from two threads at once.
+  std::vector<PredictedConjunction> feature_predictions(const Observation& observation) const;
+  // The references feature_predictions() has integrated this episode (0 unless `features=fast`).
+  int feature_anchors() const;
   // The learning features of design §9 for an observation of this episode (`obs=relative` or `raw`);
-  // uses observation.predictions when present.
+  // uses observation.predictions when present, feature_predictions() otherwise.
   std::vector<double> features(const Observation& observation) const;
   int feature_count() const;
   // The true states now, protected first (for info=truth oracles and tests).
