@@ -2,7 +2,7 @@
 """The Python package's costs: the overhead of CamEnv.step from Python against the same
 steps made in C++ by a twin environment, and VectorEnv's throughput on 1 and 2 threads.
 
-    PYTHONPATH=build/release/python /usr/bin/python3 bench/python_env_bench.py [--quick]
+    PYTHONPATH=build/release/python /usr/bin/python3 bench/python_env_bench.py [--quick] [--env features=fast]
 
 Every figure is a ratio against a baseline measured in the same run (the machines are shared): the
 best of several alternating repetitions of each side.
@@ -25,8 +25,8 @@ def actions_for(rng, n):
     return [int(rng.choice(burns)) if rng.random() < 0.05 else 0 for _ in range(n)]
 
 
-def step_overhead(bank, repeats, scenarios):
-    env = cambench.CamEnv(bank)
+def step_overhead(bank, repeats, scenarios, env_options):
+    env = cambench.CamEnv(bank, env=env_options)
     rng = np.random.default_rng(5)
     python_s, cxx_s, steps = 0.0, 0.0, 0
     for scenario in range(scenarios):
@@ -52,10 +52,10 @@ def step_overhead(bank, repeats, scenarios):
             "overhead": python_s / cxx_s - 1.0}
 
 
-def vector_throughput(bank, n_envs, steps, repeats):
+def vector_throughput(bank, n_envs, steps, repeats, env_options):
     out = {}
     for threads in (1, 2):
-        vec = cambench.VectorEnv(n_envs, bank, threads=threads)
+        vec = cambench.VectorEnv(n_envs, bank, env=env_options, threads=threads)
         best = float("inf")
         for _ in range(repeats):
             vec.reset(seed=11)
@@ -72,14 +72,18 @@ def vector_throughput(bank, n_envs, steps, repeats):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="small sizes (a smoke run)")
+    parser.add_argument("--env", action="append", default=[], metavar="KEY=VALUE",
+                        help="an environment option (repeatable), e.g. features=fast")
     args = parser.parse_args()
+    env_options = dict(item.split("=", 1) for item in args.env)
     bank = cambench.generate(8, 1, randomised=1)
     report = {
         "context": {"machine": platform.machine(), "cpus": os.cpu_count(), "python": platform.python_version(),
                     "numpy": np.__version__, "cambench": cambench.build_info()},
         "preset": "paper",
-        "step_overhead": step_overhead(bank, 2 if args.quick else 5, 1 if args.quick else 4),
-        "vector_env": vector_throughput(bank, 8, 20 if args.quick else 300, 1 if args.quick else 3),
+        "env": env_options,
+        "step_overhead": step_overhead(bank, 2 if args.quick else 5, 1 if args.quick else 4, env_options),
+        "vector_env": vector_throughput(bank, 8, 20 if args.quick else 300, 1 if args.quick else 3, env_options),
     }
     print(json.dumps(report, indent=2))
 

@@ -89,5 +89,55 @@ void BM_PredictionTolerance(benchmark::State& state) {
 }
 BENCHMARK(BM_PredictionTolerance)->DenseRange(7, 12, 1)->Unit(benchmark::kMillisecond);
 
+// A learning step: what a learner's environment does per decision, on a randomised bank (1 to 5
+// debris, windows of half a day to two days) at the base step (86.4 s). range(0): 0 the truth alone
+// (no features), 1 features=fast, 2 features=exact; range(1): 0 coasting, 1 a random action of the
+// paper's grid at every decision (the protected object burns at most of them). One iteration is one
+// step with its features, the episodes' resets included; counter anchors_per_step: the fast
+// features' references integrated per step.
+const std::vector<Scenario>& randomised_scenarios() {
+  static const std::vector<Scenario> bank = [] {
+    GeneratorOptions g;
+    g.randomised = 1;
+    return generate_bank(g, 3, 8, 1);
+  }();
+  return bank;
+}
+
+void BM_LearningStep(benchmark::State& state) {
+  EnvironmentOptions o = EnvironmentOptions::preset_by_name("paper");
+  const int features = static_cast<int>(state.range(0));
+  const bool random_actions = state.range(1) != 0;
+  o.feature_prediction = features == 2 ? EnvironmentOptions::FeaturePrediction::kExact
+                                       : EnvironmentOptions::FeaturePrediction::kFast;
+  Environment env(o);
+  std::uint64_t draws = 0x9e3779b97f4a7c15ULL;
+  const auto next_action = [&] {
+    draws = draws * 6364136223846793005ULL + 1442695040888963407ULL;
+    Action a =
+        random_actions ? discrete_action(static_cast<int>((draws >> 33) % kDiscreteActionCount)) : Action{};
+    a.wait_s = 0.0;  // one base step
+    return a;
+  };
+  std::size_t k = 0;
+  double anchors = 0.0, steps = 0.0;
+  env.reset(randomised_scenarios()[0], 0);
+  for (auto _ : state) {
+    if (env.done()) {
+      anchors += env.feature_anchors();
+      ++k;
+      env.reset(randomised_scenarios()[k % randomised_scenarios().size()], k);
+    }
+    env.step(next_action());
+    if (features != 0) benchmark::DoNotOptimize(env.features(env.observation()));
+    steps += 1.0;
+  }
+  state.counters["anchors_per_step"] = (anchors + env.feature_anchors()) / steps;
+}
+BENCHMARK(BM_LearningStep)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgNames({"features", "random"})
+    ->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace cambench
