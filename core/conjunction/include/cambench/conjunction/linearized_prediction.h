@@ -1,9 +1,10 @@
-// Predictions of the encounters ahead for learning policies, at a few times the truth's cost instead of
-// hundreds. Each object's trajectory and its state-transition matrix are integrated once from a
-// reference state (an anchor: the environment uses the true state), and an observed state near the
-// reference is predicted as the reference plus the STM times its deviation. The closest approaches are
-// then the roots of dr.dv of those linear predictions near the reference's own closest approaches, and
-// each is scored as ConjunctionPredictor scores one (the same covariances, the same Pc).
+// Predictions of the encounters ahead for learning policies without integrating from every
+// observation. Each object's trajectory and its state-transition matrix are integrated once from a
+// reference state (an anchor: the environment uses an observed state), and an observed state near the
+// reference is predicted as the reference plus the STM times its deviation, read curvilinearly. The
+// closest approaches are then the roots of dr.dv of those predictions near the references' own closest
+// approaches, and each is scored as ConjunctionPredictor scores one (the same covariances, the same Pc).
+// Accuracy and cost: docs/environment.md.
 #pragma once
 
 #include <optional>
@@ -19,7 +20,8 @@ namespace cambench {
 
 struct LinearizationOptions {
   // The reference is kept on a grid of this spacing: positions and velocities by quintic Hermite
-  // interpolation (with accelerations and jerks, micrometres at 120 s in LEO), the STM by cubic.
+  // interpolation (with accelerations and jerks: within millimetres of a second integration in LEO,
+  // ReferenceTrajectoryTest), the STM by cubic.
   double grid_spacing_s = 120.0;
   // An observed state farther than this from its reference is not predicted from it (the error of
   // the linearisation grows with the square of the deviation): the object is anchored again.
