@@ -19,7 +19,9 @@ namespace cambench::python {
 
 namespace {
 
-constexpr ObservationNeeds kFeatures{true, true, false};
+// The features, with the predictions they are made from (the exact ones, or with `features=fast` the
+// linearised ones: observation_for fills them either way for the info's predicted Pc).
+constexpr ObservationNeeds kFeatures{false, true, false};
 
 // Held while a method works on an environment with the GIL released: a second Python thread calling
 // into the same environment meanwhile gets an error rather than a data race.
