@@ -92,8 +92,9 @@ BENCHMARK(BM_PredictionTolerance)->DenseRange(7, 12, 1)->Unit(benchmark::kMillis
 // A learning step: what a learner's environment does per decision, on a randomised bank (1 to 5
 // debris, windows of half a day to two days) at the base step (86.4 s). range(0): 0 the truth alone
 // (no features), 1 features=fast, 2 features=exact; range(1): 0 coasting, 1 a random action of the
-// paper's grid at every decision (the protected object burns at most of them). One iteration is one
-// step with its features, the episodes' resets included; counter anchors_per_step: the fast
+// paper's grid at every decision (the protected object burns at most of them); range(2): the
+// observation noise on (1) or off (0: the observations are the truth, one trajectory an object). One
+// iteration is one step with its features, the episodes' resets included; counter anchors_per_step: the fast
 // features' references integrated per step.
 const std::vector<Scenario>& randomised_scenarios() {
   static const std::vector<Scenario> bank = [] {
@@ -108,6 +109,7 @@ void BM_LearningStep(benchmark::State& state) {
   EnvironmentOptions o = EnvironmentOptions::preset_by_name("paper");
   const int features = static_cast<int>(state.range(0));
   const bool random_actions = state.range(1) != 0;
+  o.noise = state.range(2) != 0;
   o.feature_prediction = features == 2 ? EnvironmentOptions::FeaturePrediction::kExact
                                        : EnvironmentOptions::FeaturePrediction::kFast;
   Environment env(o);
@@ -135,8 +137,8 @@ void BM_LearningStep(benchmark::State& state) {
   state.counters["anchors_per_step"] = (anchors + env.feature_anchors()) / steps;
 }
 BENCHMARK(BM_LearningStep)
-    ->ArgsProduct({{0, 1, 2}, {0, 1}})
-    ->ArgNames({"features", "random"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {1, 0}})
+    ->ArgNames({"features", "random", "noise"})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
