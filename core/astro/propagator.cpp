@@ -59,6 +59,11 @@ constexpr std::ptrdiff_t kStmSize = 36;
 
 }  // namespace
 
+bool moves_in_closed_form(const ForceModel& model, const PropagatorOptions& options) {
+  return options.method == PropagatorOptions::Method::kAutomatic && model.zonal_degree() == 0 &&
+         !model.has_drag() && !options.compute_stm;
+}
+
 PropagatorOptions PropagatorOptions::for_rtol(double rtol) {
   PropagatorOptions o;
   o.rtol = rtol;
@@ -488,8 +493,7 @@ Propagator::Propagator(ForceModel model, double t0_s, std::vector<CartesianState
   s.drag = std::move(drag);
   s.check_above_surface();
   const ForceModel& m = s.model;
-  if (options.method == PropagatorOptions::Method::kAutomatic && m.zonal_degree() == 0 && !m.has_drag() &&
-      !options.compute_stm) {
+  if (moves_in_closed_form(m, options)) {
     try {
       s.motion = std::make_unique<detail::TwoBodyMotion>(
           s.states, t0_s, m.constants().mu_m3ps2, m.constants().radius_m, options.detect_surface_impact);

@@ -17,9 +17,8 @@ int Environment::feature_count() const {
 std::vector<PredictedConjunction> Environment::feature_predictions(const Observation& obs) const {
   const Impl& s = *impl_;
   const ConjunctionPredictor& exact = predictor();
-  const ForceModel& model = exact.force_model();
-  const bool closed_form = model.zonal_degree() < 2 && !model.has_drag() &&
-                           exact.propagator_options().method == PropagatorOptions::Method::kAutomatic;
+  // Predictions in closed form are exact and cheap already.
+  const bool closed_form = moves_in_closed_form(exact.force_model(), exact.propagator_options());
   if (s.options.feature_prediction == EnvironmentOptions::FeaturePrediction::kExact || closed_form ||
       obs.debris.size() + 1 != s.scenario.objects.size())
     return predict(obs);

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "cambench/base/error.h"
 #include "cambench/astro/force_model.h"
+#include "cambench/base/error.h"
 #include "cambench/base/types.h"
 
 namespace cambench {
@@ -60,6 +60,11 @@ struct PropagatorOptions {
 
   bool IsValid(std::string* error) const;
 };
+
+// Whether a Propagator with these options moves its objects in closed form (PropagatorOptions::Method):
+// a point-mass force model without drag, Method::kAutomatic and no STM asked for. (Objects on open
+// orbits are then still integrated by CVODE.)
+bool moves_in_closed_form(const ForceModel& model, const PropagatorOptions& options);
 
 // A local minimum of the distance between the primary object and another object.
 struct ClosestApproach {
