@@ -300,13 +300,8 @@ void LinearizedConjunctionPredictor::find_reference_approaches(int debris) {
   const double lo = std::max(p->start_s(), d->start_s());
   const double hi = std::min(p->end_s(), d->end_s());
   const ReferenceTrajectory::Deviation none;
-  const auto g_at = [&](double t) {
-    CartesianState xp, xd;
-    Vec3 ap, ad;
-    p->predict(t, none, &xp, &ap);
-    d->predict(t, none, &xd, &ad);
-    return switching(xp, ap, xd, ad);
-  };
+  const PairPrediction pair(*p, none, *d, none);
+  const auto g_at = [&](double t) { return pair.at(t).g; };
   const double h = options_.grid_spacing_s;
   double t_prev = lo;
   double g_prev = g_at(lo).g;
