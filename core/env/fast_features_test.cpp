@@ -98,7 +98,6 @@ BankErrors run_bank(const std::vector<Scenario>& bank, double wait_s, bool burns
       compare(env.feature_predictions(obs), tight_prediction, &e.fast);
       compare(env.predict(obs), tight_prediction, &e.default_exact);
       Action a;
-      a.wait_s = wait_s;
       if (burns && rng.uniform() < 1.0 / 3.0) a = discrete_action(static_cast<int>(rng.uniform() * 625.0));
       a.wait_s = wait_s;
       env.step(a);
