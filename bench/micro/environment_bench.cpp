@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cambench/base/random.h"
 #include "cambench/env/environment.h"
 #include "cambench/scenarios/generator.h"
 
@@ -113,11 +114,10 @@ void BM_LearningStep(benchmark::State& state) {
   o.feature_prediction = features == 2 ? EnvironmentOptions::FeaturePrediction::kExact
                                        : EnvironmentOptions::FeaturePrediction::kFast;
   Environment env(o);
-  std::uint64_t draws = 0x9e3779b97f4a7c15ULL;
+  Random rng(derive_seed(3, 0, 0));
   const auto next_action = [&] {
-    draws = draws * 6364136223846793005ULL + 1442695040888963407ULL;
     Action a =
-        random_actions ? discrete_action(static_cast<int>((draws >> 33) % kDiscreteActionCount)) : Action{};
+        random_actions ? discrete_action(static_cast<int>(rng.next_u64() % kDiscreteActionCount)) : Action{};
     a.wait_s = 0.0;  // one base step
     return a;
   };

@@ -85,7 +85,7 @@ struct EnvironmentOptions {
   // predict(). kFast (`features=fast`): linearised about references integrated from observations
   // and kept while the observations stay near them (LinearizedConjunctionPredictor): closer to a
   // tight integration than kExact at its default tolerance (Pc within 1 %, the miss within 15 % of
-  // the encounter plane's smallest sigma), at a half to a sixteenth of its cost (docs/environment.md).
+  // the encounter plane's smallest sigma), at a half to a fourteenth of its cost (docs/environment.md).
   enum class FeaturePrediction { kExact, kFast };
   FeaturePrediction feature_prediction = FeaturePrediction::kExact;
 
