@@ -13,6 +13,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "cambench/astro/frames.h"
 
@@ -145,7 +146,8 @@ double gaussian_mass_in_unit_disk(const Eigen::Vector2d& mean, const Eigen::Vect
 }
 
 FinalPcRisk::FinalPcRisk(const PredictedConjunction& c, const EnvironmentOptions& o, double threshold)
-    : threshold_(threshold) {
+    : threshold_(threshold), pc_model_(o.pc) {
+  levels_complete_ = true;  // until there is a first level to go on from
   if (!o.noise || !c.found || !(threshold > 0.0)) return;
   Encounter error;
   try {
@@ -157,51 +159,89 @@ FinalPcRisk::FinalPcRisk(const PredictedConjunction& c, const EnvironmentOptions
   if (error.covariance_status == PcStatus::kInvalid) return;
   plane_axes_ = error.axes.topRows<2>();
   relative_position_m_ = c.debris_at_tca.position_m - c.protected_at_tca.position_m;
+  protected_at_tca_ = c.protected_at_tca;
+  debris_at_tca_ = c.debris_at_tca;
+  radius_protected_m_ = c.radius_protected_m;
+  radius_debris_m_ = c.radius_debris_m;
+  hbr_m_ = c.hbr_m;
 
   // What the episode will score the encounter with at TCA; with chen-bai its fixed sigmas only
   // orient the danger ellipse, the Pc itself being chen-bai's.
   const EnvironmentOptions::TcaCovariances final = o.covariances_at_tca(c.protected_at_tca, c.debris_at_tca);
+  final_protected_m2_ = final.protected_m2;
+  final_debris_m2_ = final.debris_m2;
   const Eigen::Matrix2d final_plane =
       plane_axes_ * (final.protected_m2 + final.debris_m2) * plane_axes_.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> principal(final_plane);
-  const Eigen::Matrix2d axes = principal.eigenvectors();  // columns: principal directions in the plane
+  final_axes_ = principal.eigenvectors();
+  final_variances_m2_ = principal.eigenvalues();
+  error_plane_m2_ = Eigen::Matrix2d{{error.plane.cov_xx_m2, error.plane.cov_xy_m2},
+                                    {error.plane.cov_xy_m2, error.plane.cov_yy_m2}};
 
-  // The final Pc with the debris at distance r along a principal direction (normal to the relative
-  // velocity, so the states are at TCA), by the reward's own method.
-  const auto final_pc = [&](int axis, double r_m) {
-    CartesianState debris = c.debris_at_tca;
-    debris.position_m = c.protected_at_tca.position_m + r_m * (plane_axes_.transpose() * axes.col(axis));
-    return o.pc
-        .evaluate(c.protected_at_tca, final.protected_m2, c.radius_protected_m, debris, final.debris_m2,
-                  c.radius_debris_m, c.hbr_m)
-        .pc;
-  };
   direct_hit_pc_ = final_pc(0, 0.0);
   if (!(direct_hit_pc_ > threshold)) return;  // even a direct hit scores at most the threshold
-  const Eigen::Matrix2d error_plane{{error.plane.cov_xx_m2, error.plane.cov_xy_m2},
-                                    {error.plane.cov_xy_m2, error.plane.cov_yy_m2}};
-  for (double level = threshold; level < direct_hit_pc_ && levels_.size() < 32; level *= kLevelRatio) {
-    Level l;
-    l.pc = level;
-    for (int axis = 0; axis < 2; ++axis) {
-      const double variance = std::max(principal.eigenvalues()[axis], 1e-12);
-      const auto pc_at = [&](double r_m) { return final_pc(axis, r_m); };
-      l.semi_axes_m[axis] = distance_to_level(pc_at, direct_hit_pc_, level, variance);
-    }
-    if (!(l.semi_axes_m.minCoeff() > 0.0)) break;
-    l.to_unit_disk = l.semi_axes_m.cwiseInverse().asDiagonal() * axes.transpose();
-    l.error_in_disk = l.to_unit_disk * error_plane * l.to_unit_disk.transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> error_axes(l.error_in_disk);
-    l.to_error_axes = error_axes.eigenvectors().transpose();
-    l.error_sigma = error_axes.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-    levels_.push_back(l);
+  levels_complete_ = false;
+  active_ = add_level();
+}
+
+double FinalPcRisk::final_pc(int axis, double r_m) const {
+  CartesianState debris = debris_at_tca_;
+  debris.position_m = protected_at_tca_.position_m + r_m * (plane_axes_.transpose() * final_axes_.col(axis));
+  return pc_model_
+      .evaluate(protected_at_tca_, final_protected_m2_, radius_protected_m_, debris, final_debris_m2_,
+                radius_debris_m_, hbr_m_)
+      .pc;
+}
+
+bool FinalPcRisk::add_level() const {
+  if (levels_complete_) return false;
+  // Levels t, r t, r^2 t, ... below the direct hit's Pc (at most 32).
+  const double pc = levels_.empty() ? threshold_ : levels_.back().pc * kLevelRatio;
+  if (!(pc < direct_hit_pc_ && levels_.size() < 32)) {
+    levels_complete_ = true;
+    return false;
   }
-  active_ = !levels_.empty();
+  Level l;
+  l.pc = pc;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double variance = std::max(final_variances_m2_[axis], 1e-12);
+    const auto pc_at = [&](double r_m) { return final_pc(axis, r_m); };
+    l.semi_axes_m[axis] = distance_to_level(pc_at, direct_hit_pc_, pc, variance);
+  }
+  if (!(l.semi_axes_m.minCoeff() > 0.0)) {
+    levels_complete_ = true;
+    return false;
+  }
+  l.to_unit_disk = l.semi_axes_m.cwiseInverse().asDiagonal() * final_axes_.transpose();
+  l.error_in_disk = l.to_unit_disk * error_plane_m2_ * l.to_unit_disk.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> error_axes(l.error_in_disk);
+  l.to_error_axes = error_axes.eigenvectors().transpose();
+  l.error_sigma = error_axes.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  levels_.push_back(l);
+  return true;
+}
+
+bool FinalPcRisk::has_level(int k) const {
+  while (static_cast<int>(levels_.size()) <= k) {
+    if (!add_level()) return false;
+  }
+  return true;
+}
+
+const FinalPcRisk::Level& FinalPcRisk::level_at(int k) const {
+  if (k < 0 || !has_level(k)) throw std::out_of_range("FinalPcRisk: no level " + std::to_string(k));
+  return levels_[static_cast<std::size_t>(k)];
+}
+
+int FinalPcRisk::level_count() const {
+  while (add_level()) {
+  }
+  return static_cast<int>(levels_.size());
 }
 
 double FinalPcRisk::exceedance(const Vec3& shift_m, int level) const {
   if (!active_) return 0.0;
-  const Level& l = levels_[static_cast<std::size_t>(level)];
+  const Level& l = level_at(level);
   // Where the truth is expected in the plane, in the coordinates where the danger region is the unit disk.
   const Eigen::Vector2d miss = l.to_unit_disk * (plane_axes_ * (relative_position_m_ - shift_m));
   const double p = mass_in_unit_disk(l.to_error_axes * miss, l.error_sigma);
@@ -222,10 +262,10 @@ double FinalPcRisk::expected_excess(const Vec3& shift_m) const {
   };
   if (negligible(p, level(0), 0.0)) return 0.0;
   double integral = 0.0;
-  for (int k = 0; k < level_count() && p > 0.0; ++k) {
+  for (int k = 0; has_level(k) && p > 0.0; ++k) {
     const double s_low = level(k);
     if (k > 0 && negligible(p, s_low, integral)) break;
-    if (k + 1 == level_count()) {
+    if (!has_level(k + 1)) {
       integral += 0.5 * p * (direct_hit_pc_ - s_low);
       break;
     }

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "cambench/astro/constants.h"
 #include "cambench/astro/frames.h"
@@ -172,6 +173,27 @@ TEST(FinalPcRiskTest, TheDangerEllipseIsTheLevelSetOnItsAxes) {
   }
   EXPECT_LT(previous, 1e-6);
   EXPECT_EQ(risk.expected_excess(1e6 * away), 0.0);
+}
+
+// The levels past the first are found when asked for: the same numbers, bit for bit, whichever order
+// they are asked in.
+TEST(FinalPcRiskTest, LevelsFoundWhenAskedForAreTheSameBits) {
+  const Case c = crossing({100.0, 0.0, 100.0}, 1.0, 20.0);
+  const FinalPcRisk all_first(c.conjunction, c.options, 1e-4);
+  const int count = all_first.level_count();
+  ASSERT_GE(count, 3);
+  const Vec3 away = rtn_to_inertial(Vec3(0.0, 0.0, 1.0), c.conjunction.protected_at_tca);
+  for (double d : {0.0, 50.0, 300.0, 3000.0}) {
+    const FinalPcRisk on_demand(c.conjunction, c.options, 1e-4);
+    EXPECT_EQ(on_demand.expected_excess(d * away), all_first.expected_excess(d * away)) << d;
+    EXPECT_EQ(on_demand.exceedance(d * away, count - 1), all_first.exceedance(d * away, count - 1)) << d;
+    EXPECT_EQ(on_demand.level_count(), count);
+    for (int k = 0; k < count; ++k) {
+      EXPECT_EQ(on_demand.level(k), all_first.level(k));
+      EXPECT_EQ(on_demand.danger_semi_axes_m(k), all_first.danger_semi_axes_m(k));
+    }
+  }
+  EXPECT_THROW(all_first.level(count), std::out_of_range);
 }
 
 TEST(FinalPcRiskTest, InactiveWhereTheObservationCannotMislead) {

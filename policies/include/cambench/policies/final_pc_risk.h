@@ -37,14 +37,15 @@ class FinalPcRisk {
   // reward charges 9 per multiple), the tail between levels taken as a power law.
   double expected_excess(const Vec3& shift_m = Vec3::Zero()) const;
 
-  int level_count() const { return static_cast<int>(levels_.size()); }
-  double level(int k) const { return levels_[static_cast<std::size_t>(k)].pc; }
+  // The levels past the first are found when first asked for (an encounter whose chance of
+  // exceeding the threshold is negligible never needs them); the values are the same either way,
+  // but a const FinalPcRisk is therefore not safe to share between threads.
+  int level_count() const;
+  double level(int k) const { return level_at(k).pc; }
   double direct_hit_pc() const { return direct_hit_pc_; }
   // The region where the final Pc exceeds level k, taken as an ellipse of the encounter plane
   // (semi-axes along the final covariance's principal axes, found on the reward's own Pc method).
-  const Eigen::Vector2d& danger_semi_axes_m(int k = 0) const {
-    return levels_[static_cast<std::size_t>(k)].semi_axes_m;
-  }
+  const Eigen::Vector2d& danger_semi_axes_m(int k = 0) const { return level_at(k).semi_axes_m; }
 
  private:
   struct Level {
@@ -55,12 +56,31 @@ class FinalPcRisk {
     Eigen::Matrix2d to_error_axes;  // those coordinates -> the error's principal axes
     Eigen::Vector2d error_sigma = Eigen::Vector2d::Zero();
   };
+  // Whether level k exists, finding the levels up to it if they are not yet found.
+  bool has_level(int k) const;
+  const Level& level_at(int k) const;
+  // Finds the next level; false when there is none (the last one found reaches the direct hit's Pc).
+  bool add_level() const;
+  // The final Pc with the debris at distance r_m from the protected object along principal axis
+  // `axis` of the final covariance (normal to the relative velocity, so the states are at TCA).
+  double final_pc(int axis, double r_m) const;
+
   bool active_ = false;
   double threshold_ = 0.0;
   double direct_hit_pc_ = 0.0;
   Eigen::Matrix<double, 2, 3> plane_axes_;   // inertial -> encounter plane (x, y)
   Vec3 relative_position_m_ = Vec3::Zero();  // debris minus protected, at TCA as predicted
-  std::vector<Level> levels_;
+  // What the levels are found from: the encounter, what the episode will score it with, and the
+  // error's covariance in the plane.
+  PcModel pc_model_;
+  CartesianState protected_at_tca_, debris_at_tca_;
+  double radius_protected_m_ = 0.0, radius_debris_m_ = 0.0, hbr_m_ = 0.0;
+  Mat3 final_protected_m2_ = Mat3::Zero(), final_debris_m2_ = Mat3::Zero();
+  Eigen::Matrix2d final_axes_ = Eigen::Matrix2d::Identity();  // columns: principal directions
+  Eigen::Vector2d final_variances_m2_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d error_plane_m2_ = Eigen::Matrix2d::Zero();
+  mutable std::vector<Level> levels_;
+  mutable bool levels_complete_ = false;
 };
 
 }  // namespace cambench
