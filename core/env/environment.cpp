@@ -121,9 +121,7 @@ void Environment::reset(const Scenario& scenario, std::uint64_t episode_seed) {
 const Observation& Environment::observation() const { return impl_->observation; }
 bool Environment::done() const { return impl_->done; }
 
-StepResult Environment::step(const Action& action) {
-  Impl& s = *impl_;
-  if (s.done) throw std::logic_error("step() after the episode ended (call reset)");
+void Environment::check_action(const Action& action) {
   if (!action.dv_mps.allFinite() || !std::isfinite(action.wait_s))
     throw std::invalid_argument("action is not finite");
   // A positive wait shorter than this would let a policy make decisions without end.
@@ -131,6 +129,12 @@ StepResult Environment::step(const Action& action) {
     throw std::invalid_argument(
         "action: a wait of " + std::to_string(action.wait_s) +
         " s; a positive wait is at least 1 s (0: one base step, < 0: no further decision)");
+}
+
+StepResult Environment::step(const Action& action) {
+  Impl& s = *impl_;
+  if (s.done) throw std::logic_error("step() after the episode ended (call reset)");
+  check_action(action);
   StepResult result;
   const double t = s.truth->time_s();
   const double dv = action.dv_mps.norm();

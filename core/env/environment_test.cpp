@@ -239,9 +239,11 @@ TEST(EnvironmentTest, ObservationErrorStatistics) {
       const CartesianState truth = env.truth()[1];
       const Observation& obs = env.observation();
       const Mat3 m = rtn_basis(truth.position_m, truth.velocity_mps);
+      // By halves, not a comma initialiser: GCC 12 reports a false -Warray-bounds for that one's
+      // vectorised copy of a 3-vector.
       Vec6 e;
-      e << m.transpose() * (obs.debris[0].state.position_m - truth.position_m),
-          m.transpose() * (obs.debris[0].state.velocity_mps - truth.velocity_mps);
+      e.head<3>() = m.transpose() * (obs.debris[0].state.position_m - truth.position_m);
+      e.tail<3>() = m.transpose() * (obs.debris[0].state.velocity_mps - truth.velocity_mps);
       err.push_back(e);
       if (seed == 0) {
         // The reported covariance is f^2 S_epi + S_ale in the debris' RTN axes.

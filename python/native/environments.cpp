@@ -1,7 +1,7 @@
 // The environment for Python: one episode at a time (_Env, wrapped by cambench.CamEnv) and n of them
-// stepped together on C++ threads (_VectorEnv, wrapped by cambench.VectorEnv). Observations are the
-// learning features of design §9 with the predictions they are made from; see docs/python.md for
-// what ends an episode.
+// stepped together on C++ threads (_VectorEnv, the C++ EnvironmentBatch, wrapped by cambench.VectorEnv).
+// Observations are the learning features of design §9 with the predictions they are made from; see
+// docs/python.md for what ends an episode.
 #include <pybind11/stl.h>
 
 #include <atomic>
@@ -9,9 +9,7 @@
 #include <cmath>
 
 #include "bindings.h"
-#include "cambench/base/parallel.h"
-#include "cambench/base/random.h"
-#include "cambench/env/seed_purposes.h"
+#include "cambench/policies/environment_batch.h"
 #include "cambench/policies/episode.h"
 #include "cambench/policies/policy.h"
 
@@ -38,6 +36,13 @@ class Exclusive {
  private:
   std::atomic<bool>& busy_;
 };
+
+// The largest Pc predicted ahead, for the info.
+double predicted_pc_max(const Observation& o) {
+  double m = 0.0;
+  for (const PredictedConjunction& c : o.predictions) m = std::max(m, c.found ? c.pc : 0.0);
+  return m;
+}
 
 // One environment with the bank it draws from, its observation kept with predictions and features.
 class Episode {
@@ -71,12 +76,6 @@ class Episode {
   const Observation& observation() const { return observation_; }
   const Environment& environment() const { return env_; }
   const Bank& bank() const { return bank_; }
-
-  double predicted_pc_max() const {
-    double m = 0.0;
-    for (const PredictedConjunction& c : observation_.predictions) m = std::max(m, c.found ? c.pc : 0.0);
-    return m;
-  }
 
  private:
   // Features are always asked for, so observation_for fills observation_ itself.
@@ -131,36 +130,29 @@ py::dict step_info(const Episode& e) {
   std::vector<double> pc;
   for (const PredictedConjunction& c : o.predictions) pc.push_back(c.found ? c.pc : 0.0);
   d["predicted_pc"] = to_array(pc);
-  d["predicted_pc_max"] = e.predicted_pc_max();
+  d["predicted_pc_max"] = predicted_pc_max(o);
   if (e.done()) d["outcome"] = outcome_dict(e.environment().outcome());
   return d;
 }
 
+// cambench.VectorEnv's engine: the C++ EnvironmentBatch, with numpy arrays in and out and the GIL
+// released while it steps.
 class VectorEpisodes {
  public:
-  VectorEpisodes(Bank bank, const EnvironmentOptions& options, int n, int threads, bool index_actions)
-      : index_actions_(index_actions), pool_(threads) {
-    for (int k = 0; k < n; ++k) {
-      episodes_.push_back(std::make_unique<Episode>(bank, options));
-      streams_.emplace_back(0);
-    }
-    pending_reset_.assign(n, 0);
-  }
+  VectorEpisodes(const Bank& bank, const EnvironmentOptions& options, int n, int threads, bool index_actions)
+      : index_actions_(index_actions), batch_(bank.scenarios, options, batch_options(n, threads)) {}
 
-  std::size_t size() const { return episodes_.size(); }
-  int feature_count() const { return episodes_.front()->environment().feature_count(); }
+  std::size_t size() const { return static_cast<std::size_t>(batch_.size()); }
+  int feature_count() const { return batch_.feature_count(); }
 
   py::tuple reset(std::uint64_t seed) {
     const Exclusive exclusive(busy_);
-    for (std::size_t k = 0; k < size(); ++k)
-      streams_[k] = Random(derive_seed(seed, k, seed_purpose::kVectorEnvStream));
     {
       py::gil_scoped_release unlocked;
-      pool_.run(size(), [&](std::size_t k) { start(k); });
+      batch_.reset(seed);
     }
     started_ = true;
-    std::fill(pending_reset_.begin(), pending_reset_.end(), 0);
-    return py::make_tuple(observations(), infos(std::vector<char>(size(), 0), std::vector<char>(size(), 1)));
+    return py::make_tuple(observations(), infos());
   }
 
   // Gymnasium's next-step autoreset: a sub-environment that ended at the previous step is reset now
@@ -169,36 +161,27 @@ class VectorEpisodes {
     const Exclusive exclusive(busy_);
     if (!started_) throw py::value_error("step() before reset(): call reset() first");
     const std::vector<Action> a = parse_actions(actions);
-    std::vector<double> rewards(size(), 0.0);
-    std::vector<char> terminated(size(), 0), reset_now(pending_reset_);
     {
       py::gil_scoped_release unlocked;
-      pool_.run(size(), [&](std::size_t k) {
-        if (reset_now[k]) {
-          start(k);
-          return;
-        }
-        rewards[k] = episodes_[k]->step(a[k]).reward;
-        terminated[k] = episodes_[k]->done();
-      });
+      batch_.step(a);
     }
-    pending_reset_ = terminated;
-    py::array_t<double> r(static_cast<py::ssize_t>(size()), rewards.data());
-    py::array_t<bool> term(static_cast<py::ssize_t>(size())), trunc(static_cast<py::ssize_t>(size()));
-    for (std::size_t k = 0; k < size(); ++k) {
-      term.mutable_data()[k] = terminated[k] != 0;
+    const auto n = static_cast<py::ssize_t>(size());
+    py::array_t<double> r(n, batch_.rewards().data());
+    py::array_t<bool> term(n), trunc(n);
+    for (py::ssize_t k = 0; k < n; ++k) {
+      term.mutable_data()[k] = batch_.ended()[static_cast<std::size_t>(k)] != 0;
       trunc.mutable_data()[k] = false;
     }
-    return py::make_tuple(observations(), r, term, trunc, infos(terminated, reset_now));
+    return py::make_tuple(observations(), r, term, trunc, infos());
   }
 
  private:
-  void start(std::size_t k) {
-    Random& rng = streams_[k];
-    const std::size_t n = episodes_[k]->bank().scenarios->size();
-    const std::size_t scenario =
-        std::min(n - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)));
-    episodes_[k]->reset(scenario, rng.next_u64());
+  static EnvironmentBatchOptions batch_options(int n, int threads) {
+    EnvironmentBatchOptions o;
+    o.size = n;
+    o.threads = threads;
+    o.autoreset = EnvironmentBatchOptions::Autoreset::kNextStep;
+    return o;
   }
 
   std::vector<Action> parse_actions(const py::handle& actions) const {
@@ -239,36 +222,33 @@ class VectorEpisodes {
   py::array_t<double> observations() const {
     const auto f = static_cast<py::ssize_t>(feature_count());
     py::array_t<double> obs({static_cast<py::ssize_t>(size()), f});
-    double* p = obs.mutable_data();
-    for (std::size_t k = 0; k < size(); ++k) {
-      const std::vector<double>& x = episodes_[k]->observation().features;
-      std::copy(x.begin(), x.end(), p + k * static_cast<std::size_t>(f));
-    }
+    std::ranges::copy(batch_.features(), obs.mutable_data());
     return obs;
   }
 
   // Gymnasium's vector info: arrays over the sub-environments, and for what only some have (an
   // episode's outcome), a boolean mask under the same key with a leading underscore.
-  py::dict infos(const std::vector<char>& ended, const std::vector<char>& reset_now) const {
+  py::dict infos() const {
     const auto n = static_cast<py::ssize_t>(size());
     py::array_t<double> time(n), fuel(n), pc(n), ret(n), pc_total(n), dv(n);
     py::array_t<bool> burned(n), collision(n), met(n), has_outcome(n), was_reset(n);
     py::array_t<long long> scenario(n);
     for (py::ssize_t k = 0; k < n; ++k) {
-      const Episode& e = *episodes_[k];
-      time.mutable_data()[k] = e.observation().time_s;
-      fuel.mutable_data()[k] = e.observation().fuel_left_mps;
-      pc.mutable_data()[k] = e.predicted_pc_max();
-      burned.mutable_data()[k] = !reset_now[k] && e.last().burned;
-      scenario.mutable_data()[k] = static_cast<long long>(e.scenario());
-      was_reset.mutable_data()[k] = reset_now[k] != 0;
-      has_outcome.mutable_data()[k] = ended[k] != 0;
-      const bool end = ended[k] != 0;
-      ret.mutable_data()[k] = end ? e.environment().outcome().reward.total : 0.0;
-      pc_total.mutable_data()[k] = end ? e.environment().outcome().pc_total : 0.0;
-      dv.mutable_data()[k] = end ? e.environment().outcome().dv_mps : 0.0;
-      collision.mutable_data()[k] = end && e.environment().outcome().collision;
-      met.mutable_data()[k] = end && e.environment().outcome().reward.thresholds_met;
+      const int i = static_cast<int>(k);
+      const Observation& o = batch_.observation(i);
+      const bool end = batch_.ended()[static_cast<std::size_t>(k)] != 0;
+      time.mutable_data()[k] = o.time_s;
+      fuel.mutable_data()[k] = o.fuel_left_mps;
+      pc.mutable_data()[k] = predicted_pc_max(o);
+      burned.mutable_data()[k] = batch_.last_step(i).burned;
+      scenario.mutable_data()[k] = static_cast<long long>(batch_.scenario_index(i));
+      was_reset.mutable_data()[k] = batch_.started()[static_cast<std::size_t>(k)] != 0;
+      has_outcome.mutable_data()[k] = end;
+      ret.mutable_data()[k] = end ? batch_.outcome(i).reward.total : 0.0;
+      pc_total.mutable_data()[k] = end ? batch_.outcome(i).pc_total : 0.0;
+      dv.mutable_data()[k] = end ? batch_.outcome(i).dv_mps : 0.0;
+      collision.mutable_data()[k] = end && batch_.outcome(i).collision;
+      met.mutable_data()[k] = end && batch_.outcome(i).reward.thresholds_met;
     }
     py::dict d;
     d["time_s"] = time;
@@ -289,12 +269,9 @@ class VectorEpisodes {
   }
 
   bool index_actions_;
-  std::vector<std::unique_ptr<Episode>> episodes_;
-  std::vector<Random> streams_;
-  std::vector<char> pending_reset_;
+  EnvironmentBatch batch_;
   bool started_ = false;
   std::atomic<bool> busy_{false};
-  WorkerPool pool_;
 };
 
 }  // namespace
@@ -447,8 +424,8 @@ void bind_vector_env(py::module_& m) {
                        bool index_actions) {
              if (n < 1 || n > 4096) throw py::value_error("n must be in 1..4096");
              if (threads < 1 || threads > 256) throw py::value_error("threads must be in 1..256");
-             return std::make_unique<VectorEpisodes>(std::move(bank), environment_from(preset, env), n,
-                                                     threads, index_actions);
+             return std::make_unique<VectorEpisodes>(bank, environment_from(preset, env), n, threads,
+                                                     index_actions);
            }),
            py::arg("bank"), py::arg("preset"), py::arg("env"), py::arg("n"), py::arg("threads"),
            py::arg("index_actions"))

@@ -193,7 +193,11 @@ class Environment {
   // The observation of the current decision; after the last step, that of the window's end (plus
   // the screening margin), for learners that bootstrap there.
   const Observation& observation() const;
+  // Throws std::invalid_argument for an action no episode takes (not finite, or a positive wait
+  // under kMinWaitS) and std::logic_error after the episode ended.
   StepResult step(const Action& action);
+  // step()'s check of the action alone, for callers that check a batch before stepping any of it.
+  static void check_action(const Action& action);
   bool done() const;
   // After the last step; throws std::logic_error before.
   const EpisodeOutcome& outcome() const;
