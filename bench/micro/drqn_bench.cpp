@@ -17,6 +17,8 @@
 #include "cambench/drqn/model_file.h"
 #include "cambench/drqn/td_learning.h"
 #include "cambench/env/environment.h"
+#include "cambench/policies/builtins.h"
+#include "cambench/scenarios/generator.h"
 
 namespace cambench {
 namespace {
@@ -127,6 +129,50 @@ void BM_DrqnAct(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DrqnAct)->Unit(benchmark::kMicrosecond);
+
+// A whole training as `cambench train` runs one: the paper's hyperparameters on one planted hit (the
+// reproduction's single environment), `episodes` episodes, with `envs` environments at once, the
+// learning step in `slices`, on `threads` threads, and the features exact or fast. The paper's own
+// schedule is envs=1, slices=1, threads=1, exact: the others are the faster ways to train (each
+// changes the arithmetic or the schedule, so their models differ). Wall time.
+void BM_DrqnTraining(benchmark::State& state) {
+  const int episodes = static_cast<int>(state.range(0));
+  const int envs = static_cast<int>(state.range(1));
+  const int slices = static_cast<int>(state.range(2));
+  const int threads = static_cast<int>(state.range(3));
+  const bool fast = state.range(4) != 0;
+  const Scenario planted = generate_scenario(GeneratorOptions{}, 2026, 0);
+  EnvironmentOptions environment = EnvironmentOptions::preset_by_name("paper");
+  if (fast) environment.feature_prediction = EnvironmentOptions::FeaturePrediction::kFast;
+  const DrqnOptions options = DrqnOptions::from_config(global_policy_registry().configure(
+      "drqn(envs=" + std::to_string(envs) + ",slices=" + std::to_string(slices) + ")"));
+  long long steps = 0, learning_steps = 0;
+  for (auto _ : state) {
+    DrqnTrainer trainer({planted}, environment, options, 1, episodes);
+    trainer.set_threads(threads);
+    std::vector<DrqnEpisodeRecord> last;
+    while (trainer.episodes_done() < episodes) {
+      last = trainer.run_episodes();
+      for (const DrqnEpisodeRecord& r : last) steps += r.steps;
+    }
+    learning_steps += last.back().learning_steps;
+  }
+  state.counters["env_steps"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kAvgIterations);
+  state.counters["learning_steps"] =
+      benchmark::Counter(static_cast<double>(learning_steps), benchmark::Counter::kAvgIterations);
+}
+// A smoke size (4 episodes, learning from the third) for ctest, and the paper's 200.
+BENCHMARK(BM_DrqnTraining)
+    ->ArgNames({"episodes", "envs", "slices", "threads", "fast"})
+    ->Args({4, 2, 2, 2, 0})
+    ->Args({200, 1, 1, 1, 0})
+    ->Args({200, 1, 2, 2, 0})
+    ->Args({200, 4, 2, 2, 0})
+    ->Args({200, 4, 2, 2, 1})
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace cambench

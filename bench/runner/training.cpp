@@ -173,20 +173,30 @@ std::vector<DrqnEpisodeRecord> train_one(const Shared& s, const Job& job, Progre
     evaluate(s, trainer, 0, &*eval, &*actions);
   }
   std::vector<DrqnEpisodeRecord> rows;
-  for (int e = 0; e < s.o.episodes; ++e) {
-    rows.push_back(trainer.run_episode());
-    csv.write(drqn_training_line(rows.back(), s.o.timings));
-    if (s.o.checkpoint_every > 0 && (e + 1) % s.o.checkpoint_every == 0 && e + 1 < s.o.episodes) {
+  // With drqn(envs=N) episodes come N at a time: a checkpoint or an evaluation falls due when a group
+  // passes its multiple, and is made after that group (named by the episodes done then).
+  const auto passed = [](int before, int after, int every) {
+    return every > 0 && after / every > before / every;
+  };
+  while (trainer.episodes_done() < s.o.episodes) {
+    const int before = trainer.episodes_done();
+    for (DrqnEpisodeRecord& row : trainer.run_episodes()) {
+      csv.write(drqn_training_line(row, s.o.timings));
+      rows.push_back(std::move(row));
+    }
+    const int done = trainer.episodes_done();
+    if (passed(before, done, s.o.checkpoint_every) && done < s.o.episodes) {
       fs::create_directories(job.dir() / "checkpoints");
       char name[32];
-      std::snprintf(name, sizeof name, "episode-%06d.json", e + 1);
+      std::snprintf(name, sizeof name, "episode-%06d.json", done);
       write_file_atomically(job.dir() / "checkpoints" / name, trainer.model_json(provenance));
     }
-    if (eval && ((e + 1) % s.o.eval_every == 0 || e + 1 == s.o.episodes))
-      evaluate(s, trainer, e + 1, &*eval, &*actions);
+    if (eval && (passed(before, done, s.o.eval_every) || done == s.o.episodes))
+      evaluate(s, trainer, done, &*eval, &*actions);
     if (progress) {
       const std::lock_guard<std::mutex> lock(*progress_mutex);
-      progress->update(++*progress_done);
+      *progress_done += done - before;
+      progress->update(*progress_done);
     }
   }
   if (eval) {

@@ -48,6 +48,9 @@ std::vector<PolicyParameter> DrqnOptions::parameters() {
        "a learning step's batch in this many slices, one thread each (train --threads); the result depends "
        "on "
        "it, never on the threads"},
+      {"envs", T::kInteger, "1",
+       "episodes played at once on as many environments (stepped on train --threads); the result depends on "
+       "it, never on the threads; 1: one at a time"},
   };
 }
 
@@ -83,6 +86,7 @@ nlohmann::json drqn::hyperparameters_json(const DrqnOptions& o) {
   // option existed.
   if (o.q_max) j["q_max"] = *o.q_max;
   if (o.slices != 1) j["slices"] = o.slices;
+  if (o.envs != 1) j["envs"] = o.envs;
   return j;
 }
 
@@ -93,6 +97,7 @@ constexpr int kMaxHidden = 4096;
 constexpr int kMaxSequence = 100000;   // batch, unroll, burn_in
 constexpr int kMaxCount = 1000000000;  // replay, train_every, learning_starts
 constexpr int kMaxSlices = 256;
+constexpr int kMaxEnvs = 256;
 
 // A parameter of two values: false for `off`, true for `on`; anything else is an error naming both.
 bool choice(const PolicyConfig& c, const char* name, const char* off, const char* on) {
@@ -160,6 +165,7 @@ DrqnOptions DrqnOptions::from_config(const PolicyConfig& c) {
   o.q_init = number_or(c, "q_init", "uniform");
   o.q_max = number_or(c, "q_max", "none");
   o.slices = bounded(c, "slices", 1, kMaxSlices);
+  o.envs = bounded(c, "envs", 1, kMaxEnvs);
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("drqn: " + error);
   return o;
@@ -195,6 +201,7 @@ bool DrqnOptions::IsValid(std::string* error) const {
   if (q_init && !(std::abs(*q_init) <= 1e6)) return fail("q_init must be uniform or in [-1e6, 1e6]");
   if (q_max && !(std::abs(*q_max) <= 1e6)) return fail("q_max must be none or in [-1e6, 1e6]");
   if (slices < 1 || slices > kMaxSlices) return fail("slices" + range(1, kMaxSlices));
+  if (envs < 1 || envs > kMaxEnvs) return fail("envs" + range(1, kMaxEnvs));
   if (batch > 0 && slices > batch) {
     return fail("slices must be at most the batch (" + std::to_string(batch) + " sequences), got " +
                 std::to_string(slices));

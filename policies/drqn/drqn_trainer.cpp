@@ -1,4 +1,4 @@
-// DrqnTrainer (design §15): epsilon-greedy episodes through play_episode, episodic replay, TD
+// DrqnTrainer (design §15): epsilon-greedy episodes on a batch of environments, episodic replay, TD
 // learning with a soft-updated target network; and the rows of training.csv.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // Eigen's AVX-512 code, see lstm_q_network.cpp
@@ -21,6 +21,7 @@
 #include "cambench/drqn/td_learning.h"
 #include "cambench/env/discrete_actions.h"
 #include "cambench/env/seed_purposes.h"
+#include "cambench/policies/environment_batch.h"
 #include "cambench/policies/episode.h"
 #include "inputs.h"
 
@@ -66,8 +67,8 @@ std::string drqn_training_line(const DrqnEpisodeRecord& r, bool timings) {
 }
 
 struct DrqnTrainer::Impl {
-  std::vector<Scenario> bank;
-  Environment environment;
+  std::shared_ptr<const std::vector<Scenario>> bank;
+  EnvironmentOptions environment;
   DrqnOptions options;
   std::uint64_t seed;
   int episodes;
@@ -79,7 +80,8 @@ struct DrqnTrainer::Impl {
   drqn::Adam<float> adam;
   drqn::TdOptions td;  // the TD loss's options, made once from `options`
   drqn::SlicedTdWorkspace<float> workspace;
-  int threads = 1;  // for the learning step's slices; changes no result
+  int threads = 1;  // for the learning step's slices and the environments; changes no result
+  std::unique_ptr<EnvironmentBatch> batch;  // DrqnOptions::envs of them, made on first use
   drqn::EpisodeReplay replay;
   Random replay_random;
   std::vector<std::size_t> order;
@@ -90,7 +92,7 @@ struct DrqnTrainer::Impl {
 
   Impl(std::vector<Scenario> b, EnvironmentOptions env, DrqnOptions o, std::uint64_t s, int n, int features,
        int inputs)
-      : bank(std::move(b)),
+      : bank(std::make_shared<const std::vector<Scenario>>(std::move(b))),
         environment(std::move(env)),
         options(o),
         seed(s),
@@ -118,8 +120,9 @@ struct DrqnTrainer::Impl {
     return options.epsilon_start * (1.0 - x) + options.epsilon_end * x;  // exactly eps_end after the decay
   }
 
-  const Scenario& scenario_of(int episode) {
-    const std::size_t n = bank.size();
+  // The bank index of episode `episode`'s scenario.
+  std::size_t scenario_of(int episode) {
+    const std::size_t n = bank->size();
     const auto pass = static_cast<std::size_t>(episode) / n;
     if (static_cast<std::size_t>(episode) % n == 0) {
       // A seeded Fisher-Yates shuffle at the start of every pass through the bank.
@@ -128,7 +131,19 @@ struct DrqnTrainer::Impl {
       Random r(derive_seed(seed, pass, seed_purpose::kDrqnOrder));
       for (std::size_t k = n; k > 1; --k) std::swap(order[k - 1], order[r.next_u64() % k]);
     }
-    return bank[order[static_cast<std::size_t>(episode) % n]];
+    return order[static_cast<std::size_t>(episode) % n];
+  }
+
+  EnvironmentBatch& environments() {
+    const int batch_threads = std::min(threads, options.envs);
+    if (!batch || batch->options().threads != batch_threads) {
+      EnvironmentBatchOptions o;
+      o.size = options.envs;
+      o.threads = batch_threads;
+      o.autoreset = EnvironmentBatchOptions::Autoreset::kOff;
+      batch = std::make_unique<EnvironmentBatch>(bank, environment, o);
+    }
+    return *batch;
   }
 
   double learn() {
@@ -222,8 +237,9 @@ class Learner final : public Policy {
   }
 
   // After each step: its reward, and a learning step every train_every environment steps; after the
-  // last, with time-limit bootstrapping, the observation at the end.
-  void learn_from(const StepResult& result, const Environment& environment) {
+  // last, with time-limit bootstrapping, the observation at the end (`observation`: the one the step
+  // led to, with its features).
+  void learn_from(const StepResult& result, const Observation& observation) {
     stored_.rewards.push_back(static_cast<float>(result.reward * m_.options.reward_scale));
     record_->episode_return += result.reward;
     ++record_->steps;
@@ -233,8 +249,7 @@ class Learner final : public Policy {
       ++losses_;
     }
     if (result.done && m_.options.bootstrap_at_time_limit) {
-      Observation scratch;
-      store_input(observation_for(needs(), environment, &scratch).features);
+      store_input(observation.features);
       stored_.truncated = true;
     }
   }
@@ -289,28 +304,57 @@ class Learner final : public Policy {
 
 }  // namespace
 
-DrqnEpisodeRecord DrqnTrainer::run_episode() {
+std::vector<DrqnEpisodeRecord> DrqnTrainer::run_episodes() {
   Impl& m = *impl_;
-  const int e = m.done;
-  const Scenario& scenario = m.scenario_of(e);
-  DrqnEpisodeRecord record;
-  record.episode = e;
-  record.scenario_id = scenario.id;
-  record.epsilon = m.epsilon(e);
-  Learner learner(m, record.epsilon, &record);
-  const auto index = static_cast<std::uint64_t>(e);
-  const EpisodeSeeds seeds{derive_seed(m.seed, index, seed_purpose::kDrqnNoise),
-                           derive_seed(m.seed, index, seed_purpose::kDrqnExplore)};
-  EpisodeHooks hooks;
-  hooks.on_step = [&learner](const StepResult& result, const Environment& environment) {
-    learner.learn_from(result, environment);
-  };
-  play_episode(m.environment, learner, scenario, seeds, hooks);
-  m.replay.add(learner.finish());
-  ++m.done;
-  record.learning_steps = m.learning_steps;
-  record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - m.start).count();
-  return record;
+  EnvironmentBatch& batch = m.environments();
+  const int group = std::clamp(m.episodes - m.done, 1, m.options.envs);
+  std::vector<DrqnEpisodeRecord> records(static_cast<std::size_t>(group));
+  std::vector<std::unique_ptr<Learner>> learners;
+  std::vector<EpisodeStart> starts;
+  std::vector<std::uint64_t> policy_seeds;
+  for (int k = 0; k < group; ++k) {
+    const int e = m.done + k;
+    const std::size_t scenario = m.scenario_of(e);
+    DrqnEpisodeRecord& record = records[static_cast<std::size_t>(k)];
+    record.episode = e;
+    record.scenario_id = (*m.bank)[scenario].id;
+    record.epsilon = m.epsilon(e);
+    learners.push_back(std::make_unique<Learner>(m, record.epsilon, &record));
+    const auto index = static_cast<std::uint64_t>(e);
+    starts.push_back({scenario, derive_seed(m.seed, index, seed_purpose::kDrqnNoise)});
+    policy_seeds.push_back(derive_seed(m.seed, index, seed_purpose::kDrqnExplore));
+  }
+  batch.start(starts);
+  for (int k = 0; k < group; ++k)
+    learners[static_cast<std::size_t>(k)]->reset(
+        episode_info(batch.environment(k), policy_seeds[static_cast<std::size_t>(k)]));
+  // Each step: the decisions in environment order, the environments stepped together, then each
+  // transition learnt from in environment order; an episode goes to the replay as soon as it ends.
+  std::vector<char> playing(static_cast<std::size_t>(group), 1);
+  std::vector<Action> actions(static_cast<std::size_t>(batch.size()));  // unused ones stay waits of a step
+  int left = group;
+  while (left > 0) {
+    for (int k = 0; k < group; ++k) {
+      if (playing[static_cast<std::size_t>(k)])
+        actions[static_cast<std::size_t>(k)] =
+            learners[static_cast<std::size_t>(k)]->act(batch.observation(k));
+    }
+    batch.step(actions);
+    for (int k = 0; k < group; ++k) {
+      if (!playing[static_cast<std::size_t>(k)]) continue;
+      Learner& learner = *learners[static_cast<std::size_t>(k)];
+      learner.learn_from(batch.last_step(k), batch.observation(k));
+      if (!batch.ended()[static_cast<std::size_t>(k)]) continue;
+      m.replay.add(learner.finish());
+      ++m.done;
+      DrqnEpisodeRecord& record = records[static_cast<std::size_t>(k)];
+      record.learning_steps = m.learning_steps;
+      record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - m.start).count();
+      playing[static_cast<std::size_t>(k)] = 0;
+      --left;
+    }
+  }
+  return records;
 }
 
 std::string DrqnTrainer::model_json(std::string_view provenance_json) const {
@@ -320,7 +364,7 @@ std::string DrqnTrainer::model_json(std::string_view provenance_json) const {
   training["episodes"] = m.done;
   training["environment_steps"] = m.total_steps;
   training["learning_steps"] = m.learning_steps;
-  return drqn::model_file_text(m.online, m.environment.options(), m.options, training.dump());
+  return drqn::model_file_text(m.online, m.environment, m.options, training.dump());
 }
 
 std::unique_ptr<Policy> DrqnTrainer::greedy_policy() const {

@@ -112,7 +112,9 @@ std::vector<DrqnEpisodeRecord> train(const std::string& extra, int episodes, std
   DrqnTrainer t(small_bank(), EnvironmentOptions::preset_by_name("paper"), small_options(extra), 4, episodes);
   t.set_threads(threads);
   std::vector<DrqnEpisodeRecord> rows;
-  for (int e = 0; e < episodes; ++e) rows.push_back(t.run_episode());
+  while (t.episodes_done() < episodes) {
+    for (DrqnEpisodeRecord& r : t.run_episodes()) rows.push_back(std::move(r));
+  }
   if (model) *model = t.model_json("");
   return rows;
 }
@@ -128,7 +130,7 @@ TEST(DrqnOptionsTest, EveryOptionTrainsDeterministicallyIsRecordedAndMatters) {
   train("", 4, &defaults);
   for (const char* extra :
        {",explore=factored", ",time_limit=bootstrap", ",prev_action=1", ",replay_unit=transitions,replay=1",
-        ",q_init=-1", ",value_rescale=1", ",q_max=0", ",slices=2"}) {
+        ",q_init=-1", ",value_rescale=1", ",q_max=0", ",slices=2", ",envs=3"}) {
     std::string model_a, model_b;
     const auto a = train(extra, 4, &model_a);
     const auto b = train(extra, 4, &model_b);
@@ -156,15 +158,18 @@ TEST(DrqnOptionsTest, EveryOptionTrainsDeterministicallyIsRecordedAndMatters) {
   EXPECT_THROW(small_options(",slices=0"), std::invalid_argument);
   EXPECT_THROW(small_options(",slices=5"), std::invalid_argument);  // more slices than the batch's 4
   EXPECT_THROW(small_options(",slices=300"), std::invalid_argument);
-  // Unset, q_max and slices are not written: such a model has the bytes it had before they existed.
+  EXPECT_THROW(small_options(",envs=0"), std::invalid_argument);
+  EXPECT_THROW(small_options(",envs=257"), std::invalid_argument);
+  // Unset, q_max, slices and envs are not written: such a model has the bytes it had before they existed.
   EXPECT_EQ(defaults.find("\"q_max\""), std::string::npos);
   EXPECT_EQ(defaults.find("\"slices\""), std::string::npos);
+  EXPECT_EQ(defaults.find("\"envs\""), std::string::npos);
 }
 
-// The learning step's threads change no bit of a training: the same rows and model file with one,
-// two or more threads than slices; and with the default one slice, threads are simply unused.
+// The threads change no bit of a training: the same rows and model file with one, two or more threads
+// than slices or environments; and with the default one slice and one environment, they are unused.
 TEST(DrqnOptionsTest, ThreadsChangeNoBitOfATraining) {
-  for (const char* extra : {",slices=2", ",slices=3", ""}) {
+  for (const char* extra : {",slices=2", ",slices=3", "", ",envs=3", ",envs=2,slices=2"}) {
     std::string one, two, eight;
     const auto a = train(extra, 4, &one, 1);
     const auto b = train(extra, 4, &two, 2);

@@ -37,6 +37,7 @@ struct Slot {
   Random stream{0};
   std::size_t scenario = 0;
   bool pending_start = false;  // ended at the last step, to start at this one (kNextStep)
+  bool has_episode = false;    // started at least once
 };
 
 }  // namespace
@@ -76,6 +77,7 @@ struct EnvironmentBatch::Impl {
     Slot& s = *slots[k];
     s.scenario = scenario;
     s.pending_start = false;
+    s.has_episode = true;
     s.environment.reset((*bank)[scenario], noise_seed);
     observe(k);
     started[k] = 1;
@@ -112,7 +114,7 @@ struct EnvironmentBatch::Impl {
       begin_from_stream(k);
       return;
     }
-    if (s.environment.done()) return;  // kOff: ended, waiting for start()
+    if (!s.has_episode || s.environment.done()) return;  // kOff: not started, or ended, waiting for start()
     s.last = s.environment.step(action);
     rewards[k] = s.last.reward;
     observe(k);
@@ -155,7 +157,7 @@ void EnvironmentBatch::reset(std::uint64_t seed) {
 
 void EnvironmentBatch::start(std::span<const EpisodeStart> starts) {
   Impl& m = *impl_;
-  if (starts.size() != m.slots.size())
+  if (starts.empty() || starts.size() > m.slots.size())
     throw std::invalid_argument("environment batch: " + std::to_string(starts.size()) + " starts for " +
                                 std::to_string(m.slots.size()) + " environments");
   for (std::size_t k = 0; k < starts.size(); ++k) {
@@ -166,7 +168,7 @@ void EnvironmentBatch::start(std::span<const EpisodeStart> starts) {
   }
   m.begun = false;
   m.clear_results();
-  m.pool.run(m.slots.size(),
+  m.pool.run(starts.size(),
              [&m, starts](std::size_t k) { m.begin(k, starts[k].scenario, starts[k].noise_seed); });
   m.begun = true;
 }

@@ -95,12 +95,13 @@ TEST(EnvironmentBatchTest, SameBytesWhateverTheThreadCount) {
 TEST(EnvironmentBatchTest, EachEnvironmentIsTheLoneEnvironmentsEpisode) {
   const auto bank = short_bank();
   EnvironmentBatchOptions o;
-  o.size = 3;
+  o.size = 4;  // the last one never started: left alone
   o.threads = 2;
   o.autoreset = Autoreset::kOff;
   EnvironmentBatch batch(bank, paper(), o);
   const std::vector<EpisodeStart> starts{{4, 11}, {0, 12}, {4, 13}};
   batch.start(starts);
+  EXPECT_EQ(batch.started()[3], 0);
   std::vector<Environment> lone;
   std::vector<Observation> seen(3);
   for (const EpisodeStart& s : starts) {
@@ -120,7 +121,7 @@ TEST(EnvironmentBatchTest, EachEnvironmentIsTheLoneEnvironmentsEpisode) {
     bool all_done = true;
     for (const Environment& e : lone) all_done = all_done && e.done();
     if (all_done) break;
-    const std::vector<Action> actions = draw_actions(rng, 3);
+    const std::vector<Action> actions = draw_actions(rng, 4);
     batch.step(actions);
     for (int k = 0; k < 3; ++k) {
       if (lone[k].done()) {
@@ -139,6 +140,8 @@ TEST(EnvironmentBatchTest, EachEnvironmentIsTheLoneEnvironmentsEpisode) {
     }
   }
   for (const Environment& e : lone) EXPECT_TRUE(e.done());
+  EXPECT_EQ(batch.rewards()[3], 0.0);
+  EXPECT_EQ(batch.observation(3).decision, 0);
   EXPECT_EQ(batch.started()[0], 0);
 }
 
@@ -209,6 +212,8 @@ TEST(EnvironmentBatchTest, BadInputIsRefusedBeforeAnythingMoves) {
   EXPECT_EQ(batch.observation(0).decision, 0);
   EXPECT_THROW(batch.step(std::vector<Action>{wait}), std::invalid_argument);
   EXPECT_THROW(batch.start(std::vector<EpisodeStart>{{0, 1}, {5, 1}}), std::out_of_range);
+  EXPECT_THROW(batch.start(std::vector<EpisodeStart>{{0, 1}, {0, 2}, {0, 3}}), std::invalid_argument);
+  EXPECT_THROW(batch.start(std::vector<EpisodeStart>{}), std::invalid_argument);
   EXPECT_THROW(batch.outcome(0), std::logic_error);
   EXPECT_THROW(batch.observation(2), std::out_of_range);
 

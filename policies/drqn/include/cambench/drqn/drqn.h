@@ -71,6 +71,11 @@ struct DrqnOptions {
   // float rounding, and never on the thread count. 1: the whole batch at once (the arithmetic before
   // the option existed).
   int slices = 1;
+  // Episodes played at once, on as many environments stepped together (EnvironmentBatch, on the
+  // trainer's threads): each step's decisions are made, and its transitions learnt from, in
+  // environment order, so results depend on it and never on the thread count. 1: one episode at a
+  // time (the paper's schedule, and the arithmetic before the option existed).
+  int envs = 1;
 
   // The drqn policy's parameters besides `model`, in spec syntax (names as in `drqn(...)`).
   static std::vector<PolicyParameter> parameters();
@@ -110,12 +115,14 @@ class DrqnTrainer {
   DrqnTrainer(const DrqnTrainer&) = delete;
   DrqnTrainer& operator=(const DrqnTrainer&) = delete;
 
-  // Plays the next episode (epsilon-greedy), learning as it goes.
-  DrqnEpisodeRecord run_episode();
+  // Plays the next DrqnOptions::envs episodes (fewer where the training's episodes end sooner; at
+  // least one) at once, epsilon-greedy, learning as they go; their records in episode order.
+  std::vector<DrqnEpisodeRecord> run_episodes();
   int episodes_done() const;
   const DrqnOptions& options() const;  // with batch resolved
-  // Threads for the slices of each learning step (DrqnOptions::slices; at most that many are used):
-  // they change how long training takes, never a bit of what it writes. Default 1.
+  // Threads for the slices of each learning step (DrqnOptions::slices; at most that many are used)
+  // and for stepping the environments (DrqnOptions::envs): they change how long training takes,
+  // never a bit of what it writes. Default 1.
   void set_threads(int threads);
 
   // The model file (design §11) of the online network now: weights, hyperparameters, the feature

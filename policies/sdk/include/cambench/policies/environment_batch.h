@@ -64,10 +64,11 @@ class EnvironmentBatch {
   // index: the scenario uniformly from the bank, then the noise seed. Later automatic starts draw
   // from the same streams.
   void reset(std::uint64_t seed);
-  // Environment k starts starts[k] (size() of them; an index outside the bank is std::out_of_range,
-  // with nothing started).
+  // Environment k starts starts[k], for k below starts.size() (1..size()); the others are left as they
+  // are. An index outside the bank is std::out_of_range, with nothing started.
   void start(std::span<const EpisodeStart> starts);
-  // Steps environment k by actions[k] (size() of them), or starts it anew as the autoreset says.
+  // Steps environment k by actions[k] (size() of them), or starts it anew as the autoreset says (one
+  // that has never started is left alone).
   // Every action is checked before any environment moves (std::invalid_argument naming the index);
   // a propagation failure is rethrown once every environment has stepped, and then the batch must
   // be reset. Throws std::logic_error before the first reset or start.
