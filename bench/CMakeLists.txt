@@ -90,8 +90,10 @@ if(CAMBENCH_BUILD_BENCHMARKS)
                         SUNDIALS::cvode)
   target_compile_definitions(cambench_micro_bench PRIVATE CAMBENCH_DATA_DIR="${CAMBENCH_DATA_DIR}")
   if(CAMBENCH_BUILD_TESTS)
-    # Every micro-benchmark once (about 10 s): one that reports an error (SkipWithError) fails it.
-    add_test(NAME micro_bench_smoke COMMAND cambench_micro_bench --benchmark_min_time=0.000001)
+    # Every micro-benchmark once (about 30 s) but the whole 200-episode trainings (a minute each; their
+    # smoke size runs): one that reports an error (SkipWithError) fails it.
+    add_test(NAME micro_bench_smoke COMMAND cambench_micro_bench --benchmark_min_time=0.000001
+             --benchmark_filter=-episodes:200)
     set_tests_properties(micro_bench_smoke PROPERTIES TIMEOUT 300)
     # ... and that failure is seen: a benchmark made to fail makes the run exit 1.
     add_test(NAME micro_bench_errors_fail COMMAND cambench_micro_bench --benchmark_filter=BM_SelfCheckError)
