@@ -491,3 +491,61 @@ TEST(EnvironmentTest, DeviationFeaturesClipWhereTheOptionSays) {
 
 }  // namespace
 }  // namespace cambench
+
+namespace cambench {
+namespace {
+
+bool within(const std::vector<double>& f, const Environment::FeatureBounds& b, std::string* where) {
+  if (f.size() != b.low.size() || f.size() != b.high.size()) {
+    *where = "sizes " + std::to_string(f.size()) + " / " + std::to_string(b.low.size());
+    return false;
+  }
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    if (!(f[k] >= b.low[k] && f[k] <= b.high[k])) {
+      *where = "feature " + std::to_string(k) + " = " + std::to_string(f[k]) + " outside [" +
+               std::to_string(b.low[k]) + ", " + std::to_string(b.high[k]) + "]";
+      return false;
+    }
+  }
+  return true;
+}
+
+// Every feature of every observation, the one after the last step included, lies within
+// feature_bounds; and the clips hold for states no orbit has (hyperbolic speed, a huge covariance).
+TEST(EnvironmentTest, FeaturesLieWithinTheirBounds) {
+  for (const char* preset : {"paper", "space-navigator"}) {
+    for (const char* set : {"relative", "raw"}) {
+      EnvironmentOptions o = EnvironmentOptions::preset_by_name(preset);
+      o.set("obs", set);
+      Environment env(o);
+      const Scenario s = planted_scenario(3000.0, {{600.0, 30.0}, {1500.0, 400.0}, {2900.0, 2000.0}});
+      const Environment::FeatureBounds bounds = env.feature_bounds(s.duration_s);
+      env.reset(s, 4);
+      std::string where;
+      int step = 0;
+      while (true) {
+        Observation obs = env.observation();
+        obs.predictions = env.predict(obs);
+        ASSERT_TRUE(within(env.features(obs), bounds, &where))
+            << preset << " " << set << " step " << step << ": " << where;
+        if (env.done()) break;
+        env.step(wait(300.0, step == 1 ? Vec3(0.0, 2.0, 0.0) : Vec3::Zero()));
+        ++step;
+      }
+      Observation absurd = env.observation();
+      absurd.protected_object.state.velocity_mps *= 30.0;
+      for (ObservedObject& d : absurd.debris) {
+        d.covariance *= 1e20;
+        d.state.position_m *= 1e3;
+      }
+      absurd.predictions = env.predict(env.observation());
+      for (PredictedConjunction& c : absurd.predictions) c.relative_velocity_rtn_mps *= 1e3;
+      EXPECT_TRUE(within(env.features(absurd), bounds, &where)) << preset << " " << set << ": " << where;
+    }
+  }
+  Environment env(EnvironmentOptions::preset_by_name("paper"));
+  EXPECT_THROW(env.feature_bounds(0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cambench

@@ -178,6 +178,10 @@ struct StepResult {
   bool infeasible = false;  // the burn exceeded the fuel left and was not made
 };
 
+// The predictions in the order of the features' slots: found first, then higher Pc, then smaller
+// miss, then debris order.
+std::vector<PredictedConjunction> most_dangerous_first(std::vector<PredictedConjunction> predictions);
+
 class Environment {
  public:
   // Throws std::invalid_argument when the options are not valid.
@@ -218,6 +222,13 @@ class Environment {
   // uses observation.predictions when present, feature_predictions() otherwise.
   std::vector<double> features(const Observation& observation) const;
   int feature_count() const;
+  // Where every feature lies, low[k] <= features[k] <= high[k], for scenarios whose windows are at
+  // least `shortest_window_s` long (the elapsed fraction reaches 1 + end_margin_s / window at the
+  // observation after the last step): the clips of design §9, for an observation space.
+  struct FeatureBounds {
+    std::vector<double> low, high;
+  };
+  FeatureBounds feature_bounds(double shortest_window_s) const;
   // The true states now, protected first (for info=truth oracles and tests).
   std::vector<CartesianState> truth() const;
 
