@@ -41,7 +41,7 @@ if(CAMBENCH_BUILD_TESTS)
     list(APPEND _test_env LD_PRELOAD=${_preload} ASAN_OPTIONS=detect_leaks=0)
   endif()
   # The package's tests (unittest), each file a ctest entry, with this build's package first on the path.
-  foreach(t IN ITEMS test_banks test_env test_vector_env test_policies test_bad_input)
+  foreach(t IN ITEMS test_banks test_env test_vector_env test_policies test_bad_input test_gymnasium)
     add_test(NAME python_${t} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${t}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "${_test_env}" TIMEOUT 900)

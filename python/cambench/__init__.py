@@ -42,6 +42,14 @@ from .run import run
 
 __version__ = build_info()["version"]
 
+# With gymnasium importable, `gymnasium.make("cambench/CamEnv-v0", bank=..., preset=..., actions=...)`.
+try:
+    import gymnasium as _gymnasium
+except ImportError:  # pragma: no cover - depends on the machine
+    _gymnasium = None
+if _gymnasium is not None and "cambench/CamEnv-v0" not in _gymnasium.registry:
+    _gymnasium.register(id="cambench/CamEnv-v0", entry_point="cambench.envs:CamEnv")
+
 __all__ = [
     "Bank", "BankError", "CamEnv", "CdmError", "EpisodeInfo", "Observation", "PluginError",
     "PredictedConjunction", "PropagationError", "Registry", "Scenario", "ScenarioError", "Sgp4Error",

@@ -60,14 +60,63 @@ def _action_mode(actions):
     return actions == "discrete"
 
 
-def _continuous_space(bank, shape_prefix=()):
-    """dv_R, dv_T, dv_N within the largest fuel budget of the bank, and a wait up to its longest window
-    (a negative wait: no further decision)."""
-    fuel = max(s.objects[0]["fuel_mps"] for s in bank)
-    window = max(s.duration_s for s in bank)
-    low = np.broadcast_to(np.array([-fuel, -fuel, -fuel, -1.0]), shape_prefix + (4,))
-    high = np.broadcast_to(np.array([fuel, fuel, fuel, window]), shape_prefix + (4,))
-    return Box(low, high, shape_prefix + (4,), np.float64)
+def _dtype_of(dtype):
+    dtype = np.dtype(dtype)
+    if dtype not in (np.float32, np.float64):
+        raise ValueError(f"dtype must be float32 or float64, got {dtype}")
+    return dtype
+
+
+def _observation_space(bounds, dtype, shape_prefix=()):
+    """The features' box: the clips and ranges of design §9 (Environment::feature_bounds)."""
+    low, high = (np.broadcast_to(np.asarray(b, dtype=dtype), shape_prefix + b.shape) for b in bounds)
+    return Box(low, high, shape_prefix + bounds[0].shape, dtype)
+
+
+class _ContinuousActions:
+    """The normalised continuous action, a in [-1, 1]^4, and the step it stands for.
+
+    dv_R, dv_T, dv_N = a[0:3] * max_dv_mps (in the environment's dv frame); the wait to the next
+    decision is base_step * (longest / base_step) ** ((a[3] + 1) / 2), from one base step at -1 to the
+    bank's longest window at +1, evenly in its logarithm: every action of the box is a valid step."""
+
+    def __init__(self, bank, options, max_dv_mps):
+        if not (isinstance(max_dv_mps, (int, float, np.floating)) and 0 < float(max_dv_mps) <= 1000):
+            raise ValueError(f"max_dv_mps must be a number in (0, 1000], got {max_dv_mps!r}")
+        self.max_dv_mps = float(max_dv_mps)
+        self.base_step_s = float(options["base_step_s"])
+        self.longest_s = max(self.base_step_s, max(s.duration_s for s in bank))
+
+    def space(self, shape_prefix=()):
+        return Box(-1.0, 1.0, shape_prefix + (4,), np.float32)
+
+    def native(self, action, shape_prefix=()):
+        """(..., 4) normalised -> (..., 4) as the C++ step takes them (m/s and s)."""
+        try:
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise TypeError(f"action: numbers in [-1, 1] are expected (normalised dv_R, dv_T, dv_N, wait), got {action!r}") from None
+        if a.ndim == 0:
+            raise TypeError(f"action: 4 numbers in [-1, 1] are expected, got {action!r}")
+        if a.shape != shape_prefix + (4,):
+            raise ValueError(f"action: shape {shape_prefix + (4,)} is expected (normalised dv_R, dv_T, dv_N, wait), got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError("action: not finite")
+        # float32 rounding of a clipped value may pass 1 by an ulp; anything further is a mistake.
+        if np.any(np.abs(a) > 1.0 + 1e-6):
+            raise ValueError(f"action: every component must be in [-1, 1] (the normalised space), got {a.tolist()}")
+        a = np.clip(a, -1.0, 1.0)
+        out = np.empty_like(a)
+        out[..., :3] = a[..., :3] * self.max_dv_mps
+        out[..., 3] = self.base_step_s * (self.longest_s / self.base_step_s) ** ((a[..., 3] + 1.0) / 2.0)
+        return out
+
+
+def _discrete_index(action):
+    """An int of the grid from an int, a numpy integer, or a 0-d or 1-element integer array."""
+    if isinstance(action, np.ndarray) and action.size == 1 and action.dtype.kind in "iu":
+        return int(action.reshape(()))
+    return action
 
 
 class CamEnv(_EnvBase):
@@ -75,30 +124,69 @@ class CamEnv(_EnvBase):
 
     bank: a cambench.Bank, a bank file's path or a list of Scenarios. preset, env: as `cambench run
     --preset --env key=value` (env values may be str, numbers or bools). actions: "discrete" (an int
-    of the paper's 625-action grid) or "continuous" (dv_R, dv_T, dv_N in m/s in the environment's dv
-    frame, and the wait to the next decision in s: 0 = one base step, < 0 = no further decision).
+    of the paper's 625-action grid; numpy integers and 0-d or 1-element integer arrays too) or
+    "continuous" (Box(-1, 1, (4,), float32): dv_R, dv_T, dv_N = a[0:3] * max_dv_mps in the
+    environment's dv frame, and a wait from one base step at a[3] = -1 to the bank's longest window
+    at +1, evenly in its logarithm; docs/python.md).
 
-    Observations are the design §9 learning features (float64, feature_count of them). info carries
-    the step's duration, whether it burned, the predicted Pc per debris and its maximum, the fuel
-    left, and at the episode's end its outcome (Pc, delta-v, deviations, thresholds met).
+    Observations are the design §9 learning features (feature_count of them, `dtype` float64 or
+    float32), within observation_space's bounds. info carries the step's duration, whether it burned,
+    the predicted Pc of each feature slot's encounter and its debris (-1: empty slot), the largest Pc
+    ahead, the fuel left, and at the episode's end its outcome (Pc, delta-v, deviations, thresholds met).
     """
 
-    metadata = {"render_modes": []}
-    render_mode = None
+    metadata = {"render_modes": ["ansi"], "render_fps": 4}
     spec = None
 
-    def __init__(self, bank, preset="paper", env=None, actions="discrete"):
+    def __init__(self, bank, preset="paper", env=None, actions="discrete", dtype=np.float64, max_dv_mps=0.1,
+                 render_mode=None):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        self.render_mode = render_mode
+        self._last_line = None
         self.bank = as_bank(bank)
         if len(self.bank) == 0:
             raise ValueError(f"{self.bank.name}: the bank holds no scenario")
         self.preset = preset
+        self._env_overrides = dict(env or {})
+        self._actions = actions
         self._index_actions = _action_mode(actions)
-        self._env = _native._Env(self.bank, preset, dict(env or {}))
-        self.observation_space = Box(-np.inf, np.inf, (self._env.feature_count,), np.float64)
-        self.action_space = Discrete(625) if self._index_actions else _continuous_space(self.bank)
+        self._dtype = _dtype_of(dtype)
+        self._env = _native._Env(self.bank, preset, self._env_overrides)
+        self.observation_space = _observation_space(self._env.feature_bounds, self._dtype)
+        if self._index_actions:
+            self._continuous = None
+            self.action_space = Discrete(625)
+        else:
+            self._continuous = _ContinuousActions(self.bank, dict(self._env.options), max_dv_mps)
+            self.action_space = self._continuous.space()
+        self._max_dv_mps = max_dv_mps
         self._np_random = None
         self._np_random_seed = None
+        self._episode_start = None  # (scenario index, noise seed) of the last reset
         self._closed = False
+
+    # Pickled by what made it and where its last episode started: an unpickled copy (deepcopy,
+    # AsyncVectorEnv with spawn, SubprocVecEnv) is at the start of that episode, with the same
+    # generator state, or not yet reset if the original was not.
+    def __getstate__(self):
+        return {
+            "bank": self.bank, "preset": self.preset, "env": self._env_overrides, "actions": self._actions,
+            "dtype": self._dtype.str, "max_dv_mps": self._max_dv_mps, "episode_start": self._episode_start,
+            "np_random": None if self._np_random is None else self._np_random.bit_generator.state,
+            "np_random_seed": self._np_random_seed, "closed": self._closed, "render_mode": self.render_mode,
+        }
+
+    def __setstate__(self, state):
+        self.__init__(state["bank"], state["preset"], state["env"], state["actions"], np.dtype(state["dtype"]),
+                      state["max_dv_mps"], state["render_mode"])
+        if state["np_random"] is not None:
+            self._np_random = np.random.Generator(np.random.PCG64())
+            self._np_random.bit_generator.state = state["np_random"]
+        self._np_random_seed = state["np_random_seed"]
+        if state["episode_start"] is not None:
+            self._start(*state["episode_start"])
+        self._closed = state["closed"]
 
     @property
     def np_random(self):
@@ -150,12 +238,32 @@ class CamEnv(_EnvBase):
             noise = whole_number(options["noise_seed"], "reset options: noise_seed")
         else:
             noise = int(self.np_random.integers(0, 2**63))
-        return self._env.reset(int(index), noise)
+        return self._start(int(index), noise)
+
+    def _start(self, index, noise):
+        self._episode_start = (index, noise)
+        obs, info = self._env.reset(index, noise)
+        self._describe(info)
+        return obs.astype(self._dtype, copy=False), info
 
     def step(self, action):
         """(observation, reward, terminated, truncated, info)."""
         self._check_open()
-        return self._env.step(action, self._index_actions)
+        if self._index_actions:
+            obs, reward, terminated, truncated, info = self._env.step(_discrete_index(action), True, False)
+        else:
+            obs, reward, terminated, truncated, info = self._env.step(self._continuous.native(action), False, True)
+        self._describe(info, reward)
+        return obs.astype(self._dtype, copy=False), reward, terminated, truncated, info
+
+    def step_native(self, action):
+        """step() with an action in the C++ environment's units, whatever the action space: an int of the
+        grid, or dv_R, dv_T, dv_N [m/s] and the wait [s] (0: one base step, < 0: no further decision), as
+        cambench.policies return them."""
+        self._check_open()
+        obs, reward, terminated, truncated, info = self._env.step(_discrete_index(action), True, True)
+        self._describe(info, reward)
+        return obs.astype(self._dtype, copy=False), reward, terminated, truncated, info
 
     def observation(self):
         """The current observation in full (states, covariances, predictions; cambench.Observation)."""
@@ -175,7 +283,22 @@ class CamEnv(_EnvBase):
         return self
 
     def render(self):
-        return None
+        """With render_mode="ansi": a line on the last reset or step (time, decision, fuel, the largest Pc
+        ahead, the burn and reward); None otherwise."""
+        if self.render_mode != "ansi":
+            return None
+        if self._last_line is None:
+            raise ValueError("render() before reset()")
+        return self._last_line
+
+    def _describe(self, info, reward=None):
+        line = (f"{info['scenario_id']} t={info['time_s']:.1f} s decision {info['decision']} "
+                f"fuel {info['fuel_left_mps']:.4g} m/s pc_max {info['predicted_pc_max']:.3g}")
+        if reward is not None:
+            line += f" burned {'yes' if info['burned'] else 'no'} reward {reward:.6g}"
+        if "outcome" in info:
+            line += f" | end: return {info['outcome']['return']:.6g}, pc_total {info['outcome']['pc_total']:.3g}"
+        self._last_line = line + "\n"
 
     def close(self):
         self._closed = True
@@ -200,25 +323,30 @@ class VectorEnv:
 
     metadata = {"autoreset_mode": "next_step", "render_modes": []}
 
-    def __init__(self, n, bank, preset="paper", env=None, actions="discrete", threads=1):
+    def __init__(self, n, bank, preset="paper", env=None, actions="discrete", threads=1, dtype=np.float64,
+                 max_dv_mps=0.1):
         if not is_integer(n):
             raise TypeError("n: an int is expected")
         self.bank = as_bank(bank)
         if len(self.bank) == 0:
             raise ValueError(f"{self.bank.name}: the bank holds no scenario")
         self._index_actions = _action_mode(actions)
+        self._dtype = _dtype_of(dtype)
         self._vec = _native._VectorEnv(self.bank, preset, dict(env or {}), int(n), int(threads), self._index_actions)
         self.num_envs = int(n)
         self.threads = int(threads)
-        features = self._vec.feature_count
-        self.single_observation_space = Box(-np.inf, np.inf, (features,), np.float64)
-        self.observation_space = Box(-np.inf, np.inf, (self.num_envs, features), np.float64)
+        bounds = self._vec.feature_bounds
+        self.single_observation_space = _observation_space(bounds, self._dtype)
+        self.observation_space = _observation_space(bounds, self._dtype, (self.num_envs,))
         if self._index_actions:
+            self._continuous = None
             self.single_action_space = Discrete(625)
             self.action_space = MultiDiscrete(np.full(self.num_envs, 625))
         else:
-            self.single_action_space = _continuous_space(self.bank)
-            self.action_space = _continuous_space(self.bank, (self.num_envs,))
+            options = dict(_native.environment_options(preset, dict(env or {})))
+            self._continuous = _ContinuousActions(self.bank, options, max_dv_mps)
+            self.single_action_space = self._continuous.space()
+            self.action_space = self._continuous.space((self.num_envs,))
         self._closed = False
 
     def reset(self, *, seed=None, options=None):
@@ -228,12 +356,16 @@ class VectorEnv:
             raise ValueError("VectorEnv.reset takes no options (scenarios are drawn); use CamEnv to pick one")
         if seed is None:
             seed = int(np.random.SeedSequence().entropy) % 2**64
-        return self._vec.reset(whole_number(seed, "seed"))
+        obs, info = self._vec.reset(whole_number(seed, "seed"))
+        return obs.astype(self._dtype, copy=False), info
 
     def step(self, actions):
         """(observations, rewards, terminated, truncated, infos), each over the n environments."""
         self._check_open()
-        return self._vec.step(np.asarray(actions))
+        if self._continuous is not None:
+            actions = self._continuous.native(actions, (self.num_envs,))
+        obs, rewards, terminated, truncated, info = self._vec.step(np.asarray(actions))
+        return obs.astype(self._dtype, copy=False), rewards, terminated, truncated, info
 
     def close(self):
         self._closed = True

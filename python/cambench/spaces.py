@@ -48,6 +48,9 @@ except ImportError:  # pragma: no cover - depends on the machine
 
         __contains__ = contains
 
+        def __eq__(self, other):
+            return isinstance(other, Discrete) and self.n == other.n and self.start == other.start
+
         def __repr__(self):
             return f"Discrete({self.n})"
 
@@ -79,6 +82,10 @@ except ImportError:  # pragma: no cover - depends on the machine
 
         __contains__ = contains
 
+        def __eq__(self, other):
+            return (isinstance(other, Box) and self.shape == other.shape and self.dtype == other.dtype
+                    and np.array_equal(self.low, other.low) and np.array_equal(self.high, other.high))
+
         def __repr__(self):
             return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
 
@@ -97,6 +104,9 @@ except ImportError:  # pragma: no cover - depends on the machine
             return x.shape == self.shape and x.dtype.kind in "iu" and bool(np.all((x >= 0) & (x < self.nvec)))
 
         __contains__ = contains
+
+        def __eq__(self, other):
+            return isinstance(other, MultiDiscrete) and np.array_equal(self.nvec, other.nvec)
 
         def __repr__(self):
             return f"MultiDiscrete({self.nvec})"

@@ -83,6 +83,13 @@ void bind_scenario(py::module_& m) {
           "the protected object first, then the debris: dicts of name, state (6,), "
           "radius_m, fuel_mps, nominal_tca_s")
       .def("to_json", &scenario_to_json_line, "the scenario as its bank line (cambench.scenario/1)")
+      .def(py::pickle([](const Scenario& s) { return scenario_to_json_line(s); },
+                      [](const std::string& line) {
+                        std::vector<Scenario> one = parse_bank(line, "<pickled scenario>");
+                        if (one.size() != 1)
+                          throw py::value_error("Scenario: a pickled scenario is one bank line");
+                        return std::move(one.front());
+                      }))
       .def("__repr__", [](const Scenario& s) {
         return "<cambench.Scenario '" + s.id + "': " + std::to_string(s.objects.size() - 1) + " debris, " +
                std::to_string(s.duration_s) + " s>";
@@ -129,6 +136,14 @@ void bind_bank(py::module_& m) {
             write_bank(p, *b.scenarios);
           },
           py::arg("path"), "writes the bank (JSON Lines) atomically")
+      // Pickled by its text (the bank file's bytes) and name, so that it crosses process boundaries
+      // (AsyncVectorEnv with spawn, SB3's SubprocVecEnv) and deep copies as the same bank.
+      .def(py::pickle([](const Bank& b) { return py::make_tuple(bank_text(*b.scenarios), b.name); },
+                      [](const py::tuple& state) {
+                        if (state.size() != 2) throw py::value_error("Bank: a pickled bank is (text, name)");
+                        const auto name = state[1].cast<std::string>();
+                        return make_bank(parse_bank(state[0].cast<std::string>(), name), name);
+                      }))
       .def("__repr__", [](const Bank& b) {
         return "<cambench.Bank " + b.name + ": " + std::to_string(b.scenarios->size()) + " scenarios>";
       });

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "bindings.h"
 #include "cambench/policies/environment_batch.h"
@@ -36,6 +37,14 @@ class Exclusive {
  private:
   std::atomic<bool>& busy_;
 };
+
+// (low, high) of the features over a bank's episodes (its shortest window bounds the elapsed fraction).
+py::tuple bounds_tuple(const Environment& environment, const std::vector<Scenario>& bank) {
+  double shortest = std::numeric_limits<double>::infinity();
+  for (const Scenario& s : bank) shortest = std::min(shortest, s.duration_s);
+  const Environment::FeatureBounds b = environment.feature_bounds(shortest);
+  return py::make_tuple(to_array(b.low), to_array(b.high));
+}
 
 // The largest Pc predicted ahead, for the info.
 double predicted_pc_max(const Observation& o) {
@@ -127,9 +136,20 @@ py::dict step_info(const Episode& e) {
   d["burned"] = e.last().burned;
   d["infeasible"] = e.last().infeasible;
   d["fuel_left_mps"] = o.fuel_left_mps;
-  std::vector<double> pc;
-  for (const PredictedConjunction& c : o.predictions) pc.push_back(c.found ? c.pc : 0.0);
+  // One entry per feature slot, in the slots' order (so that the shapes do not change between
+  // scenarios and Gymnasium's vector environments can stack them): the Pc of the slot's encounter
+  // and its debris' index, 0 and -1 for an empty slot. The per-debris lists: observation().
+  const auto slots = static_cast<std::size_t>(e.environment().options().feature_slots);
+  const std::vector<PredictedConjunction> ranked = most_dangerous_first(o.predictions);
+  std::vector<double> pc(slots, 0.0);
+  py::array_t<long long> debris(static_cast<py::ssize_t>(slots));
+  for (std::size_t k = 0; k < slots; ++k) {
+    const bool present = k < ranked.size() && ranked[k].found;
+    pc[k] = present ? ranked[k].pc : 0.0;
+    debris.mutable_data()[k] = present ? ranked[k].debris : -1;
+  }
   d["predicted_pc"] = to_array(pc);
+  d["predicted_debris"] = debris;
   d["predicted_pc_max"] = predicted_pc_max(o);
   if (e.done()) d["outcome"] = outcome_dict(e.environment().outcome());
   return d;
@@ -144,6 +164,7 @@ class VectorEpisodes {
 
   std::size_t size() const { return static_cast<std::size_t>(batch_.size()); }
   int feature_count() const { return batch_.feature_count(); }
+  py::tuple feature_bounds() const { return bounds_tuple(batch_.environment(0), batch_.bank()); }
 
   py::tuple reset(std::uint64_t seed) {
     const Exclusive exclusive(busy_);
@@ -359,6 +380,10 @@ void bind_env(py::module_& m) {
            py::arg("bank"), py::arg("preset"), py::arg("env"))
       .def_property_readonly("feature_count",
                              [](const Episode& e) { return e.environment().feature_count(); })
+      .def_property_readonly(
+          "feature_bounds",
+          [](const Episode& e) { return bounds_tuple(e.environment(), *e.bank().scenarios); },
+          "(low, high): where every feature of the bank's episodes lies")
       .def_property_readonly("options",
                              [](const Episode& e) { return e.environment().options().key_values(); })
       .def_property_readonly("started", &Episode::started)
@@ -378,12 +403,12 @@ void bind_env(py::module_& m) {
           py::arg("scenario"), py::arg("noise_seed"))
       .def(
           "step",
-          [](Episode& e, const py::handle& action, bool index_actions) {
+          [](Episode& e, const py::handle& action, bool allow_index, bool allow_vector) {
             const Exclusive exclusive(e.busy);
             if (!e.started()) throw py::value_error("step() before reset(): call reset() first");
             if (e.done())
               throw py::value_error("step() after the episode ended (terminated): call reset() first");
-            const Action a = action_from(action, index_actions, !index_actions);
+            const Action a = action_from(action, allow_index, allow_vector);
             StepResult r;
             {
               py::gil_scoped_release unlocked;
@@ -391,7 +416,7 @@ void bind_env(py::module_& m) {
             }
             return py::make_tuple(to_array(e.observation().features), r.reward, r.done, false, step_info(e));
           },
-          py::arg("action"), py::arg("index_actions"))
+          py::arg("action"), py::arg("allow_index"), py::arg("allow_vector"))
       .def(
           "_time_steps",
           [](const Episode& e, std::size_t scenario, std::uint64_t noise_seed,
@@ -430,6 +455,7 @@ void bind_vector_env(py::module_& m) {
            py::arg("bank"), py::arg("preset"), py::arg("env"), py::arg("n"), py::arg("threads"),
            py::arg("index_actions"))
       .def_property_readonly("feature_count", &VectorEpisodes::feature_count)
+      .def_property_readonly("feature_bounds", &VectorEpisodes::feature_bounds)
       .def("__len__", &VectorEpisodes::size)
       .def("reset", &VectorEpisodes::reset, py::arg("seed"))
       .def("step", &VectorEpisodes::step, py::arg("actions"));

@@ -29,20 +29,26 @@ class BadInputTest(unittest.TestCase):
             (np.array(1.5), TypeError, "expected an int"),
             (np.float64(2.0), TypeError, "expected an int"),
             (np.bool_(True), TypeError, "expected an int"),
-            (np.array([3]), TypeError, "expected an int"),
+            (np.array([3.0]), TypeError, "expected an int"),
+            (np.array([3, 4]), TypeError, "expected an int"),
         ]:
             with self.assertRaisesRegex(error, words, msg=repr(action)):
                 env.step(action)
         env.step(np.int64(3))  # numpy integers are integers
         env.step(np.array(0))
+        env.step(np.array([7]))  # a 1-element array, as SB3's DQN gives one
         cont = cambench.CamEnv(self.bank, actions="continuous")
         cont.reset(seed=0)
         for action, error in [(3, TypeError), ([1, 2], ValueError), ([[0, 0, 0, 0]], ValueError),
-                              ([0, float("nan"), 0, 0], ValueError), ("abcd", TypeError), ([0, 0, "x", 0], ValueError),
-                              (object(), TypeError)]:
+                              ([0, float("nan"), 0, 0], ValueError), ("abcd", TypeError), ([0, 0, "x", 0], TypeError),
+                              (object(), TypeError), ([0, 1.5, 0, 0], ValueError), ([0, 0, 0, -2], ValueError)]:
             with self.assertRaises(error, msg=repr(action)):
                 cont.step(action)
         cont.step((0, 0, 0, 0))
+        # The raw units stay reachable, and keep their own checks.
+        with self.assertRaisesRegex(ValueError, "at least 1 s"):
+            cont.step_native([0, 0, 0, 0.5])
+        cont.step_native([0, 0, 0, 600.0])
 
     def test_steps_out_of_order(self):
         env = cambench.CamEnv(self.bank)

@@ -107,22 +107,35 @@ class CamEnvTest(unittest.TestCase):
             env.reset(options={"scenario": record["scenario_id"], "benchmark_seed": int(record["seed"])})
             threshold.reset(types.SimpleNamespace(dv_frame="rtn"))
             while True:
-                _, _, terminated, _, info = env.step(threshold.act(env.observation()))
+                _, _, terminated, _, info = env.step_native(threshold.act(env.observation()))
                 if terminated:
                     break
             self.assertEqual(repr(info["outcome"]["return"]), repr(float(record["return"])), record)
             self.assertEqual(info["outcome"]["n_burns"], int(record["n_burns"]))
 
     def test_continuous_actions(self):
-        env = cambench.CamEnv(self.bank, actions="continuous", env={"noise": False})
+        env = cambench.CamEnv(self.bank, actions="continuous", env={"noise": False}, max_dv_mps=0.5)
         self.assertEqual(env.action_space.shape, (4,))
+        self.assertEqual(env.action_space.dtype, np.float32)
+        self.assertTrue(np.all(env.action_space.low == -1) and np.all(env.action_space.high == 1))
         self.assertEqual(env.options["noise"], "off")
         env.reset(seed=0)
-        _, _, terminated, _, info = env.step(np.array([0.0, 0.02, 0.0, -1.0]))  # burn, then no decision
+        # a[3] = -1: one base step; the burn is a[0:3] * max_dv_mps.
+        _, _, terminated, _, info = env.step(np.array([0.0, 0.04, 0.0, -1.0], np.float32))
+        self.assertFalse(terminated)
+        self.assertAlmostEqual(info["step_s"], float(env.options["base_step_s"]), places=6)
+        self.assertTrue(info["burned"])
+        # a[3] = +1: the bank's longest window, so the episode ends.
+        _, _, terminated, _, info = env.step(np.array([0.0, 0.0, 0.0, 1.0]))
         self.assertTrue(terminated)
-        self.assertAlmostEqual(info["outcome"]["dv_mps"], 0.02, places=14)
-        env.reset(seed=0)
-        env.step(env.action_space.sample())
+        self.assertAlmostEqual(info["outcome"]["dv_mps"], 0.02, places=6)
+        # Every action of the box is a step the environment takes.
+        env.action_space.seed(3)
+        for _ in range(3):
+            env.reset(seed=1)
+            terminated = False
+            while not terminated:
+                _, _, terminated, _, _ = env.step(env.action_space.sample())
 
     def test_environment_options_as_the_command_line_takes_them(self):
         env = cambench.CamEnv(self.bank, preset="space-navigator", env={"base_step_s": 120, "burn_cost": 0.5})

@@ -66,7 +66,7 @@ class VectorEnvTest(unittest.TestCase):
     def test_continuous_actions(self):
         vec = cambench.VectorEnv(2, self.bank, actions="continuous", threads=2)
         vec.reset(seed=2)
-        obs, rewards, terminated, _, info = vec.step(np.array([[0.0, 0.01, 0.0, 0.0], [0.0, 0.0, 0.0, -1.0]]))
+        obs, rewards, terminated, _, info = vec.step(np.array([[0.0, 0.1, 0.0, -1.0], [0.0, 0.0, 0.0, 1.0]]))
         self.assertTrue(info["burned"][0])
         self.assertTrue(terminated[1])
 

@@ -1,0 +1,177 @@
+"""What Gymnasium's and Stable-Baselines3's users rely on: spaces that hold exactly what step() takes
+and returns, info whose shapes do not change between scenarios, and environments that pickle. The
+checks with gymnasium itself run when it can be imported and are skipped otherwise."""
+
+import copy
+import pickle
+import unittest
+import warnings
+
+import numpy as np
+
+import cambench
+from support import short_bank
+
+try:
+    import gymnasium
+    from gymnasium.utils.env_checker import check_env
+except ImportError:  # pragma: no cover - depends on the machine
+    gymnasium = None
+
+
+def episode(env, seed, steps=None):
+    """Observations and infos of one episode with the action space's own samples."""
+    env.action_space.seed(seed)
+    obs, info = env.reset(seed=seed)
+    seen = [(obs, info)]
+    terminated = False
+    while not terminated and (steps is None or len(seen) <= steps):
+        obs, _, terminated, _, info = env.step(env.action_space.sample())
+        seen.append((obs, info))
+    return seen
+
+
+class SpacesTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.bank = short_bank(4, seed=11)
+
+    def test_every_observation_lies_in_the_space(self):
+        for preset in ("paper", "space-navigator"):
+            for obs_set in ("relative", "raw"):
+                for actions in ("discrete", "continuous"):
+                    for dtype in (np.float64, np.float32):
+                        env = cambench.CamEnv(self.bank, preset=preset, env={"obs": obs_set}, actions=actions,
+                                              dtype=dtype)
+                        self.assertEqual(env.observation_space.dtype, dtype)
+                        self.assertTrue(np.all(np.isfinite(env.observation_space.low)))
+                        self.assertTrue(np.all(np.isfinite(env.observation_space.high)))
+                        for k, (obs, _) in enumerate(episode(env, seed=len(preset) + len(actions), steps=40)):
+                            self.assertEqual(obs.dtype, dtype)
+                            self.assertTrue(env.observation_space.contains(obs),
+                                            f"{preset} {obs_set} {actions} {dtype.__name__} step {k}: "
+                                            f"{obs[(obs < env.observation_space.low) | (obs > env.observation_space.high)]}")
+
+    def test_the_vector_env_has_the_same_spaces(self):
+        vec = cambench.VectorEnv(3, self.bank, actions="continuous", dtype=np.float32)
+        env = cambench.CamEnv(self.bank, actions="continuous", dtype=np.float32)
+        np.testing.assert_array_equal(vec.single_observation_space.low, env.observation_space.low)
+        np.testing.assert_array_equal(vec.single_observation_space.high, env.observation_space.high)
+        self.assertEqual(vec.observation_space.shape, (3,) + env.observation_space.shape)
+        self.assertEqual(vec.action_space.shape, (3, 4))
+        obs, _ = vec.reset(seed=1)
+        vec.action_space.seed(2)
+        for _ in range(5):
+            self.assertTrue(vec.observation_space.contains(obs))
+            obs, _, _, _, _ = vec.step(vec.action_space.sample())
+
+    def test_the_info_keeps_its_shapes(self):
+        # Scenarios with one to five debris: the per-slot arrays stay as long as the features' slots.
+        bank = cambench.generate(6, 5, randomised=1)
+        counts = {len(s.objects) - 1 for s in bank}
+        self.assertGreater(len(counts), 1, "the bank should mix debris counts")
+        env = cambench.CamEnv(bank)
+        slots = int(env.options["feature_slots"])
+        shapes = None
+        for index in range(len(bank)):
+            _, info = env.reset(options={"scenario": index, "noise_seed": 1})
+            here = {k: np.shape(v) for k, v in info.items()}
+            shapes = shapes or here
+            self.assertEqual(here, shapes, bank[index].id)
+            self.assertEqual(info["predicted_pc"].shape, (slots,))
+            self.assertEqual(info["predicted_debris"].shape, (slots,))
+            # The slots hold the most dangerous encounters first; an empty one is (0, -1).
+            predictions = env.observation().predictions
+            found = sorted((c.pc for c in predictions if c.found), reverse=True)[:slots]
+            np.testing.assert_array_equal(info["predicted_pc"][: len(found)], found)
+            self.assertTrue(np.all(info["predicted_debris"][len(found):] == -1))
+            self.assertEqual(info["predicted_pc_max"], max(found, default=0.0))
+
+
+class RenderTest(unittest.TestCase):
+    def test_ansi_is_a_line_per_step(self):
+        env = cambench.CamEnv(short_bank(1, seed=14), render_mode="ansi")
+        self.assertIn("ansi", env.metadata["render_modes"])
+        with self.assertRaisesRegex(ValueError, "before reset"):
+            env.render()
+        env.reset(seed=0)
+        self.assertRegex(env.render(), r"decision 0 .*pc_max")
+        terminated = False
+        while not terminated:
+            _, reward, terminated, _, _ = env.step(0)
+            line = env.render()
+            self.assertTrue(line.endswith("\n") and line.count("\n") == 1)
+            self.assertIn(f"reward {reward:.6g}", line)
+        self.assertIn("end: return", line)
+        self.assertIsNone(cambench.CamEnv(short_bank(1, seed=14)).render())
+        with self.assertRaisesRegex(ValueError, "render_mode"):
+            cambench.CamEnv(short_bank(1, seed=14), render_mode="human")
+
+
+class PickleTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.bank = short_bank(3, seed=12)
+
+    def test_a_bank_and_a_scenario_pickle_by_their_text(self):
+        copy_ = pickle.loads(pickle.dumps(self.bank))
+        self.assertEqual(copy_.text(), self.bank.text())
+        self.assertEqual(copy_.name, self.bank.name)
+        scenario = pickle.loads(pickle.dumps(self.bank[1]))
+        self.assertEqual(scenario.to_json(), self.bank[1].to_json())
+        self.assertEqual(copy.deepcopy(self.bank).ids, self.bank.ids)
+
+    def test_an_environment_pickles_at_the_start_of_its_episode(self):
+        env = cambench.CamEnv(self.bank, preset="space-navigator", env={"burn_cost": 0.25}, actions="continuous",
+                              dtype=np.float32, max_dv_mps=0.3)
+        fresh = pickle.loads(pickle.dumps(env))  # not yet reset: so is the copy
+        with self.assertRaisesRegex(ValueError, "before reset"):
+            fresh.step(np.zeros(4))
+        first, _ = env.reset(seed=4)
+        env.step(np.array([0.5, 0.0, 0.0, -1.0]))
+        for twin in (pickle.loads(pickle.dumps(env)), copy.deepcopy(env)):
+            self.assertEqual(twin.options, env.options)
+            self.assertEqual(twin.observation_space, env.observation_space)
+            self.assertEqual(twin.action_space, env.action_space)
+            self.assertEqual(twin.scenario.id, env.scenario.id)
+            np.testing.assert_array_equal(twin.observation().features.astype(np.float32), first)
+            # The same generator state: the next episodes drawn are the same.
+            a, _ = twin.reset()
+            b, _ = copy.deepcopy(env).reset()
+            np.testing.assert_array_equal(a, b)
+
+
+@unittest.skipIf(gymnasium is None, "gymnasium is not installed")
+class GymnasiumTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.bank = short_bank(3, seed=13)
+
+    def test_check_env_passes_without_warnings(self):
+        for preset in ("paper", "space-navigator"):
+            for actions in ("discrete", "continuous"):
+                with warnings.catch_warnings(record=True) as caught:
+                    warnings.simplefilter("always")
+                    env = gymnasium.make("cambench/CamEnv-v0", bank=self.bank, preset=preset, actions=actions)
+                    self.assertEqual(env.spec.id, "cambench/CamEnv-v0")
+                    check_env(env.unwrapped)
+                    env.close()
+                self.assertEqual([str(w.message) for w in caught], [], f"{preset} {actions}")
+
+    def test_gymnasiums_vector_envs_stack_the_infos(self):
+        bank = cambench.generate(4, 5, randomised=1)
+        factories = [lambda: cambench.CamEnv(bank) for _ in range(3)]
+        for vec in (gymnasium.vector.SyncVectorEnv(factories),
+                    gymnasium.vector.AsyncVectorEnv(factories, context="spawn")):
+            try:
+                obs, info = vec.reset(seed=3)
+                self.assertEqual(info["predicted_pc"].shape, (3, 3))
+                for _ in range(4):
+                    obs, _, _, _, info = vec.step(vec.action_space.sample())
+                self.assertTrue(vec.observation_space.contains(obs))
+            finally:
+                vec.close()
+
+
+if __name__ == "__main__":
+    unittest.main()
