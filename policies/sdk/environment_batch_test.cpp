@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -189,6 +190,22 @@ TEST(EnvironmentBatchTest, AutoresetFollowsGymnasiumAndStableBaselines) {
       }
     }
   }
+}
+
+// A seed for each environment: environment k of reset({..., s, ...}) is environment k of reset(s).
+TEST(EnvironmentBatchTest, OneSeedIsTheSameSeedForEach) {
+  EnvironmentBatchOptions o;
+  o.size = 3;
+  EnvironmentBatch one(short_bank(), paper(), o), each(short_bank(), paper(), o);
+  one.reset(7);
+  each.reset(std::vector<std::uint64_t>{7, 7, 7});
+  EXPECT_TRUE(record(one) == record(each));
+  each.reset(std::vector<std::uint64_t>{7, 8, 7});
+  const auto f = static_cast<std::size_t>(one.feature_count());
+  for (std::size_t k : {0UL, 2UL})
+    EXPECT_TRUE(std::equal(one.features().begin() + k * f, one.features().begin() + (k + 1) * f,
+                           each.features().begin() + k * f));
+  EXPECT_THROW(each.reset(std::vector<std::uint64_t>{1, 2}), std::invalid_argument);
 }
 
 TEST(EnvironmentBatchTest, BadInputIsRefusedBeforeAnythingMoves) {

@@ -14,10 +14,13 @@ from .spaces import GYMNASIUM, Box, Discrete, MultiDiscrete
 
 if GYMNASIUM:  # pragma: no cover - depends on the machine
     import gymnasium
+    import gymnasium.vector
 
     _EnvBase = gymnasium.Env
+    _VectorEnvBase = gymnasium.vector.VectorEnv
 else:
     _EnvBase = object
+    _VectorEnvBase = object
 
 _ACTIONS = ("discrete", "continuous")
 _RESET_OPTIONS = ("scenario", "noise_seed", "benchmark_seed")
@@ -311,17 +314,23 @@ class CamEnv(_EnvBase):
         return f"<cambench.CamEnv {self.bank.name}, preset {self.preset}>"
 
 
-class VectorEnv:
+class VectorEnv(_VectorEnvBase):
     """n CamEnvs stepped together on `threads` C++ threads, with batched arrays.
 
     Gymnasium's next-step autoreset: a sub-environment that ends at step t (terminated[i]) is reset at
     step t + 1, where its action is ignored and it returns its first observation with reward 0
     (info["reset"][i] is True). Its episode's outcome is in info["outcome_*"] at step t, masked by
     info["_outcome_*"]. Scenarios and noise are drawn from per-environment streams of reset's seed, so
-    the arrays do not depend on the thread count.
+    the arrays do not depend on the thread count. With gymnasium importable it is a
+    gymnasium.vector.VectorEnv, so that Gymnasium's vector wrappers take it.
     """
 
     metadata = {"autoreset_mode": "next_step", "render_modes": []}
+    spec = None
+    render_mode = None
+    # The attributes the sub-environments share, for get_attr (they are C++ environments: there is no
+    # Python object per sub-environment to ask).
+    _SHARED = ("bank", "preset", "options", "metadata", "spec", "render_mode")
 
     def __init__(self, n, bank, preset="paper", env=None, actions="discrete", threads=1, dtype=np.float64,
                  max_dv_mps=0.1):
@@ -330,6 +339,8 @@ class VectorEnv:
         self.bank = as_bank(bank)
         if len(self.bank) == 0:
             raise ValueError(f"{self.bank.name}: the bank holds no scenario")
+        self.preset = preset
+        self.options = dict(_native.environment_options(preset, dict(env or {})))
         self._index_actions = _action_mode(actions)
         self._dtype = _dtype_of(dtype)
         self._vec = _native._VectorEnv(self.bank, preset, dict(env or {}), int(n), int(threads), self._index_actions)
@@ -343,21 +354,103 @@ class VectorEnv:
             self.single_action_space = Discrete(625)
             self.action_space = MultiDiscrete(np.full(self.num_envs, 625))
         else:
-            options = dict(_native.environment_options(preset, dict(env or {})))
-            self._continuous = _ContinuousActions(self.bank, options, max_dv_mps)
+            self._continuous = _ContinuousActions(self.bank, self.options, max_dv_mps)
             self.single_action_space = self._continuous.space()
             self.action_space = self._continuous.space((self.num_envs,))
-        self._closed = False
+        self.closed = False
+        self._np_random = None
+        self._np_random_seed = None
+        self._scenario_index = np.zeros(self.num_envs, dtype=np.int64)
 
     def reset(self, *, seed=None, options=None):
-        """(observations (n, features), infos). seed: an int, or None for fresh entropy."""
+        """(observations (n, features), infos).
+
+        seed: an int (environment i's stream is derived from it and i), a list of n ints or Nones (one
+        per environment; reset(seed=s) is reset(seed=[s] * n)), or None for fresh entropy; it also
+        seeds np_random. options: {"scenario": ..., "noise_seed": ...}, each one value for all or a list
+        of n (scenarios as positions or ids), to start chosen episodes; later autoresets then draw from
+        the streams of the last seed given."""
         self._check_open()
-        if options is not None:
-            raise ValueError("VectorEnv.reset takes no options (scenarios are drawn); use CamEnv to pick one")
-        if seed is None:
-            seed = int(np.random.SeedSequence().entropy) % 2**64
-        obs, info = self._vec.reset(whole_number(seed, "seed"))
+        if seed is None or is_integer(seed):
+            seeds = [seed] * self.num_envs
+        elif isinstance(seed, (list, tuple)) and len(seed) == self.num_envs:
+            seeds = list(seed)
+        else:
+            raise ValueError(f"seed must be None, an int or a list of {self.num_envs} ints or Nones, got {seed!r}")
+        if seed is not None:
+            first = seeds[0] if is_integer(seeds[0]) else None
+            self._np_random, self._np_random_seed = _np_random(first)
+        fresh = int(np.random.SeedSequence().entropy) % 2**64
+        seeds = [fresh + i if s is None else whole_number(s, "seed") for i, s in enumerate(seeds)]
+        if options:
+            unknown = sorted(set(options) - {"scenario", "noise_seed"})
+            if unknown or set(options) != {"scenario", "noise_seed"}:
+                raise ValueError("reset options: give both 'scenario' and 'noise_seed' (each one value or a list of "
+                                 f"{self.num_envs}); got {sorted(options)}")
+            scenarios = self._per_env(options["scenario"], "scenario")
+            scenarios = [self.bank.index(x) if isinstance(x, str) else x for x in scenarios]
+            for x in scenarios:
+                if not is_integer(x) or not 0 <= x < len(self.bank):
+                    raise IndexError(f"reset options: scenario {x!r} is not a position of the bank (0..{len(self.bank) - 1})")
+            noise = [whole_number(x, "reset options: noise_seed") for x in self._per_env(options["noise_seed"], "noise_seed")]
+            self._vec.reset(seeds)  # the streams later autoresets draw from
+            obs, info = self._vec.start([int(x) for x in scenarios], noise)
+        else:
+            obs, info = self._vec.reset(seeds)
+        self._scenario_index = np.array(info["scenario_index"])
         return obs.astype(self._dtype, copy=False), info
+
+    def _per_env(self, value, name):
+        if isinstance(value, (list, tuple, np.ndarray)):
+            if len(value) != self.num_envs:
+                raise ValueError(f"reset options: {name} needs {self.num_envs} values, got {len(value)}")
+            return list(value)
+        return [value] * self.num_envs
+
+    @property
+    def np_random(self):
+        if self._np_random is None:
+            self._np_random, self._np_random_seed = _np_random(None)
+        return self._np_random
+
+    @np_random.setter
+    def np_random(self, value):
+        self._np_random = value
+        self._np_random_seed = -1
+
+    @property
+    def np_random_seed(self):
+        return self._np_random_seed
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def get_attr(self, name):
+        """A tuple of each sub-environment's value: shared ones ("bank", "preset", "options", "metadata",
+        "spec", "render_mode"), or "scenario" and "scenario_index" of the current episodes."""
+        if name in self._SHARED:
+            return (getattr(self, name),) * self.num_envs
+        if name == "scenario_index":
+            return tuple(int(i) for i in self._scenario_index)
+        if name == "scenario":
+            return tuple(self.bank[int(i)] for i in self._scenario_index)
+        raise AttributeError(f"get_attr: the sub-environments have no attribute {name!r} (valid: "
+                             f"{', '.join(self._SHARED + ('scenario', 'scenario_index'))})")
+
+    def call(self, name, *args, **kwargs):
+        """A tuple of each sub-environment's result: "observation" (its full cambench.Observation), or
+        get_attr's values (for a non-callable attribute, as Gymnasium does)."""
+        if name == "observation":
+            if args or kwargs:
+                raise TypeError("call('observation') takes no arguments")
+            return tuple(self._vec.observation(i) for i in range(self.num_envs))
+        return self.get_attr(name)
+
+    def set_attr(self, name, values):
+        """The sub-environments are C++ environments made from the constructor's arguments: none of their
+        attributes can be set; make a new VectorEnv instead."""
+        raise AttributeError(f"set_attr: the sub-environments' attributes are fixed at construction ({name!r})")
 
     def step(self, actions):
         """(observations, rewards, terminated, truncated, infos), each over the n environments."""
@@ -365,13 +458,14 @@ class VectorEnv:
         if self._continuous is not None:
             actions = self._continuous.native(actions, (self.num_envs,))
         obs, rewards, terminated, truncated, info = self._vec.step(np.asarray(actions))
+        self._scenario_index = np.array(info["scenario_index"])
         return obs.astype(self._dtype, copy=False), rewards, terminated, truncated, info
 
-    def close(self):
-        self._closed = True
+    def close(self, **kwargs):
+        self.closed = True
 
     def _check_open(self):
-        if self._closed:
+        if self.closed:
             raise ValueError("the environment is closed")
 
     def __len__(self):

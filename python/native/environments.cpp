@@ -166,14 +166,39 @@ class VectorEpisodes {
   int feature_count() const { return batch_.feature_count(); }
   py::tuple feature_bounds() const { return bounds_tuple(batch_.environment(0), batch_.bank()); }
 
-  py::tuple reset(std::uint64_t seed) {
+  // One seed for all, or one for each environment.
+  py::tuple reset(const std::vector<std::uint64_t>& seeds) {
     const Exclusive exclusive(busy_);
     {
       py::gil_scoped_release unlocked;
-      batch_.reset(seed);
+      if (seeds.size() == 1)
+        batch_.reset(seeds.front());
+      else
+        batch_.reset(seeds);
     }
     started_ = true;
     return py::make_tuple(observations(), infos());
+  }
+
+  // Environment k plays scenario scenarios[k] with noise seed noise_seeds[k].
+  py::tuple start(const std::vector<std::size_t>& scenarios, const std::vector<std::uint64_t>& noise_seeds) {
+    const Exclusive exclusive(busy_);
+    if (scenarios.size() != size() || noise_seeds.size() != size())
+      throw py::value_error("reset options: one scenario and one noise seed per environment (" +
+                            std::to_string(size()) + ")");
+    std::vector<EpisodeStart> starts;
+    for (std::size_t k = 0; k < size(); ++k) starts.push_back({scenarios[k], noise_seeds[k]});
+    {
+      py::gil_scoped_release unlocked;
+      batch_.start(starts);
+    }
+    started_ = true;
+    return py::make_tuple(observations(), infos());
+  }
+
+  Observation observation(int k) const {
+    if (!started_) throw py::value_error("observation() before reset()");
+    return batch_.observation(k);
   }
 
   // Gymnasium's next-step autoreset: a sub-environment that ended at the previous step is reset now
@@ -457,7 +482,9 @@ void bind_vector_env(py::module_& m) {
       .def_property_readonly("feature_count", &VectorEpisodes::feature_count)
       .def_property_readonly("feature_bounds", &VectorEpisodes::feature_bounds)
       .def("__len__", &VectorEpisodes::size)
-      .def("reset", &VectorEpisodes::reset, py::arg("seed"))
+      .def("reset", &VectorEpisodes::reset, py::arg("seeds"))
+      .def("start", &VectorEpisodes::start, py::arg("scenarios"), py::arg("noise_seeds"))
+      .def("observation", &VectorEpisodes::observation, py::arg("index"))
       .def("step", &VectorEpisodes::step, py::arg("actions"));
 }
 

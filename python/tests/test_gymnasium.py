@@ -141,6 +141,42 @@ class PickleTest(unittest.TestCase):
             np.testing.assert_array_equal(a, b)
 
 
+class VectorEnvTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.bank = short_bank(4, seed=15)
+
+    def test_seeds_options_and_attributes(self):
+        vec = cambench.VectorEnv(3, self.bank)
+        a, _ = vec.reset(seed=9)
+        b, _ = vec.reset(seed=[9, 9, 9])
+        np.testing.assert_array_equal(a, b)
+        c, _ = vec.reset(seed=[9, 10, 9])
+        np.testing.assert_array_equal(c[[0, 2]], a[[0, 2]])
+        with self.assertRaises(ValueError):
+            vec.reset(seed=[1, 2])
+        obs, info = vec.reset(seed=1, options={"scenario": [0, self.bank.ids[2], 3], "noise_seed": 5})
+        self.assertEqual(list(info["scenario_index"]), [0, 2, 3])
+        self.assertEqual(vec.get_attr("scenario_index"), (0, 2, 3))
+        self.assertEqual([s.id for s in vec.get_attr("scenario")], [self.bank.ids[k] for k in (0, 2, 3)])
+        env = cambench.CamEnv(self.bank)
+        first, _ = env.reset(options={"scenario": 2, "noise_seed": 5})
+        np.testing.assert_array_equal(obs[1], first)
+        self.assertEqual(vec.get_attr("preset"), ("paper",) * 3)
+        observations = vec.call("observation")
+        np.testing.assert_array_equal(observations[1].features, first)
+        with self.assertRaises(AttributeError):
+            vec.get_attr("nonsense")
+        with self.assertRaises(AttributeError):
+            vec.set_attr("preset", "space-navigator")
+        with self.assertRaises(ValueError):
+            vec.reset(options={"scenario": 0})
+        with self.assertRaises(IndexError):
+            vec.reset(options={"scenario": 9, "noise_seed": 1})
+        vec.close()
+        self.assertTrue(vec.closed)
+
+
 @unittest.skipIf(gymnasium is None, "gymnasium is not installed")
 class GymnasiumTest(unittest.TestCase):
     @classmethod
@@ -157,6 +193,21 @@ class GymnasiumTest(unittest.TestCase):
                     check_env(env.unwrapped)
                     env.close()
                 self.assertEqual([str(w.message) for w in caught], [], f"{preset} {actions}")
+
+    def test_the_vector_env_is_gymnasiums(self):
+        vec = cambench.VectorEnv(2, self.bank, actions="continuous", threads=2)
+        self.assertIsInstance(vec, gymnasium.vector.VectorEnv)
+        wrapped = gymnasium.wrappers.vector.RecordEpisodeStatistics(vec)
+        wrapped.reset(seed=0)
+        ended = False
+        for _ in range(300):
+            _, _, terminated, _, info = wrapped.step(np.tile([0.0, 0.0, 0.0, 1.0], (2, 1)))  # wait to the end
+            if terminated.any():
+                ended = True
+                self.assertIn("episode", info)
+                break
+        self.assertTrue(ended)
+        wrapped.close()
 
     def test_gymnasiums_vector_envs_stack_the_infos(self):
         bank = cambench.generate(4, 5, randomised=1)

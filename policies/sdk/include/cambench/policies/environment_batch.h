@@ -64,6 +64,9 @@ class EnvironmentBatch {
   // index: the scenario uniformly from the bank, then the noise seed. Later automatic starts draw
   // from the same streams.
   void reset(std::uint64_t seed);
+  // The same with a seed for each environment (size() of them): environment k's stream is the one
+  // reset(seeds[k]) gives it, so reset(s) is reset({s, s, ...}).
+  void reset(std::span<const std::uint64_t> seeds);
   // Environment k starts starts[k], for k below starts.size() (1..size()); the others are left as they
   // are. An index outside the bank is std::out_of_range, with nothing started.
   void start(std::span<const EpisodeStart> starts);
