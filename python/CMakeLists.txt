@@ -9,7 +9,7 @@ target_include_directories(cambench_python_native PRIVATE ${CMAKE_CURRENT_SOURCE
 target_link_libraries(cambench_python_native PRIVATE cambench_cli cambench_runner cambench_policies
                       cambench_scenarios cambench_core)
 
-set(CAMBENCH_PYTHON_SOURCES __init__.py __main__.py spaces.py envs.py policies.py run.py)
+set(CAMBENCH_PYTHON_SOURCES __init__.py __main__.py spaces.py envs.py policies.py run.py sb3.py)
 set(_copied)
 foreach(f IN LISTS CAMBENCH_PYTHON_SOURCES)
   add_custom_command(OUTPUT ${CAMBENCH_PYTHON_PATH}/cambench/${f}
@@ -41,7 +41,7 @@ if(CAMBENCH_BUILD_TESTS)
     list(APPEND _test_env LD_PRELOAD=${_preload} ASAN_OPTIONS=detect_leaks=0)
   endif()
   # The package's tests (unittest), each file a ctest entry, with this build's package first on the path.
-  foreach(t IN ITEMS test_banks test_env test_vector_env test_policies test_bad_input test_gymnasium)
+  foreach(t IN ITEMS test_banks test_env test_vector_env test_policies test_bad_input test_gymnasium test_sb3)
     add_test(NAME python_${t} COMMAND ${Python3_EXECUTABLE} -m unittest -v ${t}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "${_test_env}" TIMEOUT 900)

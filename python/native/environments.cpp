@@ -159,8 +159,10 @@ py::dict step_info(const Episode& e) {
 // released while it steps.
 class VectorEpisodes {
  public:
-  VectorEpisodes(const Bank& bank, const EnvironmentOptions& options, int n, int threads, bool index_actions)
-      : index_actions_(index_actions), batch_(bank.scenarios, options, batch_options(n, threads)) {}
+  VectorEpisodes(const Bank& bank, const EnvironmentOptions& options, int n, int threads, bool index_actions,
+                 bool same_step)
+      : index_actions_(index_actions),
+        batch_(bank.scenarios, options, batch_options(n, threads, same_step)) {}
 
   std::size_t size() const { return static_cast<std::size_t>(batch_.size()); }
   int feature_count() const { return batch_.feature_count(); }
@@ -201,8 +203,8 @@ class VectorEpisodes {
     return batch_.observation(k);
   }
 
-  // Gymnasium's next-step autoreset: a sub-environment that ended at the previous step is reset now
-  // (its action ignored), and returns its first observation with reward 0, not terminated.
+  // Autoreset as the batch was made: Gymnasium's next step (a sub-environment that ended at the previous
+  // step is reset now, its action ignored) or SB3's same step (it ends and starts in one step).
   py::tuple step(const py::handle& actions) {
     const Exclusive exclusive(busy_);
     if (!started_) throw py::value_error("step() before reset(): call reset() first");
@@ -218,15 +220,23 @@ class VectorEpisodes {
       term.mutable_data()[k] = batch_.ended()[static_cast<std::size_t>(k)] != 0;
       trunc.mutable_data()[k] = false;
     }
-    return py::make_tuple(observations(), r, term, trunc, infos());
+    py::dict info = infos();
+    if (batch_.options().autoreset == EnvironmentBatchOptions::Autoreset::kSameStep) {
+      // The features each ended episode ended with (rows of the others are zeros).
+      py::array_t<double> terminal({n, static_cast<py::ssize_t>(feature_count())});
+      std::ranges::copy(batch_.terminal_features(), terminal.mutable_data());
+      info["terminal_observation"] = terminal;
+    }
+    return py::make_tuple(observations(), r, term, trunc, info);
   }
 
  private:
-  static EnvironmentBatchOptions batch_options(int n, int threads) {
+  static EnvironmentBatchOptions batch_options(int n, int threads, bool same_step) {
     EnvironmentBatchOptions o;
     o.size = n;
     o.threads = threads;
-    o.autoreset = EnvironmentBatchOptions::Autoreset::kNextStep;
+    o.autoreset = same_step ? EnvironmentBatchOptions::Autoreset::kSameStep
+                            : EnvironmentBatchOptions::Autoreset::kNextStep;
     return o;
   }
 
@@ -471,14 +481,14 @@ void bind_env(py::module_& m) {
 void bind_vector_env(py::module_& m) {
   py::class_<VectorEpisodes>(m, "_VectorEnv", "n environments stepped on C++ threads (cambench.VectorEnv)")
       .def(py::init([](Bank bank, const std::string& preset, const py::dict& env, int n, int threads,
-                       bool index_actions) {
+                       bool index_actions, bool same_step) {
              if (n < 1 || n > 4096) throw py::value_error("n must be in 1..4096");
              if (threads < 1 || threads > 256) throw py::value_error("threads must be in 1..256");
              return std::make_unique<VectorEpisodes>(bank, environment_from(preset, env), n, threads,
-                                                     index_actions);
+                                                     index_actions, same_step);
            }),
            py::arg("bank"), py::arg("preset"), py::arg("env"), py::arg("n"), py::arg("threads"),
-           py::arg("index_actions"))
+           py::arg("index_actions"), py::arg("same_step") = false)
       .def_property_readonly("feature_count", &VectorEpisodes::feature_count)
       .def_property_readonly("feature_bounds", &VectorEpisodes::feature_bounds)
       .def("__len__", &VectorEpisodes::size)
