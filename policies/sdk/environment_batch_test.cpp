@@ -17,13 +17,12 @@ namespace {
 
 using Autoreset = EnvironmentBatchOptions::Autoreset;
 
-// Short windows, so that episodes end within a few dozen steps.
+// Short windows (50 base steps), so that episodes end within a few dozen steps.
 std::shared_ptr<const std::vector<Scenario>> short_bank() {
   static const auto bank = [] {
-    GeneratorOptions o;
-    o.set("window_days", "0.02");
+    GeneratorOptions o;  // not randomised: that would draw windows of days
+    o.set("window_days", "0.05");
     o.set("n_debris", "2");
-    o.set("randomised", "1");
     auto b = std::make_shared<std::vector<Scenario>>();
     for (std::size_t k = 0; k < 5; ++k) b->push_back(generate_scenario(o, 31, k));
     return b;
@@ -38,6 +37,13 @@ std::vector<Action> draw_actions(Random& rng, int n) {
   std::vector<Action> a;
   for (int k = 0; k < n; ++k)
     a.push_back(discrete_action(static_cast<int>(rng.next_u64() % kDiscreteActionCount)));
+  return a;
+}
+
+// Random burns, each followed by one base step (the grid's wait 0), so that episodes last.
+std::vector<Action> draw_burns(Random& rng, int n) {
+  std::vector<Action> a;
+  for (int k = 0; k < n; ++k) a.push_back(discrete_action(static_cast<int>(rng.next_u64() % 125) * 5));
   return a;
 }
 
@@ -112,6 +118,7 @@ TEST(EnvironmentBatchTest, EachEnvironmentIsTheLoneEnvironmentsEpisode) {
   const ObservationNeeds features{false, true, false};
   Random rng(8);
   const auto f = static_cast<std::size_t>(batch.feature_count());
+  int steps = 0;
   for (int step = 0; step < 200; ++step) {
     for (int k = 0; k < 3; ++k) {
       const std::vector<double> row(batch.features().begin() + k * f, batch.features().begin() + (k + 1) * f);
@@ -122,7 +129,8 @@ TEST(EnvironmentBatchTest, EachEnvironmentIsTheLoneEnvironmentsEpisode) {
     bool all_done = true;
     for (const Environment& e : lone) all_done = all_done && e.done();
     if (all_done) break;
-    const std::vector<Action> actions = draw_actions(rng, 4);
+    ++steps;
+    const std::vector<Action> actions = draw_burns(rng, 4);
     batch.step(actions);
     for (int k = 0; k < 3; ++k) {
       if (lone[k].done()) {
@@ -141,6 +149,7 @@ TEST(EnvironmentBatchTest, EachEnvironmentIsTheLoneEnvironmentsEpisode) {
     }
   }
   for (const Environment& e : lone) EXPECT_TRUE(e.done());
+  EXPECT_GE(steps, 4) << "the episodes should last a few steps";
   EXPECT_EQ(batch.rewards()[3], 0.0);
   EXPECT_EQ(batch.observation(3).decision, 0);
   EXPECT_EQ(batch.started()[0], 0);

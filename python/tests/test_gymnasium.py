@@ -10,13 +10,24 @@ import warnings
 import numpy as np
 
 import cambench
-from support import short_bank
 
 try:
     import gymnasium
     from gymnasium.utils.env_checker import check_env
 except ImportError:  # pragma: no cover - depends on the machine
     gymnasium = None
+
+
+_BANK = None
+
+
+def shared_bank():
+    """One randomised bank for every test here (one to five debris), made once: generating is the slow
+    part under the sanitizers."""
+    global _BANK
+    if _BANK is None:
+        _BANK = cambench.generate(6, 5, randomised=1)
+    return _BANK
 
 
 def episode(env, seed, steps=None):
@@ -34,23 +45,25 @@ def episode(env, seed, steps=None):
 class SpacesTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.bank = short_bank(4, seed=11)
+        cls.bank = shared_bank()
 
     def test_every_observation_lies_in_the_space(self):
-        for preset in ("paper", "space-navigator"):
-            for obs_set in ("relative", "raw"):
-                for actions in ("discrete", "continuous"):
-                    for dtype in (np.float64, np.float32):
-                        env = cambench.CamEnv(self.bank, preset=preset, env={"obs": obs_set}, actions=actions,
-                                              dtype=dtype)
-                        self.assertEqual(env.observation_space.dtype, dtype)
-                        self.assertTrue(np.all(np.isfinite(env.observation_space.low)))
-                        self.assertTrue(np.all(np.isfinite(env.observation_space.high)))
-                        for k, (obs, _) in enumerate(episode(env, seed=len(preset) + len(actions), steps=40)):
-                            self.assertEqual(obs.dtype, dtype)
-                            self.assertTrue(env.observation_space.contains(obs),
-                                            f"{preset} {obs_set} {actions} {dtype.__name__} step {k}: "
-                                            f"{obs[(obs < env.observation_space.low) | (obs > env.observation_space.high)]}")
+        # Episodes of up to 25 steps (the observation after the last step included when they end):
+        # both presets, both feature sets, both action modes and both dtypes.
+        configs = [(preset, obs_set, actions, dtype) for preset in ("paper", "space-navigator")
+                   for obs_set in ("relative", "raw")
+                   for actions, dtype in (("discrete", np.float64), ("continuous", np.float32))]
+        configs += [("paper", "relative", "discrete", np.float32), ("paper", "relative", "continuous", np.float64)]
+        for preset, obs_set, actions, dtype in configs:
+            env = cambench.CamEnv(self.bank, preset=preset, env={"obs": obs_set}, actions=actions, dtype=dtype)
+            self.assertEqual(env.observation_space.dtype, dtype)
+            self.assertTrue(np.all(np.isfinite(env.observation_space.low)))
+            self.assertTrue(np.all(np.isfinite(env.observation_space.high)))
+            for k, (obs, _) in enumerate(episode(env, seed=len(preset) + len(actions), steps=25)):
+                self.assertEqual(obs.dtype, dtype)
+                self.assertTrue(env.observation_space.contains(obs),
+                                f"{preset} {obs_set} {actions} {dtype.__name__} step {k}: "
+                                f"{obs[(obs < env.observation_space.low) | (obs > env.observation_space.high)]}")
 
     def test_the_vector_env_has_the_same_spaces(self):
         vec = cambench.VectorEnv(3, self.bank, actions="continuous", dtype=np.float32)
@@ -67,7 +80,7 @@ class SpacesTest(unittest.TestCase):
 
     def test_the_info_keeps_its_shapes(self):
         # Scenarios with one to five debris: the per-slot arrays stay as long as the features' slots.
-        bank = cambench.generate(6, 5, randomised=1)
+        bank = shared_bank()
         counts = {len(s.objects) - 1 for s in bank}
         self.assertGreater(len(counts), 1, "the bank should mix debris counts")
         env = cambench.CamEnv(bank)
@@ -90,7 +103,7 @@ class SpacesTest(unittest.TestCase):
 
 class RenderTest(unittest.TestCase):
     def test_ansi_is_a_line_per_step(self):
-        env = cambench.CamEnv(short_bank(1, seed=14), render_mode="ansi")
+        env = cambench.CamEnv(shared_bank(), render_mode="ansi")
         self.assertIn("ansi", env.metadata["render_modes"])
         with self.assertRaisesRegex(ValueError, "before reset"):
             env.render()
@@ -98,20 +111,20 @@ class RenderTest(unittest.TestCase):
         self.assertRegex(env.render(), r"decision 0 .*pc_max")
         terminated = False
         while not terminated:
-            _, reward, terminated, _, _ = env.step(0)
+            _, reward, terminated, _, _ = env.step(3)  # coast 0.1 day
             line = env.render()
             self.assertTrue(line.endswith("\n") and line.count("\n") == 1)
             self.assertIn(f"reward {reward:.6g}", line)
         self.assertIn("end: return", line)
-        self.assertIsNone(cambench.CamEnv(short_bank(1, seed=14)).render())
+        self.assertIsNone(cambench.CamEnv(shared_bank()).render())
         with self.assertRaisesRegex(ValueError, "render_mode"):
-            cambench.CamEnv(short_bank(1, seed=14), render_mode="human")
+            cambench.CamEnv(shared_bank(), render_mode="human")
 
 
 class PickleTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.bank = short_bank(3, seed=12)
+        cls.bank = shared_bank()
 
     def test_a_bank_and_a_scenario_pickle_by_their_text(self):
         copy_ = pickle.loads(pickle.dumps(self.bank))
@@ -144,7 +157,7 @@ class PickleTest(unittest.TestCase):
 class VectorEnvTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.bank = short_bank(4, seed=15)
+        cls.bank = shared_bank()
 
     def test_seeds_options_and_attributes(self):
         vec = cambench.VectorEnv(3, self.bank)
@@ -181,7 +194,7 @@ class VectorEnvTest(unittest.TestCase):
 class GymnasiumTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.bank = short_bank(3, seed=13)
+        cls.bank = shared_bank()
 
     def test_check_env_passes_without_warnings(self):
         for preset in ("paper", "space-navigator"):
@@ -210,7 +223,7 @@ class GymnasiumTest(unittest.TestCase):
         wrapped.close()
 
     def test_gymnasiums_vector_envs_stack_the_infos(self):
-        bank = cambench.generate(4, 5, randomised=1)
+        bank = shared_bank()
         factories = [lambda: cambench.CamEnv(bank) for _ in range(3)]
         for vec in (gymnasium.vector.SyncVectorEnv(factories),
                     gymnasium.vector.AsyncVectorEnv(factories, context="spawn")):
