@@ -90,8 +90,8 @@ struct DrqnTrainer::Impl {
   long long learning_steps = 0;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
 
-  Impl(std::vector<Scenario> b, EnvironmentOptions env, DrqnOptions o, std::uint64_t s, int n, int features,
-       int inputs)
+  Impl(std::vector<Scenario> b, EnvironmentOptions env, const DrqnOptions& o, std::uint64_t s, int n,
+       int features, int inputs)
       : bank(std::make_shared<const std::vector<Scenario>>(std::move(b))),
         environment(std::move(env)),
         options(o),
@@ -229,7 +229,7 @@ class Learner final : public Policy {
     // In the discounted return's units: with value rescaling the network's output is h(Q).
     q_taken_sum_ += m_.options.value_rescale ? drqn::value_unrescale(q(action, 0)) : q(action, 0);
     stored_.actions.push_back(action);
-    const Action a = discrete_action(action);
+    Action a = discrete_action(action);  // not const: returned, so moved
     const double dv = a.dv_mps.norm();
     record_->burns += dv > 0.0;
     record_->dv_mps += dv;
