@@ -149,15 +149,20 @@ void EnvironmentBatch::reset(std::uint64_t seed) {
   reset(std::vector<std::uint64_t>(impl_->slots.size(), seed));
 }
 
-void EnvironmentBatch::reset(std::span<const std::uint64_t> seeds) {
+void EnvironmentBatch::seed(std::span<const std::uint64_t> seeds) {
   Impl& m = *impl_;
   if (seeds.size() != m.slots.size())
     throw std::invalid_argument("environment batch: " + std::to_string(seeds.size()) + " seeds for " +
                                 std::to_string(m.slots.size()) + " environments");
-  m.begun = false;
-  m.clear_results();
   for (std::size_t k = 0; k < m.slots.size(); ++k)
     m.slots[k]->stream = Random(derive_seed(seeds[k], k, seed_purpose::kVectorEnvStream));
+}
+
+void EnvironmentBatch::reset(std::span<const std::uint64_t> seeds) {
+  Impl& m = *impl_;
+  seed(seeds);
+  m.begun = false;
+  m.clear_results();
   m.pool.run(m.slots.size(), [&m](std::size_t k) { m.begin_from_stream(k); });
   m.begun = true;
 }

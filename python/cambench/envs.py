@@ -314,6 +314,85 @@ class CamEnv(_EnvBase):
         return f"<cambench.CamEnv {self.bank.name}, preset {self.preset}>"
 
 
+class _NativeBatch:
+    """What VectorEnv and cambench.sb3.VecEnv share: the C++ EnvironmentBatch (next-step or same-step
+    autoreset) with CamEnv's spaces, the seeds and chosen starts of a reset, and the scenario each
+    environment plays."""
+
+    def __init__(self, n, bank, preset, env, actions, threads, dtype, max_dv_mps, same_step):
+        if not is_integer(n):
+            raise TypeError("n: an int is expected")
+        self.bank = as_bank(bank)
+        if len(self.bank) == 0:
+            raise ValueError(f"{self.bank.name}: the bank holds no scenario")
+        self.preset = preset
+        self.options = dict(_native.environment_options(preset, dict(env or {})))
+        self.num_envs = int(n)
+        self.threads = int(threads)
+        self.dtype = _dtype_of(dtype)
+        index_actions = _action_mode(actions)
+        self.native = _native._VectorEnv(self.bank, preset, dict(env or {}), self.num_envs, self.threads,
+                                         index_actions, same_step)
+        self.continuous = None if index_actions else _ContinuousActions(self.bank, self.options, max_dv_mps)
+        self.single_action_space = Discrete(625) if index_actions else self.continuous.space()
+        self.scenario_index = np.zeros(self.num_envs, dtype=np.int64)
+
+    def observation_space(self, shape_prefix=()):
+        return _observation_space(self.native.feature_bounds, self.dtype, shape_prefix)
+
+    def per_env(self, value, name):
+        if isinstance(value, (list, tuple, np.ndarray)):
+            if len(value) != self.num_envs:
+                raise ValueError(f"reset options: {name} needs {self.num_envs} values, got {len(value)}")
+            return list(value)
+        return [value] * self.num_envs
+
+    def starts(self, scenario, noise_seed):
+        """(scenario positions, noise seeds), one each, from one value or a list of n of each (scenarios
+        as positions or ids)."""
+        scenarios = [self.bank.index(x) if isinstance(x, str) else x for x in self.per_env(scenario, "scenario")]
+        for x in scenarios:
+            if not is_integer(x) or not 0 <= x < len(self.bank):
+                raise IndexError(f"reset options: scenario {x!r} is not a position of the bank (0..{len(self.bank) - 1})")
+        noise = [whole_number(x, "reset options: noise_seed") for x in self.per_env(noise_seed, "noise_seed")]
+        return [int(x) for x in scenarios], noise
+
+    def reset(self, seeds, starts=None):
+        """(observations, info): every environment drawn from the streams of `seeds` (n ints or Nones, a
+        None fresh entropy), or starting `starts` with later automatic starts drawn from those streams."""
+        fresh = int(np.random.SeedSequence().entropy) % 2**64
+        seeds = [fresh + i if s is None else whole_number(s, "seed") for i, s in enumerate(seeds)]
+        if starts is None:
+            obs, info = self.native.reset(seeds)
+        else:
+            self.native.seed(seeds)
+            obs, info = self.native.start(*starts)
+        self.scenario_index = np.array(info["scenario_index"])
+        return obs.astype(self.dtype, copy=False), info
+
+    def step(self, actions):
+        if self.continuous is not None:
+            actions = self.continuous.native(actions, (self.num_envs,))
+        obs, rewards, terminated, truncated, info = self.native.step(np.asarray(actions))
+        self.scenario_index = np.array(info["scenario_index"])
+        return obs.astype(self.dtype, copy=False), rewards, terminated, truncated, info
+
+    def get_attr(self, owner, name, shared, indices):
+        """Each sub-environment's value (for `indices`): one of `shared`, read from `owner`, or
+        "scenario" and "scenario_index" of the current episodes."""
+        if name in shared:
+            return [getattr(owner, name)] * len(indices)
+        if name == "scenario_index":
+            return [int(self.scenario_index[i]) for i in indices]
+        if name == "scenario":
+            return [self.bank[int(self.scenario_index[i])] for i in indices]
+        raise AttributeError(f"get_attr: the sub-environments have no attribute {name!r} (valid: "
+                             f"{', '.join(tuple(shared) + ('scenario', 'scenario_index'))})")
+
+    def observations(self, indices):
+        return [self.native.observation(i) for i in indices]
+
+
 class VectorEnv(_VectorEnvBase):
     """n CamEnvs stepped together on `threads` C++ threads, with batched arrays.
 
@@ -334,33 +413,19 @@ class VectorEnv(_VectorEnvBase):
 
     def __init__(self, n, bank, preset="paper", env=None, actions="discrete", threads=1, dtype=np.float64,
                  max_dv_mps=0.1):
-        if not is_integer(n):
-            raise TypeError("n: an int is expected")
-        self.bank = as_bank(bank)
-        if len(self.bank) == 0:
-            raise ValueError(f"{self.bank.name}: the bank holds no scenario")
-        self.preset = preset
-        self.options = dict(_native.environment_options(preset, dict(env or {})))
-        self._index_actions = _action_mode(actions)
-        self._dtype = _dtype_of(dtype)
-        self._vec = _native._VectorEnv(self.bank, preset, dict(env or {}), int(n), int(threads), self._index_actions)
-        self.num_envs = int(n)
-        self.threads = int(threads)
-        bounds = self._vec.feature_bounds
-        self.single_observation_space = _observation_space(bounds, self._dtype)
-        self.observation_space = _observation_space(bounds, self._dtype, (self.num_envs,))
-        if self._index_actions:
-            self._continuous = None
-            self.single_action_space = Discrete(625)
+        self._batch = _NativeBatch(n, bank, preset, env, actions, threads, dtype, max_dv_mps, same_step=False)
+        self.bank, self.preset, self.options = self._batch.bank, preset, self._batch.options
+        self.num_envs, self.threads = self._batch.num_envs, self._batch.threads
+        self.single_observation_space = self._batch.observation_space()
+        self.observation_space = self._batch.observation_space((self.num_envs,))
+        self.single_action_space = self._batch.single_action_space
+        if self._batch.continuous is None:
             self.action_space = MultiDiscrete(np.full(self.num_envs, 625))
         else:
-            self._continuous = _ContinuousActions(self.bank, self.options, max_dv_mps)
-            self.single_action_space = self._continuous.space()
-            self.action_space = self._continuous.space((self.num_envs,))
+            self.action_space = self._batch.continuous.space((self.num_envs,))
         self.closed = False
         self._np_random = None
         self._np_random_seed = None
-        self._scenario_index = np.zeros(self.num_envs, dtype=np.int64)
 
     def reset(self, *, seed=None, options=None):
         """(observations (n, features), infos).
@@ -380,32 +445,13 @@ class VectorEnv(_VectorEnvBase):
         if seed is not None:
             first = seeds[0] if is_integer(seeds[0]) else None
             self._np_random, self._np_random_seed = _np_random(first)
-        fresh = int(np.random.SeedSequence().entropy) % 2**64
-        seeds = [fresh + i if s is None else whole_number(s, "seed") for i, s in enumerate(seeds)]
+        starts = None
         if options:
-            unknown = sorted(set(options) - {"scenario", "noise_seed"})
-            if unknown or set(options) != {"scenario", "noise_seed"}:
+            if set(options) != {"scenario", "noise_seed"}:
                 raise ValueError("reset options: give both 'scenario' and 'noise_seed' (each one value or a list of "
                                  f"{self.num_envs}); got {sorted(options)}")
-            scenarios = self._per_env(options["scenario"], "scenario")
-            scenarios = [self.bank.index(x) if isinstance(x, str) else x for x in scenarios]
-            for x in scenarios:
-                if not is_integer(x) or not 0 <= x < len(self.bank):
-                    raise IndexError(f"reset options: scenario {x!r} is not a position of the bank (0..{len(self.bank) - 1})")
-            noise = [whole_number(x, "reset options: noise_seed") for x in self._per_env(options["noise_seed"], "noise_seed")]
-            self._vec.reset(seeds)  # the streams later autoresets draw from
-            obs, info = self._vec.start([int(x) for x in scenarios], noise)
-        else:
-            obs, info = self._vec.reset(seeds)
-        self._scenario_index = np.array(info["scenario_index"])
-        return obs.astype(self._dtype, copy=False), info
-
-    def _per_env(self, value, name):
-        if isinstance(value, (list, tuple, np.ndarray)):
-            if len(value) != self.num_envs:
-                raise ValueError(f"reset options: {name} needs {self.num_envs} values, got {len(value)}")
-            return list(value)
-        return [value] * self.num_envs
+            starts = self._batch.starts(options["scenario"], options["noise_seed"])
+        return self._batch.reset(seeds, starts)
 
     @property
     def np_random(self):
@@ -429,14 +475,7 @@ class VectorEnv(_VectorEnvBase):
     def get_attr(self, name):
         """A tuple of each sub-environment's value: shared ones ("bank", "preset", "options", "metadata",
         "spec", "render_mode"), or "scenario" and "scenario_index" of the current episodes."""
-        if name in self._SHARED:
-            return (getattr(self, name),) * self.num_envs
-        if name == "scenario_index":
-            return tuple(int(i) for i in self._scenario_index)
-        if name == "scenario":
-            return tuple(self.bank[int(i)] for i in self._scenario_index)
-        raise AttributeError(f"get_attr: the sub-environments have no attribute {name!r} (valid: "
-                             f"{', '.join(self._SHARED + ('scenario', 'scenario_index'))})")
+        return tuple(self._batch.get_attr(self, name, self._SHARED, range(self.num_envs)))
 
     def call(self, name, *args, **kwargs):
         """A tuple of each sub-environment's result: "observation" (its full cambench.Observation), or
@@ -444,7 +483,7 @@ class VectorEnv(_VectorEnvBase):
         if name == "observation":
             if args or kwargs:
                 raise TypeError("call('observation') takes no arguments")
-            return tuple(self._vec.observation(i) for i in range(self.num_envs))
+            return tuple(self._batch.observations(range(self.num_envs)))
         return self.get_attr(name)
 
     def set_attr(self, name, values):
@@ -455,11 +494,7 @@ class VectorEnv(_VectorEnvBase):
     def step(self, actions):
         """(observations, rewards, terminated, truncated, infos), each over the n environments."""
         self._check_open()
-        if self._continuous is not None:
-            actions = self._continuous.native(actions, (self.num_envs,))
-        obs, rewards, terminated, truncated, info = self._vec.step(np.asarray(actions))
-        self._scenario_index = np.array(info["scenario_index"])
-        return obs.astype(self._dtype, copy=False), rewards, terminated, truncated, info
+        return self._batch.step(actions)
 
     def close(self, **kwargs):
         self.closed = True

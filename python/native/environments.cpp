@@ -182,6 +182,12 @@ class VectorEpisodes {
     return py::make_tuple(observations(), infos());
   }
 
+  // The streams later automatic starts draw from, without starting anything.
+  void seed(const std::vector<std::uint64_t>& seeds) {
+    const Exclusive exclusive(busy_);
+    batch_.seed(seeds);
+  }
+
   // Environment k plays scenario scenarios[k] with noise seed noise_seeds[k].
   py::tuple start(const std::vector<std::size_t>& scenarios, const std::vector<std::uint64_t>& noise_seeds) {
     const Exclusive exclusive(busy_);
@@ -493,6 +499,7 @@ void bind_vector_env(py::module_& m) {
       .def_property_readonly("feature_bounds", &VectorEpisodes::feature_bounds)
       .def("__len__", &VectorEpisodes::size)
       .def("reset", &VectorEpisodes::reset, py::arg("seeds"))
+      .def("seed", &VectorEpisodes::seed, py::arg("seeds"))
       .def("start", &VectorEpisodes::start, py::arg("scenarios"), py::arg("noise_seeds"))
       .def("observation", &VectorEpisodes::observation, py::arg("index"))
       .def("step", &VectorEpisodes::step, py::arg("actions"));

@@ -67,6 +67,9 @@ class EnvironmentBatch {
   // The same with a seed for each environment (size() of them): environment k's stream is the one
   // reset(seeds[k]) gives it, so reset(s) is reset({s, s, ...}).
   void reset(std::span<const std::uint64_t> seeds);
+  // The streams reset(seeds) would give, without starting anything: for a caller that then start()s
+  // chosen episodes and wants later automatic starts drawn from these streams.
+  void seed(std::span<const std::uint64_t> seeds);
   // Environment k starts starts[k], for k below starts.size() (1..size()); the others are left as they
   // are. An index outside the bank is std::out_of_range, with nothing started.
   void start(std::span<const EpisodeStart> starts);
