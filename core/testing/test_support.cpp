@@ -43,8 +43,11 @@ CartesianState rk4_j2(const CartesianState& start, double mu, double radius, dou
   // Kahan-compensated update keeps round-off from swamping the method's own error over many steps.
   Vec6 carry = Vec6::Zero();
   const auto f = [&](const Vec6& s) {
+    // Fixed-size halves rather than the comma initializer, whose dynamic blocks GCC 12 takes for
+    // 4-wide loads past a 3-vector's end under AVX2 (-Warray-bounds).
     Vec6 d;
-    d << s.tail<3>(), textbook_j2_acceleration(s.head<3>(), mu, radius, j2);
+    d.head<3>() = s.tail<3>();
+    d.tail<3>() = textbook_j2_acceleration(s.head<3>(), mu, radius, j2);
     return d;
   };
   for (long i = 0; i < steps; ++i) {
