@@ -319,7 +319,12 @@ Scenario scenario_from_json_line(std::string_view line, const std::string& file,
 }
 
 std::vector<Scenario> read_bank(const std::string& path) {
-  const std::optional<std::string> text = read_text_file(path);
+  std::optional<std::string> text;
+  try {
+    text = read_text_file(path);
+  } catch (const std::runtime_error& e) {
+    throw BankError(e.what());  // a directory, a device, a binary file: still the bank's error
+  }
   if (!text) throw BankError(path + ": cannot open the file");
   return parse_bank(*text, path);
 }

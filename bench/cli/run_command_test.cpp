@@ -33,6 +33,31 @@ TEST(RunCommandTest, RunNoopOnSpaceNavigatorsCollisionScenario) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
 }
 
+// Every reader stops at once on a device or a binary file, naming it, where it used to read without
+// end (propagate --tle /dev/zero grew past 1 GB in 10 s; drqn(model=/dev/zero) to 4.4 GB).
+TEST(RunCommandTest, EndlessInputsAreRefusedAtOnce) {
+  const std::string out = temp_path("endless");
+  const std::string good = temp_path("endless_bank") + ".jsonl";
+  ASSERT_EQ(run("generate --count 1 --seed 1 --out " + good).exit_code, 0);
+  const std::string noaa_19 = "--protected " + std::string(CAMBENCH_DATA_DIR) + "/tle/active-2023-185.txt --catalog 33591";
+  for (const std::string device : {"/dev/zero", "/dev/urandom"}) {
+    for (const std::string& command :
+         {"propagate --tle " + device + " --duration 86400", "screen " + noaa_19 + " --against " + device,
+          "import --format tle " + noaa_19 + " " + device + " --out " + out + ".jsonl",
+          "run --bank " + device + " --policy noop --out " + out,
+          "run --bank " + good + " --policy 'drqn(model=" + device + ")' --out " + out}) {
+      const Result r = run(command);
+      EXPECT_NE(r.exit_code, 0) << command;
+      EXPECT_NE(r.err.find(device + ":"), std::string::npos) << command << ": " << r.err;
+      const bool named = r.err.find("a NUL byte: not a text file") != std::string::npos ||
+                         r.err.find("not a regular file") != std::string::npos;
+      EXPECT_TRUE(named) << command << ": " << r.err;
+      EXPECT_FALSE(std::filesystem::exists(out)) << command;
+      EXPECT_FALSE(std::filesystem::exists(out + ".jsonl")) << command;
+    }
+  }
+}
+
 TEST(RunCommandTest, RunRefusesBadInputAndWritesNothing) {
   const std::string out = temp_path("bad_run");
   const std::string bank = std::string(CAMBENCH_DATA_DIR) + "/space-navigator/collision.env";
@@ -61,7 +86,7 @@ TEST(RunCommandTest, RunRefusesBadInputAndWritesNothing) {
   EXPECT_NE(r.err.find("--count: must be in 1..1000000"), std::string::npos) << r.err;
   r = run("pc --cdm /dev/zero");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("/dev/zero: larger than 16777216 bytes"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/dev/zero:1:1: a NUL byte: not a text file"), std::string::npos) << r.err;
   for (const char* env : {"end_margin_s=1e30", "rtol=1e-20", "base_step_s=1e-6"}) {
     r = run("run --bank " + good + " --policy noop --env " + env + " --out " + out);
     EXPECT_EQ(r.exit_code, 2) << env;

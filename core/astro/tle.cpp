@@ -304,7 +304,15 @@ std::vector<TwoLineElementSet> parse_tle_text(std::string_view text, const std::
 
 std::vector<TwoLineElementSet> read_tle_file(const std::filesystem::path& path,
                                              const TleParseOptions& options) {
-  const std::optional<std::string> text = read_text_file(path);
+  // The whole public catalog with its analyst sets is about 200 MB: five times that is no catalog
+  // (a pipe of garbage, an endless stream). A pipe is read, since catalogs are often piped in.
+  constexpr std::uintmax_t kMaxTleFileBytes = std::uintmax_t{1} << 30;
+  std::optional<std::string> text;
+  try {
+    text = read_text_file(path, kMaxTleFileBytes);
+  } catch (const std::runtime_error& e) {
+    throw TleError(e.what());
+  }
   if (!text) throw TleError(path.string() + ": cannot be read");
   return parse_tle_text(*text, path.string(), options);
 }

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -12,18 +13,45 @@ namespace cambench {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+[[noreturn]] void refuse_size(const fs::path& path, std::uintmax_t max_bytes) {
+  throw std::runtime_error(path.string() + ": larger than " + std::to_string(max_bytes) +
+                           " bytes, more than a file of this kind holds");
+}
+
+// Every format cambench reads is text: a NUL byte means a binary file or a device (/dev/zero,
+// /dev/urandom), refused where it is found rather than read to the size bound.
+[[noreturn]] void refuse_nul(const fs::path& path, std::string before, std::string_view chunk, std::size_t at) {
+  before.append(chunk.substr(0, at));
+  const auto line = 1 + std::count(before.begin(), before.end(), '\n');
+  const std::size_t last_newline = before.rfind('\n');
+  const std::size_t column = before.size() - (last_newline == std::string::npos ? 0 : last_newline + 1) + 1;
+  throw std::runtime_error(path.string() + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                           ": a NUL byte: not a text file (a binary file, or a device such as /dev/zero?)");
+}
+
+}  // namespace
+
 std::optional<std::string> read_text_file(const fs::path& path, std::uintmax_t max_bytes) {
   // A directory opens as a stream that reads nothing: it would pass for an empty file.
   std::error_code ec;
-  if (fs::is_directory(path, ec)) throw std::runtime_error(path.string() + ": is a directory, not a file");
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::is_directory(status)) throw std::runtime_error(path.string() + ": is a directory, not a file");
+  // A regular file's size is known before a byte is read; a pipe or a device is bounded as it is read.
+  if (fs::is_regular_file(status)) {
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (!ec && size > max_bytes) refuse_size(path, max_bytes);
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
   std::string text;
   std::string chunk(std::size_t{1} << 16, '\0');
   while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
-    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
-    if (text.size() > max_bytes)
-      throw std::runtime_error(path.string() + ": larger than " + std::to_string(max_bytes) + " bytes");
+    const std::string_view read(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (const std::size_t at = read.find('\0'); at != std::string_view::npos) refuse_nul(path, text, read, at);
+    if (text.size() + read.size() > max_bytes) refuse_size(path, max_bytes);
+    text.append(read);
   }
   if (in.bad())
     throw std::runtime_error(path.string() + ": reading failed after " + std::to_string(text.size()) +

@@ -1,6 +1,8 @@
 #include "cambench/base/files.h"
 
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -44,6 +46,60 @@ TEST(ReadTextFileTest, ADirectoryIsNamedAsOne) {
     EXPECT_NE(std::string(e.what()).find(": is a directory, not a file"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(read_text_file(::testing::TempDir() + "/cambench-no-such-file"));
+}
+
+std::string read_error(const fs::path& path, std::uintmax_t max_bytes = kMaxTextFileBytes) {
+  try {
+    (void)read_text_file(path, max_bytes);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Devices and binary files stop at their first NUL byte, which is named by line and column, instead
+// of being read to the size bound (/dev/zero grew past 1 GB in 10 s).
+TEST(ReadTextFileTest, ANulByteIsRefusedWhereItIs) {
+  EXPECT_EQ(read_error("/dev/zero"), "/dev/zero:1:1: a NUL byte: not a text file (a binary file, or a device "
+                                     "such as /dev/zero?)");
+  EXPECT_NE(read_error("/dev/urandom").find("a NUL byte: not a text file"), std::string::npos);
+  const fs::path path = fs::path(::testing::TempDir()) / "cambench-files-nul.txt";
+  std::string text = "first line\nsecond";
+  text += '\0';
+  text += " line\n";
+  write_file_atomically(path, std::string(100000, 'x') + "\n" + text);
+  EXPECT_EQ(read_error(path).substr(0, path.string().size() + 7), path.string() + ":3:7: a");
+  fs::remove(path);
+}
+
+// A regular file larger than the bound is refused from its size, before a byte is read: a sparse
+// 64 GiB of NULs says "larger than", not "a NUL byte".
+TEST(ReadTextFileTest, ALargeFileIsRefusedBeforeItIsRead) {
+  const fs::path path = fs::path(::testing::TempDir()) / "cambench-files-sparse.txt";
+  write_file_atomically(path, "");
+  fs::resize_file(path, std::uintmax_t{1} << 36);
+  EXPECT_EQ(read_error(path), path.string() + ": larger than 4294967296 bytes, more than a file of this kind holds");
+  fs::remove(path);
+}
+
+// A pipe has no size: it is bounded as it is read (an endless writer is cut off at the bound).
+TEST(ReadTextFileTest, AnEndlessPipeStopsAtTheBound) {
+  const fs::path path = fs::path(::testing::TempDir()) / "cambench-files-fifo";
+  fs::remove(path);
+  ASSERT_EQ(mkfifo(path.c_str(), 0600), 0);
+  const pid_t writer = fork();
+  if (writer == 0) {
+    const int fd = open(path.c_str(), O_WRONLY);
+    const std::string line(1023, 'y');
+    while (write(fd, (line + "\n").data(), 1024) == 1024) {
+    }
+    _exit(0);  // the reader closed the pipe
+  }
+  EXPECT_EQ(read_error(path, std::uintmax_t{1} << 20),
+            path.string() + ": larger than 1048576 bytes, more than a file of this kind holds");
+  int status = 0;
+  waitpid(writer, &status, 0);
+  fs::remove(path);
 }
 
 TEST(FolderLockTest, ASecondClaimIsRefusedUntilTheFirstEnds) {

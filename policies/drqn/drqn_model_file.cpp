@@ -265,10 +265,20 @@ std::shared_ptr<LoadedModel> parse_model_file(std::string_view text, const std::
   return loaded;
 }
 
+// A model is a file, looked up again by its size and time (DrqnModel::load's cache): a pipe or a
+// device is refused before a byte is read.
+std::string read_model_text(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw std::runtime_error(path + ": not a regular file (a directory, a pipe or a device): a model is a file");
+  return read_file(path);
+}
+
 }  // namespace
 
 LstmQParameters<float> drqn::read_model_parameters(const std::string& path) {
-  return parse_model_file(read_file(path), path)->parameters;
+  return parse_model_file(read_model_text(path), path)->parameters;
 }
 
 DrqnModel DrqnModel::load(const std::string& path) {
@@ -287,7 +297,7 @@ DrqnModel DrqnModel::load(const std::string& path) {
     if (it != cache.end() && it->second.first == key)
       return DrqnModel(std::make_unique<Impl>(it->second.second));
   }
-  std::shared_ptr<const LoadedModel> loaded = parse_model_file(read_file(path), path);
+  std::shared_ptr<const LoadedModel> loaded = parse_model_file(read_model_text(path), path);
   if (!key.empty()) {
     const std::lock_guard<std::mutex> lock(mutex);
     cache.insert_or_assign(path, std::make_pair(key, loaded));

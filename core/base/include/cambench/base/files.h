@@ -20,8 +20,9 @@ inline constexpr std::string_view kByteOrderMarkMessage =
 inline bool starts_with_byte_order_mark(std::string_view text) { return text.substr(0, 3) == "\xEF\xBB\xBF"; }
 
 // The file's bytes, or nothing when it cannot be opened. Throws std::runtime_error naming the file
-// when it holds more than max_bytes (a device such as /dev/zero would otherwise grow memory without
-// end).
+// when it holds more than max_bytes (a regular file before anything is read, a pipe or a device once
+// that much is read: /dev/zero would otherwise grow memory without end) or a NUL byte (with its line
+// and column: no format read here is binary), and for a directory.
 std::optional<std::string> read_text_file(const std::filesystem::path& path,
                                           std::uintmax_t max_bytes = kMaxTextFileBytes);
 // The file's bytes; throws std::runtime_error "PATH: cannot be read".
