@@ -8,7 +8,7 @@
     cambench.run(bank, ["noop", cambench.policies.Threshold], out="results", seeds=(0, 1))
 """
 
-from . import policies
+from . import policies, render
 from ._native import (
     Bank,
     BankError,
@@ -55,5 +55,5 @@ __all__ = [
     "PredictedConjunction", "PropagationError", "Registry", "Scenario", "ScenarioError", "Sgp4Error",
     "SpaceNavigatorError", "TleError", "UsageError", "VectorEnv",
     "build_info", "check_policy", "environment_keys", "environment_options", "episode_seeds", "generate",
-    "import_cdm", "import_space_navigator", "load_bank", "parse_bank", "policies", "presets", "run",
+    "import_cdm", "import_space_navigator", "load_bank", "parse_bank", "policies", "presets", "render", "run",
 ]

@@ -9,7 +9,7 @@ TimeLimit) truncates, and then the learner bootstraps from the observation retur
 
 import numpy as np
 
-from . import _native
+from . import _native, render
 from .spaces import GYMNASIUM, Box, Discrete, MultiDiscrete
 
 if GYMNASIUM:  # pragma: no cover - depends on the machine
@@ -138,7 +138,7 @@ class CamEnv(_EnvBase):
     ahead, the fuel left, and at the episode's end its outcome (Pc, delta-v, deviations, thresholds met).
     """
 
-    metadata = {"render_modes": ["ansi"], "render_fps": 4}
+    metadata = {"render_modes": ["ansi", "rgb_array"], "render_fps": 4}
     spec = None
 
     def __init__(self, bank, preset="paper", env=None, actions="discrete", dtype=np.float64, max_dv_mps=0.1,
@@ -287,12 +287,19 @@ class CamEnv(_EnvBase):
 
     def render(self):
         """With render_mode="ansi": a line on the last reset or step (time, decision, fuel, the largest Pc
-        ahead, the burn and reward); None otherwise."""
-        if self.render_mode != "ansi":
+        ahead, the burn and reward). With "rgb_array": a (400, 400, 3) uint8 picture of the encounter
+        plane of the most dangerous conjunction predicted now (cambench/render.py says what it shows).
+        None without a render_mode."""
+        if self.render_mode is None:
             return None
         if self._last_line is None:
             raise ValueError("render() before reset()")
-        return self._last_line
+        if self.render_mode == "ansi":
+            return self._last_line
+        conjunction = render.most_dangerous(self._env.observation().predictions)
+        if conjunction is None:
+            return render.encounter_plane_image(None, 0.0)
+        return render.encounter_plane_image(conjunction.encounter_plane, conjunction.pc)
 
     def _describe(self, info, reward=None):
         line = (f"{info['scenario_id']} t={info['time_s']:.1f} s decision {info['decision']} "

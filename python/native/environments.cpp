@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "bindings.h"
 #include "cambench/policies/environment_batch.h"
@@ -351,9 +352,31 @@ void bind_observations(py::module_& m) {
           "pc_status", [](const PredictedConjunction& c) { return std::string(to_string(c.pc_status)); })
       .def_property_readonly("miss_rtn_m",
                              [](const PredictedConjunction& c) { return to_array(c.miss_rtn_m); })
-      .def_property_readonly("relative_velocity_rtn_mps", [](const PredictedConjunction& c) {
-        return to_array(c.relative_velocity_rtn_mps);
-      });
+      .def_property_readonly("relative_velocity_rtn_mps",
+                             [](const PredictedConjunction& c) { return to_array(c.relative_velocity_rtn_mps); })
+      .def_property_readonly(
+          "encounter_plane",
+          [](const PredictedConjunction& c) -> py::object {
+            if (!c.found) return py::none();
+            Encounter e;
+            try {
+              e = encounter_from_states(c.protected_at_tca, c.cov_protected_m2, c.debris_at_tca, c.cov_debris_m2,
+                                        c.hbr_m);
+            } catch (const std::invalid_argument&) {
+              return py::none();  // objects moving together: no plane normal to a relative velocity
+            }
+            py::dict plane;
+            plane["x_m"] = e.plane.miss_x_m;
+            plane["y_m"] = e.plane.miss_y_m;
+            plane["cov_xx_m2"] = e.plane.cov_xx_m2;
+            plane["cov_xy_m2"] = e.plane.cov_xy_m2;
+            plane["cov_yy_m2"] = e.plane.cov_yy_m2;
+            plane["hbr_m"] = e.plane.hbr_m;
+            return plane;
+          },
+          "The encounter plane of the predicted closest approach from its states and reported "
+          "covariances (x along the miss; combined position covariance, m^2), or None when no approach "
+          "was found or the objects move together");
 
   py::class_<Observation>(m, "Observation", "What a policy sees at a decision (a copy; read-only)")
       .def_readonly("time_s", &Observation::time_s)

@@ -121,6 +121,99 @@ class RenderTest(unittest.TestCase):
             cambench.CamEnv(shared_bank(), render_mode="human")
 
 
+def disk_probability(plane, nodes=96):
+    """The Gaussian mass of the combined hard-body disk at the origin, for a debris at the plane's
+    (x, y) with its covariance: Gauss-Legendre in the radius, the trapezoid rule (exact for a periodic
+    integrand to high order) in the angle. Written here, apart from cambench's Pc code."""
+    c = np.array([[plane["cov_xx_m2"], plane["cov_xy_m2"]], [plane["cov_xy_m2"], plane["cov_yy_m2"]]])
+    inverse = np.linalg.inv(c)
+    r_nodes, r_weights = np.polynomial.legendre.leggauss(nodes)
+    r = 0.5 * plane["hbr_m"] * (r_nodes + 1.0)
+    theta = np.linspace(0.0, 2.0 * np.pi, 4 * nodes, endpoint=False)
+    px = r[:, None] * np.cos(theta)[None, :] - plane["x_m"]
+    py = r[:, None] * np.sin(theta)[None, :] - plane["y_m"]
+    quadratic = inverse[0, 0] * px * px + 2 * inverse[0, 1] * px * py + inverse[1, 1] * py * py
+    density = np.exp(-0.5 * quadratic) / (2 * np.pi * np.sqrt(np.linalg.det(c)))
+    inner = (density * r[:, None]).sum(axis=1) * (2.0 * np.pi / theta.size)
+    return float(0.5 * plane["hbr_m"] * (r_weights * inner).sum())
+
+
+class RgbArrayTest(unittest.TestCase):
+    def test_the_plane_is_the_one_the_pc_was_computed_in(self):
+        env = cambench.CamEnv(shared_bank(), render_mode="rgb_array")
+        checked = 0
+        for seed in range(6):
+            env.reset(seed=seed, options={"scenario": seed})
+            for c in env.observation().predictions:
+                if not c.found:
+                    self.assertIsNone(c.encounter_plane)
+                    continue
+                plane = c.encounter_plane
+                self.assertAlmostEqual(plane["y_m"], 0.0, delta=1e-9 * max(c.miss_m, 1.0))  # x along the miss
+                self.assertAlmostEqual(plane["x_m"], c.miss_m, delta=1e-6 * max(c.miss_m, 1.0))
+                self.assertEqual(plane["hbr_m"], c.hbr_m)
+                if c.pc > 1e-6:
+                    self.assertAlmostEqual(disk_probability(plane) / c.pc, 1.0, delta=1e-6)
+                    checked += 1
+        self.assertGreater(checked, 0, "no encounter with a Pc above 1e-6 in the bank")
+
+    def test_the_picture_shows_the_most_dangerous_encounter(self):
+        env = cambench.CamEnv(shared_bank(), render_mode="rgb_array")
+        self.assertIn("rgb_array", env.metadata["render_modes"])
+        with self.assertRaisesRegex(ValueError, "before reset"):
+            env.render()
+        for seed in range(6):
+            _, info = env.reset(seed=seed, options={"scenario": seed})
+            image = env.render()
+            self.assertEqual((image.shape, image.dtype), ((400, 400, 3), np.uint8))
+            found = [c for c in env.observation().predictions if c.found]
+            if not found:
+                continue
+            worst = max(found, key=lambda c: (c.pc, -c.miss_m))  # the nearest of equal Pc
+            self.assertEqual(worst.pc, info["predicted_pc_max"])
+            expected = cambench.render.encounter_plane_image(worst.encounter_plane, worst.pc)
+            np.testing.assert_array_equal(image, expected)
+
+    def test_where_things_are_drawn(self):
+        plane = {"x_m": 100.0, "y_m": 60.0, "cov_xx_m2": 40.0**2, "cov_xy_m2": 0.0, "cov_yy_m2": 20.0**2,
+                 "hbr_m": 20.0}
+        image = cambench.render.encounter_plane_image(plane, 1e-5, size=400)
+        span = 1.15 * max(100 + 3.2 * 40, 60 + 3.2 * 20, 1.5 * 20)
+        pixel = 2 * span / 400
+
+        def at(x_m, y_m):
+            return tuple(int(v) for v in image[int((span - y_m) / pixel), int((x_m + span) / pixel)])
+
+        def ring(colour):  # red, paler than the dot
+            return colour[0] > colour[1] + 100 and colour[0] > colour[2] + 100 and colour[1] > 39
+
+        white, body, red = (255, 255, 255), (60, 60, 60), (214, 39, 40)
+        self.assertEqual(at(5.0, 5.0), body)       # inside the hard-body disk
+        self.assertEqual(at(30.0, 5.0), white)     # outside it
+        self.assertEqual(at(100.0, 60.0), red)     # where the debris passes
+        self.assertTrue(ring(at(140.0, 60.0)))     # its 1-sigma ring along x
+        self.assertTrue(ring(at(100.0, 80.0)))     # ... along y
+        self.assertTrue(ring(at(180.0, 60.0)))     # 2 sigma
+        self.assertTrue(ring(at(220.0, 60.0)))     # 3 sigma
+        self.assertEqual(at(160.0, 60.0), white)   # between the rings
+        self.assertEqual(at(100.0, 90.0), white)
+        self.assertLess(at(140.0, 60.0)[1], at(220.0, 60.0)[1])  # the rings fade outwards
+        self.assertEqual(at(-100.0, 0.0)[0], 210)  # the axes
+        # The Pc bar: 1e-5 is half of the ten decades from 1e-10 to 1.
+        self.assertEqual(int((image[2] == np.array(red, dtype=np.uint8)).all(axis=1).sum()), 200)
+        nothing = cambench.render.encounter_plane_image(None, 0.0)
+        self.assertFalse((nothing[:6] == np.array(red, dtype=np.uint8)).all(axis=-1).any())
+
+    def test_degenerate_covariances_still_draw(self):
+        for cov in ((0.0, 0.0, 0.0), (1e6, 0.0, 0.0), (1.0, 1.0, 1.0), (float("nan"), 0.0, 1.0)):
+            plane = {"x_m": 50.0, "y_m": 0.0, "cov_xx_m2": cov[0], "cov_xy_m2": cov[1], "cov_yy_m2": cov[2],
+                     "hbr_m": 10.0}
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                image = cambench.render.encounter_plane_image(plane, 1e-3)
+            self.assertEqual(image.shape, (400, 400, 3))
+
+
 class PickleTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -206,6 +299,16 @@ class GymnasiumTest(unittest.TestCase):
                     check_env(env.unwrapped)
                     env.close()
                 self.assertEqual([str(w.message) for w in caught], [], f"{preset} {actions}")
+
+    def test_check_env_renders_without_warnings(self):
+        for mode in ("ansi", "rgb_array"):
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                env = gymnasium.make("cambench/CamEnv-v0", bank=self.bank, render_mode=mode)
+                self.assertEqual(env.render_mode, mode)
+                check_env(env.unwrapped)  # renders after a reset and a step
+                env.close()
+            self.assertEqual([str(w.message) for w in caught], [], mode)
 
     def test_the_vector_env_is_gymnasiums(self):
         vec = cambench.VectorEnv(2, self.bank, actions="continuous", threads=2)
