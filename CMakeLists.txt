@@ -77,6 +77,19 @@ if(CAMBENCH_BUILD_PYTHON)
   if(pybind11_FOUND AND Python3_Development.Module_FOUND)
     # The importable package: build/<preset>/python/cambench.
     set(CAMBENCH_PYTHON_PATH "${CMAKE_BINARY_DIR}/python")
+    # Where `cmake --install` puts it, relative to the prefix: the interpreter's own site folder under
+    # the prefix when it has one (Debian's /usr/local/lib/python3.X/dist-packages, a venv's
+    # site-packages), else lib/python3.X/site-packages (then on PYTHONPATH).
+    execute_process(
+      COMMAND ${Python3_EXECUTABLE} -c
+              "import os, site, sys; p = os.path.realpath(sys.argv[1]); c = [os.path.relpath(d, p) for d in sys.path + site.getsitepackages() if os.path.basename(d) in ('site-packages', 'dist-packages') and os.path.realpath(d).startswith(p + os.sep)]; print(c[0] if c else '')"
+              ${CMAKE_INSTALL_PREFIX}
+      OUTPUT_VARIABLE _cambench_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(NOT _cambench_site)
+      set(_cambench_site "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages")
+    endif()
+    set(CAMBENCH_PYTHON_INSTALL_DIR "${_cambench_site}" CACHE STRING
+        "Where cmake --install puts the Python package, relative to the install prefix")
   else()
     message(STATUS "cambench: the Python module is not built (install pybind11-dev and python3-dev)")
   endif()
@@ -103,6 +116,7 @@ function(cambench_add_test name)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
+include(GNUInstallDirs)
 add_subdirectory(core)
 add_subdirectory(scenarios)
 add_subdirectory(policies)
@@ -117,9 +131,9 @@ endif()
 # The installed package. The component `sdk` is what a plug-in author needs: find_package(cambench)
 # gives cambench::sdk (policies, registry, plug-in entry, episode, conformance) on cambench::core
 # (base, astro, conjunction, env) and cambench::scenarios, static libraries, position-independent,
-# with their headers. The component `cli` is the `cambench` binary. The built-in policies, the DRQN,
+# with their headers. The component `cli` is the `cambench` binary, `python` the Python package
+# (python/CMakeLists.txt). The built-in policies, the DRQN,
 # the runner and the command line's libraries are not installed: a plug-in does not build on them.
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS cambench_base cambench_astro cambench_conjunction cambench_env cambench_core cambench_scenarios
                 cambench_sdk

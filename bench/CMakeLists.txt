@@ -51,9 +51,12 @@ target_link_libraries(cambench_cli PUBLIC cambench_core cambench_scenarios cambe
 # reproduce runs the analysis scripts of this source tree unless told another folder.
 target_compile_definitions(cambench_cli PRIVATE CAMBENCH_ANALYSIS_DIR="${PROJECT_SOURCE_DIR}/analysis")
 if(CAMBENCH_PYTHON_PATH)
-  # run --python-policy hands the run to `python3 -m cambench` with this build's module.
+  # run --python-policy hands the run to `python3 -m cambench` with the package installed beside the
+  # binary (<bindir>/../CAMBENCH_PYTHON_INSTALL_DIR) or else this build's.
+  file(RELATIVE_PATH _cambench_bin_to_prefix ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_PREFIX})
   target_compile_definitions(cambench_cli PRIVATE CAMBENCH_PYTHON_PATH="${CAMBENCH_PYTHON_PATH}"
-                                                  CAMBENCH_PYTHON_EXECUTABLE="${Python3_EXECUTABLE}")
+    CAMBENCH_PYTHON_INSTALLED_PATH="${_cambench_bin_to_prefix}/${CAMBENCH_PYTHON_INSTALL_DIR}"
+    CAMBENCH_PYTHON_EXECUTABLE="${Python3_EXECUTABLE}")
 endif()
 add_executable(cambench cli/main.cpp)
 target_link_libraries(cambench PRIVATE cambench_cli)

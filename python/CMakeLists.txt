@@ -9,7 +9,7 @@ target_include_directories(cambench_python_native PRIVATE ${CMAKE_CURRENT_SOURCE
 target_link_libraries(cambench_python_native PRIVATE cambench_cli cambench_runner cambench_policies
                       cambench_scenarios cambench_core)
 
-set(CAMBENCH_PYTHON_SOURCES __init__.py __main__.py spaces.py envs.py policies.py run.py sb3.py)
+set(CAMBENCH_PYTHON_SOURCES __init__.py __main__.py spaces.py envs.py policies.py render.py run.py sb3.py)
 set(_copied)
 foreach(f IN LISTS CAMBENCH_PYTHON_SOURCES)
   add_custom_command(OUTPUT ${CAMBENCH_PYTHON_PATH}/cambench/${f}
@@ -19,6 +19,14 @@ foreach(f IN LISTS CAMBENCH_PYTHON_SOURCES)
   list(APPEND _copied ${CAMBENCH_PYTHON_PATH}/cambench/${f})
 endforeach()
 add_custom_target(cambench_python ALL DEPENDS ${_copied} cambench_python_native)
+
+# cmake --install: the package under <prefix>/${CAMBENCH_PYTHON_INSTALL_DIR}, where the installed
+# `cambench` binary looks for it (bench/cli/run_command.cpp). `pip install .` builds the same package
+# through setup.py instead.
+install(TARGETS cambench_python_native LIBRARY DESTINATION ${CAMBENCH_PYTHON_INSTALL_DIR}/cambench
+        COMPONENT python)
+list(TRANSFORM CAMBENCH_PYTHON_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/cambench/ OUTPUT_VARIABLE _sources)
+install(FILES ${_sources} DESTINATION ${CAMBENCH_PYTHON_INSTALL_DIR}/cambench COMPONENT python)
 
 if(CAMBENCH_BUILD_TESTS)
   set(_test_env PYTHONDONTWRITEBYTECODE=1 PYTHONPATH=${CAMBENCH_PYTHON_PATH} CAMBENCH_EXE=$<TARGET_FILE:cambench>
@@ -49,6 +57,11 @@ if(CAMBENCH_BUILD_TESTS)
   if(CAMBENCH_SANITIZE)
     return()  # the examples and timings below exercise no code the tests above do not
   endif()
+  # The package installed by pip into a venv and by cmake --install, then used outside this tree.
+  add_test(NAME python_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                   ${Python3_EXECUTABLE})
+  set_tests_properties(python_install PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
   # The PyTorch examples (python/examples/), run as a user runs them; skipped without python3-torch.
   add_test(NAME python_examples COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/examples_test.py)
   set_tests_properties(python_examples PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900

@@ -9,7 +9,7 @@ packages=(
   libbenchmark-dev libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev
   python3 python3-matplotlib python3-numpy
-  pybind11-dev python3-dev
+  pybind11-dev python3-dev python3-venv python3-pip
   libopenmpi-dev openmpi-bin
 )
 # Optional oracles are not installed here; tests that use them skip when absent.

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -48,13 +49,33 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {static_cast<int>(k), static_cast<int>(n)};
 }
 
+#ifdef CAMBENCH_PYTHON_PATH
+// The folder holding the `cambench` package that goes with this binary: the one `cmake --install` put
+// beside it (prefix/bin/cambench and prefix/<site folder>/cambench), else the build's own; empty when
+// neither is there (a binary copied elsewhere, a build folder removed), and then the interpreter's
+// own path decides, as for a package installed by pip.
+std::string python_package_folder() {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const fs::path installed = (exe.parent_path() / CAMBENCH_PYTHON_INSTALLED_PATH).lexically_normal();
+    if (fs::exists(installed / "cambench" / "__init__.py", error)) return installed.string();
+  }
+  if (fs::exists(fs::path(CAMBENCH_PYTHON_PATH) / "cambench" / "__init__.py", error)) return CAMBENCH_PYTHON_PATH;
+  return "";
+}
+#endif
+
 // The cambench binary does not embed Python: a run with Python policies becomes `python3 -m cambench`
-// with the same arguments, the module of this build first on the path. Returns only on failure.
+// with the same arguments, the package that goes with this binary first on the path. Returns only on
+// failure.
 [[noreturn]] void hand_over_to_python() {
 #ifdef CAMBENCH_PYTHON_PATH
-  std::string path = CAMBENCH_PYTHON_PATH;
-  if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += std::string(":") + old;
-  ::setenv("PYTHONPATH", path.c_str(), 1);
+  if (std::string path = python_package_folder(); !path.empty()) {
+    if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += std::string(":") + old;
+    ::setenv("PYTHONPATH", path.c_str(), 1);
+  }
   std::vector<std::string> args{CAMBENCH_PYTHON_EXECUTABLE, "-m", "cambench"};
   for (const std::string& a : process_arguments()) args.push_back(a);
   std::vector<char*> argv;
