@@ -67,7 +67,7 @@ if(CAMBENCH_BUILD_TESTS)
     SOURCES cli/cli_main_test.cpp cli/generate_command_test.cpp cli/import_command_test.cpp cli/pc_command_test.cpp
             cli/propagate_command_test.cpp cli/run_command_test.cpp cli/screen_command_test.cpp
             cli/train_command_test.cpp
-    LIBS cambench_core_testing)
+    LIBS cambench_runner cambench_core_testing)
   target_compile_definitions(cambench_cli_test PRIVATE CAMBENCH_EXE="$<TARGET_FILE:cambench>")
   add_dependencies(cambench_cli_test cambench)
 

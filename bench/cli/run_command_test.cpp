@@ -8,11 +8,37 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
+#include <vector>
 
+#include "cambench/base/format.h"
+#include "cambench/runner/episode_table.h"
 #include "cli_test_support.h"
 
 namespace cambench::cli_test {
 namespace {
+
+// `table` with the field `column` of line `line` (1: the header) set to `value`.
+std::string with_field(const std::string& table, int line, const std::string& column, const std::string& value) {
+  std::vector<std::string> lines;
+  for (std::size_t at = 0; at < table.size();) {
+    const std::size_t end = table.find('\n', at);
+    lines.push_back(table.substr(at, end - at));
+    at = end + 1;
+  }
+  const std::vector<std::string> names = split_csv_line(lines[0]);
+  std::vector<std::string> fields = split_csv_line(lines[static_cast<std::size_t>(line - 1)]);
+  fields[static_cast<std::size_t>(std::find(names.begin(), names.end(), column) - names.begin())] = value;
+  std::string edited;
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    if (k > 0) edited += ',';
+    edited += csv_field(fields[k]);
+  }
+  lines[static_cast<std::size_t>(line - 1)] = edited;
+  std::string out;
+  for (const std::string& l : lines) out += l + "\n";
+  return out;
+}
 
 // design §9 / reference README: preset space-navigator, noop on collision.env gives total Pc 0.14997
 // and total reward -13489.53.
@@ -249,6 +275,36 @@ TEST(RunCommandTest, ShardsMergeIntoTheWholeRun) {
   r = run(args + temp_path("shard_bad") + " --shard 0/15");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("15 shards for 14 (scenario, seed) pairs"), std::string::npos) << r.err;
+  // A shard's row edited by hand is refused naming file, line and column.
+  std::filesystem::rename(s2 + "/episodes.csv.partial", s2 + "/episodes.csv");
+  const std::string table = slurp(s1 + "/episodes.csv");
+  std::ofstream(s1 + "/episodes.csv", std::ios::trunc) << with_field(table, 2, "pc_total", "7.5");
+  r = run("merge " + s0 + " " + s1 + " " + s2 + " --out " + fresh);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(s1 + "/episodes.csv:2: pc_total: 7.5 is outside [0, 1]"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(fresh));
+}
+
+// A table to resume is taken as results: a row edited by hand, or timed in a --no-timings run, is
+// refused with its line and column instead of entering the summaries.
+TEST(RunCommandTest, ATamperedTableIsNotResumed) {
+  const std::string bank = temp_path("tampered_bank") + ".jsonl";
+  ASSERT_EQ(run("generate --count 3 --seed 4 --param window_days=0.2 --out " + bank).exit_code, 0);
+  const std::string args = "run --bank " + bank + " --policy noop --policy threshold --no-timings --quiet --out ";
+  const std::string dir = temp_path("tampered");
+  ASSERT_EQ(run(args + dir).exit_code, 0);
+  const std::string table = slurp(dir + "/episodes.csv");
+  for (const auto& [column, value, message] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"pc_total", "-0.1", "pc_total: -0.1 is outside [0, 1]"},
+           {"dv_mps", "-3", "dv_mps: -3 is negative"},
+           {"n_burns", "-1", "n_burns: -1 is negative"},
+           {"return", "1", "return: 1 is not the sum of the reward columns"},
+           {"decision_us_mean", "12", "decision_us_mean: a timing in a run without timings (--no-timings)"}}) {
+    std::ofstream(dir + "/episodes.csv", std::ios::trunc) << with_field(table, 3, column, value);
+    const Result r = run(args + dir);
+    EXPECT_NE(r.exit_code, 0) << column;
+    EXPECT_NE(r.err.find(dir + "/episodes.csv:3: " + message), std::string::npos) << column << ": " << r.err;
+  }
 }
 
 // Two runs (or trainings) on one folder at once would interleave their rows: the second is refused,

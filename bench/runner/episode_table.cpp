@@ -1,6 +1,8 @@
 #include "cambench/runner/episode_table.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #include "cambench/base/format.h"
 #include "cambench/base/spec_string.h"
@@ -83,7 +85,68 @@ std::vector<std::string> split_csv_line(std::string_view line) {
   return fields;
 }
 
-EpisodeRow parse_episode_line(std::string_view line) {
+namespace {
+
+const std::string& reward_column(int k) {
+  static const std::size_t first = static_cast<std::size_t>(
+      std::find(columns().begin(), columns().end(), "reward_pc") - columns().begin());
+  return columns()[first + static_cast<std::size_t>(k)];
+}
+
+[[noreturn]] void refuse(const std::string& column, const std::string& what) {
+  throw std::invalid_argument(column + ": " + what);
+}
+
+void at_least_zero(double value, const char* column) {
+  if (value < 0) refuse(column, format_double(value) + " is negative");
+}
+
+// What an ok row's values must satisfy together (parse_episode_line's comment lists it).
+void check_outcome(const EpisodeRow& r) {
+  if (r.pc_total < 0 || r.pc_total > 1) refuse("pc_total", format_double(r.pc_total) + " is outside [0, 1]");
+  if (r.min_miss_m) at_least_zero(*r.min_miss_m, "min_miss_m");
+  at_least_zero(r.dv_mps, "dv_mps");
+  at_least_zero(r.n_burns, "n_burns");
+  at_least_zero(r.n_decisions, "n_decisions");
+  at_least_zero(r.infeasible_actions, "infeasible_actions");
+  at_least_zero(r.n_conjunctions, "n_conjunctions");
+  const std::pair<double, const char*> deviations[] = {
+      {r.da_m, "da_m"}, {r.de, "de"}, {r.di_rad, "di_rad"}, {r.draan_rad, "draan_rad"}, {r.dargp_rad, "dargp_rad"}};
+  for (const auto& [value, column] : deviations) at_least_zero(value, column);
+  if (r.n_burns > r.n_decisions)
+    refuse("n_burns", std::to_string(r.n_burns) + " burns in " + std::to_string(r.n_decisions) + " decisions");
+  if (r.infeasible_actions > r.n_decisions) {
+    refuse("infeasible_actions",
+           std::to_string(r.infeasible_actions) + " in " + std::to_string(r.n_decisions) + " decisions");
+  }
+  if ((r.n_burns == 0) != (r.dv_mps == 0)) {
+    refuse("dv_mps", format_double(r.dv_mps) + " m/s with " + std::to_string(r.n_burns) +
+                         " burns (fuel is used exactly when a burn is made)");
+  }
+  double total = 0.0;  // in the reward's own order, so that the sum is the written return bit for bit
+  bool within = true;
+  bool past = false;
+  for (int k = 0; k < kRewardComponentCount; ++k) {
+    const double c = r.reward_components[static_cast<std::size_t>(k)];
+    const std::string& column = reward_column(k);
+    if (c > 0) refuse(column, format_double(c) + " is positive (a reward is at most 0)");
+    total += c;
+    within = within && c >= -1.0;
+    past = past || c <= -1.0;
+  }
+  if (total != r.return_value) {
+    refuse("return", format_double(r.return_value) + " is not the sum of the reward columns (" +
+                         format_double(total) + ")");
+  }
+  // Within its threshold a reward is -v/t >= -1; past it, below -1 (at -1 exactly only by rounding).
+  if (r.thresholds_met ? !within : !past)
+    refuse("thresholds_met", std::string(r.thresholds_met ? "1" : "0") + " disagrees with the reward columns");
+  if (r.decision_us_mean) at_least_zero(*r.decision_us_mean, "decision_us_mean");
+}
+
+}  // namespace
+
+EpisodeRow parse_episode_line(std::string_view line, std::optional<bool> timings) {
   const std::vector<std::string> f = split_csv_line(line);
   const auto& names = columns();
   if (f.size() != names.size()) {
@@ -138,8 +201,17 @@ EpisodeRow parse_episode_line(std::string_view line) {
       ++k;
     else
       r.decision_us_mean = number();
+    check_outcome(r);
+    if (timings && *timings != r.decision_us_mean.has_value()) {
+      refuse("decision_us_mean", *timings ? "empty in a run that measures decisions"
+                                          : "a timing in a run without timings (--no-timings)");
+    }
   } else {
+    for (std::size_t column = 4; column + 1 < names.size(); ++column) {
+      if (!f[column].empty()) refuse(names[column], "filled in an error row (its outcome columns are empty)");
+    }
     k = names.size() - 1;
+    if (f[k].empty()) refuse("message", "empty in an error row (it says why the episode failed)");
   }
   r.message = f[k];
   return r;

@@ -29,7 +29,7 @@ struct Shard {
 };
 
 // The finished episodes.csv of a shard, its rows grouped by (scenario, seed).
-std::vector<std::vector<EpisodeRow>> read_pairs(const fs::path& dir) {
+std::vector<std::vector<EpisodeRow>> read_pairs(const fs::path& dir, std::optional<bool> timings) {
   const fs::path file = dir / "episodes.csv";
   if (!fs::exists(file)) {
     throw UsageError(dir.string() +
@@ -51,7 +51,7 @@ std::vector<std::vector<EpisodeRow>> read_pairs(const fs::path& dir) {
     }
     EpisodeRow row;
     try {
-      row = parse_episode_line(content);
+      row = parse_episode_line(content, timings);
     } catch (const std::invalid_argument& e) {
       throw UsageError(file.string() + ":" + std::to_string(line) + ": " + e.what());
     }
@@ -105,7 +105,7 @@ ShardSet read_shards(const MergeOptions& o) {
       throw UsageError(dir.string() + " and " + set.shards.at(index).dir.string() + " are both shard " +
                        std::to_string(index) + "/" + std::to_string(set.count));
     }
-    set.shards[index] = Shard{dir, index, read_pairs(dir)};
+    set.shards[index] = Shard{dir, index, read_pairs(dir, recorded_timings(base))};
   }
   std::string missing;
   for (int k = 0; k < set.count; ++k) {

@@ -6,6 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace cambench {
 namespace {
@@ -59,6 +63,7 @@ TEST(EpisodeTableTest, GoldenLines) {
 
 TEST(EpisodeTableTest, LinesReadBackExactly) {
   EpisodeRow r = ok_row("a,b", "s", 7, -1.0 / 3.0, true);
+  r.thresholds_met = true;  // its one reward, -1/3, is within its threshold
   r.de = 1e-300;
   r.message = "oracle";
   const EpisodeRow back = parse_episode_line(episode_line(r));
@@ -72,6 +77,67 @@ TEST(EpisodeTableTest, LinesReadBackExactly) {
   EXPECT_THROW(parse_episode_line("noop,x,0,ok,1"), std::invalid_argument);
   EXPECT_THROW(parse_episode_line(episode_line(r).replace(episode_line(r).find(",1,"), 3, ",2,")),
                std::invalid_argument);  // collision must be 0 or 1
+}
+
+// A resumed or merged table is taken as results: a row edited by hand (or by a broken tool) is
+// refused with the column that gives it away, as a bank line would be.
+TEST(EpisodeTableTest, TamperedRowsAreRefused) {
+  EpisodeRow r = ok_row("noop", "s", 0, -0.25, false);
+  r.reward_components = {-0.125, -0.0625, -0.0625, 0, 0, 0, 0};
+  r.return_value = -0.25;
+  const std::string good = episode_line(r);
+  ASSERT_NO_THROW(parse_episode_line(good, true));
+  const std::vector<std::string> fields = split_csv_line(good);
+  const std::string header = episode_header();
+  const std::vector<std::string> names = split_csv_line(header);
+  const auto with = [&](std::vector<std::pair<std::string, std::string>> changes) {
+    std::vector<std::string> f = fields;
+    for (const auto& [column, value] : changes) f[std::find(names.begin(), names.end(), column) - names.begin()] = value;
+    std::string line;
+    for (std::size_t k = 0; k < f.size(); ++k) line += (k ? "," : "") + f[k];
+    return line;
+  };
+  const auto refusal = [](const std::string& line, std::optional<bool> timings = std::nullopt) {
+    try {
+      (void)parse_episode_line(line, timings);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal(with({{"pc_total", "7.5"}})), "pc_total: 7.5 is outside [0, 1]");
+  EXPECT_EQ(refusal(with({{"pc_total", "-0.1"}})), "pc_total: -0.1 is outside [0, 1]");
+  EXPECT_EQ(refusal(with({{"dv_mps", "-3"}})), "dv_mps: -3 is negative");
+  EXPECT_EQ(refusal(with({{"n_burns", "-1"}})), "n_burns: -1 is negative");
+  EXPECT_EQ(refusal(with({{"da_m", "-12.5"}})), "da_m: -12.5 is negative");
+  EXPECT_EQ(refusal(with({{"min_miss_m", "-1"}})), "min_miss_m: -1 is negative");
+  EXPECT_EQ(refusal(with({{"n_burns", "101"}})), "n_burns: 101 burns in 100 decisions");
+  EXPECT_EQ(refusal(with({{"infeasible_actions", "101"}})), "infeasible_actions: 101 in 100 decisions");
+  EXPECT_EQ(refusal(with({{"dv_mps", "0"}})), "dv_mps: 0 m/s with 1 burns (fuel is used exactly when a burn is made)");
+  EXPECT_EQ(refusal(with({{"return", "-0.3"}})), "return: -0.3 is not the sum of the reward columns (-0.25)");
+  EXPECT_EQ(refusal(with({{"reward_dv", "0.0625"}, {"return", "-0.0625"}})),
+            "reward_dv: 0.0625 is positive (a reward is at most 0)");
+  EXPECT_EQ(refusal(with({{"thresholds_met", "0"}})), "thresholds_met: 0 disagrees with the reward columns");
+  EXPECT_EQ(refusal(with({{"reward_pc", "-2"}, {"return", "-2.125"}})),
+            "thresholds_met: 1 disagrees with the reward columns");
+  EXPECT_EQ(refusal(with({{"decision_us_mean", "-2.5"}})), "decision_us_mean: -2.5 is negative");
+  EXPECT_EQ(refusal(good, false), "decision_us_mean: a timing in a run without timings (--no-timings)");
+  EXPECT_EQ(refusal(with({{"decision_us_mean", ""}}), true), "decision_us_mean: empty in a run that measures decisions");
+  EXPECT_EQ(refusal(with({{"decision_us_mean", ""}}), false), "accepted");
+  EpisodeRow failed;
+  failed.policy = "noop";
+  failed.scenario_id = "s";
+  failed.ok = false;
+  failed.message = "CVODE failed";
+  const std::string error_line = episode_line(failed);
+  EXPECT_EQ(refusal(error_line), "accepted");
+  std::vector<std::string> e = split_csv_line(error_line);
+  e[5] = "0.5";
+  std::string filled;
+  for (std::size_t k = 0; k < e.size(); ++k) filled += (k ? "," : "") + e[k];
+  EXPECT_EQ(refusal(filled), "pc_total: filled in an error row (its outcome columns are empty)");
+  failed.message.clear();
+  EXPECT_EQ(refusal(episode_line(failed)), "message: empty in an error row (it says why the episode failed)");
 }
 
 TEST(ReportsTest, GoldenSummaryAndPairwise) {

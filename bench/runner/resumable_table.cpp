@@ -59,10 +59,17 @@ void check_or_write_record(const fs::path& dir, const Json& fingerprint, bool re
 
 }  // namespace
 
+std::optional<bool> recorded_timings(const Json& record) {
+  const auto it = record.find("timings");
+  if (it == record.end() || !it->is_boolean()) return std::nullopt;
+  return it->get<bool>();
+}
+
 ResumableTable::ResumableTable(const fs::path& dir, const Json& fingerprint, std::vector<RowKey> expected)
     : episodes_(dir / "episodes.csv"),
       partial_(dir / "episodes.csv.partial"),
-      expected_(std::move(expected)) {
+      expected_(std::move(expected)),
+      timings_(recorded_timings(fingerprint)) {
   finished_ = fs::exists(episodes_);
   check_or_write_record(dir, fingerprint, finished_ || fs::exists(partial_));
   std::uintmax_t valid_bytes = 0;
@@ -106,7 +113,7 @@ std::vector<EpisodeRow> ResumableTable::read_rows(const fs::path& path, std::uin
     } else {
       EpisodeRow row;
       try {
-        row = parse_episode_line(line);
+        row = parse_episode_line(line, timings_);
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(where + e.what());
       }

@@ -29,6 +29,8 @@ void write_run_record(const std::filesystem::path& dir, const nlohmann::ordered_
 // The top-level fields in which two run records differ (or that one of them lacks), joined by ", ":
 // what a message refusing one for the other names.
 std::string differing_fields(const nlohmann::ordered_json& a, const nlohmann::ordered_json& b);
+// Whether a run record's run measures decisions (its "timings"); none when it does not say.
+std::optional<bool> recorded_timings(const nlohmann::ordered_json& record);
 
 class ResumableTable {
  public:
@@ -60,6 +62,7 @@ class ResumableTable {
   std::vector<EpisodeRow> read_rows(const std::filesystem::path& path, std::uintmax_t* valid_bytes) const;
   std::filesystem::path episodes_, partial_;
   std::vector<RowKey> expected_;
+  std::optional<bool> timings_;  // whether the run measures decisions, as its record says
   std::vector<EpisodeRow> rows_;
   std::size_t resumed_ = 0;
   bool finished_ = false;  // episodes.csv exists, whole

@@ -37,8 +37,15 @@ struct EpisodeRow {
 // columns empty.
 std::string episode_header();
 std::string episode_line(const EpisodeRow& row);
-// Parses a line written by episode_line; throws std::invalid_argument naming the column.
-EpisodeRow parse_episode_line(std::string_view line);
+// Parses a line written by episode_line; throws std::invalid_argument naming the column. A row is
+// checked as strictly as a bank line, since a resumed or merged table is taken as results: every
+// value in its range (pc_total in [0, 1]; distances, fuel, deviations, counts and timings not
+// negative; rewards not positive; burns and infeasible actions at most one a decision; fuel used
+// exactly when burns were made), the return the sum of its reward columns as the reward adds them,
+// thresholds_met agreeing with them (each reward within a threshold is at least -1), an error row's
+// outcome columns empty with its message given. `timings`, when known, says whether the run measured
+// decisions (a timing in a --no-timings run is refused, and a missing one in a timed run).
+EpisodeRow parse_episode_line(std::string_view line, std::optional<bool> timings = std::nullopt);
 
 // RFC 4180 fields of one line (quoted fields may hold commas and doubled quotes).
 std::vector<std::string> split_csv_line(std::string_view line);
