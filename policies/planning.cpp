@@ -59,8 +59,9 @@ PlannerSchedule read_schedule(const PolicyConfig& c) {
   s.spacing_s = c.number("spacing_days") * 86400.0;
   s.margin = c.number("margin");
   const std::string name = c.spec().name;
-  if (!(s.trigger_pc >= 0.0))
-    throw std::invalid_argument("policy '" + name + "': trigger must not be negative");
+  // A Pc is at most 1: a trigger above it would never be met, and one that is not a number never.
+  if (!(s.trigger_pc >= 0.0 && s.trigger_pc <= 1.0))
+    throw std::invalid_argument("policy '" + name + "': trigger must be in [0, 1]");
   if (!(s.wait_s >= kMinWaitS))
     throw std::invalid_argument("policy '" + name + "': wait_days must be at least 1 s (1.2e-5 days)");
   if (candidates < 1 || candidates > 50)

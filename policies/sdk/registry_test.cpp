@@ -68,6 +68,9 @@ TEST(PolicyRegistryTest, PolicyParameterValuesAreChecked) {
            {"operational(pc=2)", "pc must be in [0, 1]"},
            {"operational(wait_days=0)", "wait_days must be at least 1 s"}})
     EXPECT_NE(error_of([&] { r.make(spec); }).find(message), std::string::npos) << spec;
+  // A Pc trigger is a probability, as threshold's pc is.
+  for (const char* spec : {"nlopt(trigger=2)", "cem(trigger=2)", "nlopt(trigger=-1e-9)"})
+    EXPECT_NE(error_of([&] { r.make(spec); }).find("trigger must be in [0, 1]"), std::string::npos) << spec;
   // Checked before it is narrowed to int: 2^32 + 1 must not pass as 1.
   for (const char* spec : {"nlopt(candidates=4294967297)", "cem(candidates=4294967297)"})
     EXPECT_NE(error_of([&] { r.make(spec); }).find("candidates must be in 1..50"), std::string::npos) << spec;
