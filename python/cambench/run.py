@@ -16,7 +16,9 @@ def _seed_range(seeds):
         first, last = seeds
     else:
         first = last = seeds
-    first, last = whole_number(first, "seeds: the first seed"), whole_number(last, "seeds: the last seed")
+    # The seeds `cambench run --seeds` reads back from the folder's record: [0, 2^63 - 1].
+    first = whole_number(first, "seeds: the first seed", high=2**63 - 1)
+    last = whole_number(last, "seeds: the last seed", high=2**63 - 1)
     if last < first:
         raise ValueError("seeds: the last seed is before the first")
     return first, last

@@ -1,6 +1,8 @@
 // Banks and scenarios: load, parse, generate, import, iterate (docs/python.md, "Banks").
 #include <pybind11/stl.h>
 
+#include <climits>
+#include <optional>
 #include <set>
 
 #include "bindings.h"
@@ -172,10 +174,22 @@ void bind_bank_sources(py::module_& m) {
       py::arg("text"), py::arg("name") = "<string>", "a bank from its text; errors name `name`");
   m.def(
       "generate",
-      [](long long count, long long seed, int threads, const py::kwargs& params) {
+      [](long long count, const py::object& seed_object, int threads, const py::kwargs& params) {
         if (count < 1 || count > kMaxGeneratedScenarios)
           throw py::value_error("count must be in 1.." + std::to_string(kMaxGeneratedScenarios));
-        if (seed < 0) throw py::value_error("seed must be >= 0");
+        // The seeds `cambench generate --seed` takes: an int (not a bool) in [0, 2^63 - 1].
+        const auto out_of_range = [&] {
+          return py::value_error("seed must be an int in [0, " + std::to_string(LLONG_MAX) + "], got " +
+                                 py::repr(seed_object).cast<std::string>());
+        };
+        std::optional<long long> given;
+        try {
+          given = integer_of(seed_object);
+        } catch (const py::value_error&) {
+          throw out_of_range();
+        }
+        if (!given || *given < 0) throw out_of_range();
+        const long long seed = *given;
         if (threads < 1 || threads > 256) throw py::value_error("threads must be in 1..256");
         GeneratorOptions o;
         for (const auto& [key, value] : overrides_from(py::dict(params))) o.set(key, value);

@@ -106,8 +106,13 @@ class BadInputTest(unittest.TestCase):
             cambench.CamEnv(path)
         with open(path, "wb") as f:
             f.write(b"\x00\xff garbage\n")
-        with self.assertRaisesRegex(cambench.BankError, path + ":1"):
+        with self.assertRaisesRegex(cambench.BankError, path + ":1:1: a NUL byte: not a text file"):
             cambench.CamEnv(path)
+        # Whatever is wrong with the file, the error is the bank's.
+        with self.assertRaisesRegex(cambench.BankError, "is a directory, not a file"):
+            cambench.load_bank(folder())
+        with self.assertRaisesRegex(cambench.BankError, "/dev/zero:1:1: a NUL byte"):
+            cambench.load_bank("/dev/zero")
         self.assertEqual(self.bank[np.int64(1)].id, self.bank.ids[1])
         for key in (np.array(1.5), 1.0, True, None):
             with self.assertRaises(TypeError, msg=repr(key)):
@@ -175,7 +180,17 @@ class BadInputTest(unittest.TestCase):
             cambench.run(self.bank, ["noop"], out=out, threads=10**6)
         with self.assertRaisesRegex(ValueError, "--env"):
             cambench.run(self.bank, ["noop"], out=out, env={"noise": "maybe"})
+        # Seeds the command line could not read back from the folder's record.
+        with self.assertRaisesRegex(ValueError, r"the first seed must be an int in \[0, 9223372036854775807\]"):
+            cambench.run(self.bank, ["noop"], out=out, seeds=(2**63, 2**63))
         self.assertFalse(os.path.exists(out), "nothing is written before every check has passed")
+
+    def test_generator_seeds(self):
+        for seed in (2**64 - 1, 2**63, -1, True, np.bool_(True), 1.0, "1", None):
+            with self.assertRaisesRegex(ValueError, r"seed must be an int in \[0, 9223372036854775807\], got",
+                                        msg=repr(seed)):
+                cambench.generate(1, seed)
+        self.assertEqual(cambench.generate(1, np.uint64(2**63 - 1)).text(), cambench.generate(1, 2**63 - 1).text())
 
 
 if __name__ == "__main__":
