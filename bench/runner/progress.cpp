@@ -6,7 +6,8 @@
 
 namespace cambench {
 
-Progress::Progress(std::string what, long total, long done, bool enabled, std::FILE* out)
+Progress::Progress(std::string what, long total, long done, bool enabled, std::FILE* out,
+                   std::chrono::milliseconds log_period)
     : what_(std::move(what)),
       total_(total),
       start_(done),
@@ -14,26 +15,54 @@ Progress::Progress(std::string what, long total, long done, bool enabled, std::F
       enabled_(enabled && total > done),
       terminal_(isatty(fileno(out)) != 0),
       out_(out),
+      period_(terminal_ ? std::chrono::milliseconds(100) : log_period),
       started_(std::chrono::steady_clock::now()),
       last_print_(started_) {
   if (enabled_ && !terminal_ && done > 0)
     std::fprintf(out_, "%s: resuming after %ld of %ld\n", what_.c_str(), done, total);
+  if (!enabled_) return;
+  heartbeat_ = std::thread([this] {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stopping_) {
+      wake_.wait_until(lock, last_print_ + period_, [this] { return stopping_; });
+      if (stopping_ || !enabled_) break;
+      if (std::chrono::steady_clock::now() - last_print_ >= period_) {
+        last_print_ = std::chrono::steady_clock::now();
+        print(false);
+      }
+    }
+  });
+}
+
+Progress::~Progress() { stop_heartbeat(); }
+
+void Progress::stop_heartbeat() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (heartbeat_.joinable()) heartbeat_.join();
 }
 
 void Progress::update(long done) {
+  const std::lock_guard<std::mutex> lock(mutex_);
   done_ = done;
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
-  const double since = std::chrono::duration<double>(now - last_print_).count();
-  if (since < (terminal_ ? 0.1 : 10.0)) return;  // a line every 10 s in a log
+  if (now - last_print_ < period_) return;
   last_print_ = now;
   print(false);
 }
 
 void Progress::finish() {
-  if (!enabled_) return;
-  print(true);
-  enabled_ = false;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!enabled_) return;
+    print(true);
+    enabled_ = false;
+  }
+  stop_heartbeat();
 }
 
 void Progress::print(bool final) {
@@ -46,7 +75,7 @@ void Progress::print(bool final) {
   else if (std::isfinite(eta))
     std::snprintf(tail, sizeof tail, "%.1f/s, ETA %.0f s", rate, eta);
   else
-    std::snprintf(tail, sizeof tail, "starting");
+    std::snprintf(tail, sizeof tail, "%.0f s, none finished yet", elapsed);
   if (terminal_) {
     constexpr int kWidth = 30;
     const int filled = total_ > 0 ? static_cast<int>(kWidth * done_ / total_) : kWidth;

@@ -7,12 +7,14 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "cambench/policies/builtins.h"
 #include "cambench/runner/reproduce.h"
 #include "cambench/scenarios/generator.h"
 #include "cambench/scenarios/scenario.h"
 #include "cambench/testing/test_support.h"
+#include "progress.h"
 
 namespace cambench {
 namespace {
@@ -90,6 +92,31 @@ const char* kFiles[] = {"episodes.csv", "summary.csv", "pairwise.csv"};
 
 // The policies of a (scenario, seed) share predictions (PredictionMemo): each policy's rows are the
 // bytes it gives when it runs alone.
+// In a log, progress is heard from at least every period even while nothing finishes: a first
+// episode of minutes (a 30-day window) used to leave stderr silent until it ended.
+TEST(ProgressTest, ALogHearsFromALongFirstItem) {
+  std::FILE* out = std::tmpfile();
+  ASSERT_NE(out, nullptr);
+  {
+    Progress progress("work", 3, 0, true, out, std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    progress.update(1);
+    progress.finish();
+  }
+  std::rewind(out);
+  std::string text;
+  for (int c = std::fgetc(out); c != EOF; c = std::fgetc(out)) text += static_cast<char>(c);
+  std::fclose(out);
+  std::size_t waiting = 0;
+  for (std::size_t at = text.find("none finished yet"); at != std::string::npos;
+       at = text.find("none finished yet", at + 1))
+    ++waiting;
+  EXPECT_GE(waiting, 3u) << text;
+  EXPECT_EQ(text.rfind("work: 0/3 (0%), ", 0), 0u) << text;
+  EXPECT_NE(text.find("work: 1/3 (33%), "), std::string::npos) << text;
+  EXPECT_EQ(text.back(), '\n');
+}
+
 TEST(RunnerTest, SharedPredictionsChangeNoRow) {
   const std::vector<std::string> policies = {"threshold", "nlopt(budget=20)", "threshold(pc=1e-6)"};
   RunOptions together = options(fresh_dir("together"), 2);
