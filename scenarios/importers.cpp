@@ -63,7 +63,9 @@ bool import_options_valid(double lead_days, const std::string& force_model, std:
     if (error) *error = why;
     return false;
   };
-  if (!(lead_days > 0.0 && lead_days <= 30.0)) return fail("lead_days: must be in (0, 30] days");
+  // The window is twice the lead: at most the 30 days that generate's and screen's windows may span.
+  if (!(lead_days > 0.0 && lead_days <= 15.0))
+    return fail("lead_days: must be in (0, 15] days (the window, twice the lead, is at most 30 days)");
   if (hbr_m && !(*hbr_m > 0.0 && *hbr_m < 1e4)) return fail("hbr_m: must be in (0, 1e4) m");
   if (!(fuel_mps >= 0.0 && fuel_mps <= 1e4)) return fail("fuel_mps: must be in [0, 1e4] m/s");
   try {

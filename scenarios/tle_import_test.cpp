@@ -282,10 +282,14 @@ TEST(ImportOptionsTest, IsValidNamesTheField) {
   EXPECT_EQ(why(CdmImportOptions{}), "valid");
   EXPECT_EQ(why(TleImportOptions{}), "valid");
   CdmImportOptions cdm;
-  cdm.lead_days = 31.0;
-  EXPECT_EQ(why(cdm), "lead_days: must be in (0, 30] days");
-  cdm.lead_days = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(why(cdm), "lead_days: must be in (0, 30] days");
+  // A 30-day lead would make a 60-day window, which generate and screen refuse.
+  for (const double lead : {15.001, 30.0, std::numeric_limits<double>::quiet_NaN()}) {
+    cdm.lead_days = lead;
+    EXPECT_EQ(why(cdm), "lead_days: must be in (0, 15] days (the window, twice the lead, is at most 30 days)")
+        << lead;
+  }
+  cdm.lead_days = 15.0;
+  EXPECT_EQ(why(cdm), "valid");
   cdm = {};
   cdm.hbr_m = 0.0;
   EXPECT_EQ(why(cdm), "hbr_m: must be in (0, 1e4) m");
