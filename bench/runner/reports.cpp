@@ -4,7 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <regex>
+#include <string_view>
 #include <utility>
 
 #include "cambench/base/files.h"
@@ -165,8 +165,19 @@ std::string pairwise_csv(const std::vector<EpisodeRow>& rows, const std::vector<
 }
 
 std::string configuration_of(const std::string& policy) {
-  static const std::regex seed_part("seed-[0-9]+");
-  return std::regex_replace(policy, seed_part, "seed-*");
+  // Each "seed-" followed by digits becomes "seed-*" (a scan: std::regex for one fixed pattern cost
+  // slow instantiations and GCC 12's false -Wmaybe-uninitialized under the sanitizers).
+  constexpr std::string_view kSeed = "seed-";
+  std::string out;
+  std::size_t at = 0;
+  for (std::size_t found = policy.find(kSeed); found != std::string::npos; found = policy.find(kSeed, at)) {
+    std::size_t end = found + kSeed.size();
+    while (end < policy.size() && policy[end] >= '0' && policy[end] <= '9') ++end;
+    out.append(policy, at, found + kSeed.size() - at);
+    if (end > found + kSeed.size()) out += '*';
+    at = end;
+  }
+  return out.append(policy, at, std::string::npos);
 }
 
 namespace {

@@ -196,6 +196,8 @@ TEST(ConfigurationsTest, SeedsOfAConfigurationAreOneRow) {
   EXPECT_EQ(configuration_of("drqn(model=runs/a/seed-12/model.json)"),
             "drqn(model=runs/a/seed-*/model.json)");
   EXPECT_EQ(configuration_of("noop"), "noop");
+  // As the pattern seed-[0-9]+ replaced everywhere: every such part, only with digits after it.
+  EXPECT_EQ(configuration_of("seed-seed-3/seed-/seed-0x/a-seed-45"), "seed-seed-*/seed-/seed-*x/a-seed-*");
   std::vector<EpisodeRow> rows;
   std::vector<std::string> policies{"noop"};
   // Three models of one configuration, 4 scenarios x 2 seeds; model k's returns are -10 (k + 1) on
