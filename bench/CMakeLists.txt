@@ -125,8 +125,15 @@ if(CAMBENCH_BUILD_TESTS)
                    --require nlopt=19 --require cem=16)
   set_tests_properties(space_navigator_published PROPERTIES TIMEOUT 300)
   # The paper reproduction, quick, twice: identical outputs, valid figures, tables equal to the CSVs.
+  # With MPI built in, the second run is a job of 3 processes (docs/cluster.md).
+  if(MPI_CXX_FOUND)
+    set(_cambench_reproduce_mpiexec ${MPIEXEC_EXECUTABLE})
+  else()
+    set(_cambench_reproduce_mpiexec "")
+  endif()
   add_test(NAME reproduce_quick
-           COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/reproduce_test.sh $<TARGET_FILE:cambench> ${Python3_EXECUTABLE})
+           COMMAND bash ${PROJECT_SOURCE_DIR}/analysis/reproduce_test.sh $<TARGET_FILE:cambench> ${Python3_EXECUTABLE}
+                   ${_cambench_reproduce_mpiexec})
   set_tests_properties(reproduce_quick PROPERTIES TIMEOUT 1800 LABELS end-to-end)
   # results/ is what its files say: the study's table from its episodes, the kept models' episodes
   # as recorded (by the release build: an end-to-end comparison, not for the sanitizer's build).
@@ -139,10 +146,6 @@ if(CAMBENCH_BUILD_TESTS)
     add_test(NAME cluster_run_mpi
              COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cluster_test.sh $<TARGET_FILE:cambench> ${MPIEXEC_EXECUTABLE})
     set_tests_properties(cluster_run_mpi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
-    add_test(NAME cluster_reproduce_mpi
-             COMMAND bash ${PROJECT_SOURCE_DIR}/bench/cluster_reproduce_test.sh $<TARGET_FILE:cambench>
-                     ${MPIEXEC_EXECUTABLE})
-    set_tests_properties(cluster_reproduce_mpi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800 LABELS end-to-end)
   else()
     add_test(NAME cluster_run_mpi COMMAND sh -c "echo 'built without MPI (libopenmpi-dev): skipped'; exit 77")
     set_tests_properties(cluster_run_mpi PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,4 +1,4 @@
-# Sourced by the MPI tests (cluster_test.sh, cluster_reproduce_test.sh) with their arguments
+# Sourced by the MPI test (cluster_test.sh) with its arguments
 # CAMBENCH MPIEXEC: the binary's absolute path, the launcher (skips with 77 without it), a scratch
 # folder removed at exit as the working directory, fail(), and job N ARGS... to start an MPI job.
 set -euo pipefail
