@@ -3,7 +3,10 @@
 C++ threads against SB3's own DummyVecEnv and SubprocVecEnv of n CamEnvs, in one process, one after
 the other, each the best of `--repeats` trainings. Needs stable_baselines3 and torch importable.
 
-Usage: sb3_bench.py [--envs 8] [--steps 2048] [--repeats 2] [--env KEY=VALUE ...]
+PyTorch runs on --torch-threads threads (default 1, as docs/python.md advises for policies beside
+the environment's threads; on the 2-core VM 2 torch threads changed no rate beyond the runs' spread).
+
+Usage: sb3_bench.py [--envs 8] [--steps 2048] [--repeats 2] [--torch-threads 1] [--env KEY=VALUE ...]
 """
 
 import argparse
@@ -12,6 +15,7 @@ import time
 
 import cambench
 import cambench.sb3
+import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
@@ -36,8 +40,10 @@ def main():
     parser.add_argument("--envs", type=int, default=8)
     parser.add_argument("--steps", type=int, default=2048)
     parser.add_argument("--repeats", type=int, default=2)
+    parser.add_argument("--torch-threads", type=int, default=1)
     parser.add_argument("--env", action="append", default=[], metavar="KEY=VALUE")
     args = parser.parse_args()
+    torch.set_num_threads(args.torch_threads)
     env = dict(kv.split("=", 1) for kv in args.env)
     bank = cambench.generate(50, seed=1, randomised=1, threads=2)
     n = args.envs
@@ -48,7 +54,7 @@ def main():
         "SubprocVecEnv (forkserver)": lambda: SubprocVecEnv([lambda: cambench.CamEnv(bank, env=env)
                                                              for _ in range(n)], start_method="forkserver"),
     }
-    result = {"envs": n, "steps": args.steps, "env": env,
+    result = {"envs": n, "steps": args.steps, "torch_threads": args.torch_threads, "env": env,
               "steps_per_s": {name: steps_per_second(make, args.steps, args.repeats) for name, make in candidates.items()}}
     rates = result["steps_per_s"]
     result["threads_2_vs_1"] = rates["cambench.sb3.VecEnv, 2 threads"] / rates["cambench.sb3.VecEnv, 1 thread"]
