@@ -43,8 +43,17 @@ int run_tle_import(const ImportArgs& args) {
   if (std::string why; !options.IsValid(&why)) throw UsageError(why);
   ScreeningArgs screening = args.screening;
   screening.against = args.files;
-  const ScreeningJob job = run_screening(screening);
+  ScreeningJob job = run_screening(screening);
   report_screening(job, std::cerr);
+  // Objects moving together have no encounter to avoid (no relative velocity, no encounter plane).
+  std::vector<ScreenedConjunction>& found = job.result.conjunctions;
+  const auto moving =
+      std::remove_if(found.begin(), found.end(), [](const ScreenedConjunction& c) { return c.co_moving; });
+  if (moving != found.end()) {
+    std::cerr << "cambench import: " << (found.end() - moving)
+              << " co-moving pair(s) left out: no encounter to avoid\n";
+    found.erase(moving, found.end());
+  }
   const std::string protected_source =
       args.screening.protected_file.empty() ? "--line1/--line2" : args.screening.protected_file;
   const std::vector<Scenario> bank =

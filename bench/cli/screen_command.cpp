@@ -1,5 +1,6 @@
 #include "screen_command.h"
 
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -139,6 +140,13 @@ void report_screening(const ScreeningJob& job, std::ostream& out) {
       << " s: " << job.result.summary.BriefReport();
   if (job.duplicates_dropped > 0) out << "; " << job.duplicates_dropped << " older duplicate sets dropped";
   out << "\n";
+  const auto co_moving = std::count_if(job.result.conjunctions.begin(), job.result.conjunctions.end(),
+                                       [](const ScreenedConjunction& c) { return c.co_moving; });
+  if (co_moving > 0) {
+    out << "  " << co_moving
+        << " of them move together with the protected object (below 1 mm/s: the same orbit under "
+           "another number?), reported where first seen\n";
+  }
   const std::vector<std::string>& failures = job.result.summary.failures;
   for (std::size_t i = 0; i < std::min<std::size_t>(failures.size(), 5); ++i)
     out << "  not screened: " << failures[i] << "\n";

@@ -55,6 +55,37 @@ TEST(ScreenCommandTest, ScreenWritesTheConjunctionsOfTheCore) {
   EXPECT_EQ(two.out, std::string(std::istreambuf_iterator<char>(again), {}));
 }
 
+// A line with its checksum (column 69) made again: digits summed, a minus sign counting 1, mod 10.
+std::string with_checksum(std::string line) {
+  int sum = 0;
+  for (std::size_t k = 0; k + 1 < line.size(); ++k)
+    sum += line[k] == '-' ? 1 : (line[k] >= '0' && line[k] <= '9' ? line[k] - '0' : 0);
+  line.back() = static_cast<char>('0' + sum % 10);
+  return line;
+}
+
+// An element set repeated under another number (an analyst duplicate) is reported, though dr.dv is
+// zero all window: at the window's start, 0 m away, 0 m/s; import leaves it out, having no encounter.
+TEST(ScreenCommandTest, ATwinIsReportedAndNotImported) {
+  const std::string fengyun = std::string(CAMBENCH_DATA_DIR) + "/tle/fengyun-1c-debris.txt";
+  const std::string twin = cambench::testing::scratch_folder() + "cambench_twin.tle";
+  std::ofstream(twin)
+      << "FENGYUN 1C TWIN\n"
+      << with_checksum("1 99999U 99025A   21275.03812868  .00000659  00000-0  35477-3 0  9994") << "\n"
+      << with_checksum("2 99999  99.0481 299.5720 0015544 109.4998 304.7581 14.16376603154110") << "\n";
+  const std::string protected_object = "--protected " + fengyun + " --catalog 25730";
+  const Result r = run("screen " + protected_object + " --against " + twin + " --duration 3600");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\n25730,99999,FENGYUN 1C TWIN,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(",0,0,0,0,0\n"), std::string::npos) << r.out;  // miss, speed, RTN offsets
+  EXPECT_NE(r.err.find("1 of them move together with the protected object"), std::string::npos) << r.err;
+  const std::string bank = cambench::testing::scratch_folder() + "cambench_twin.jsonl";
+  const Result i = run("import --format tle " + protected_object + " " + twin + " --out " + bank);
+  EXPECT_EQ(i.exit_code, 2) << i.err;
+  EXPECT_NE(i.err.find("1 co-moving pair(s) left out: no encounter to avoid"), std::string::npos) << i.err;
+  EXPECT_FALSE(std::filesystem::exists(bank));
+}
+
 TEST(ScreenCommandTest, ScreenRefusesBadInputAndWritesNothing) {
   const std::string tle = std::string(CAMBENCH_DATA_DIR) + "/tle/";
   const std::string out = cambench::testing::scratch_folder() + "cambench_screen_bad.csv";

@@ -14,6 +14,9 @@ namespace {
 
 constexpr double kMuWgs72 = 398600.8e9;  // m^3/s^2, SGP4's
 constexpr double kMaxWindowS = 30.0 * 86400.0;
+// Below this relative speed two objects within the threshold move together (SGP4 gives identical
+// sets identical states; analyst duplicates a few mm/s apart still have a minimum to find).
+constexpr double kCoMovingSpeedMps = 1e-3;
 
 // One object over the window: where SGP4 puts it relative to its own epoch.
 struct Track {
@@ -91,6 +94,13 @@ class PairWalk {
     for (;;) {
       const bool close = now->distance_m - threshold <= vmax_ * h;
       came_close = came_close || close;
+      // Objects that move together within the threshold (an element set repeated under another
+      // number) have dr.dv = 0 throughout, so no rising zero: the most dangerous pair of all is
+      // reported at the first sample where it is seen, and not walked further.
+      if (now->distance_m <= threshold && now->dv.norm() <= kCoMovingSpeedMps) {
+        found.push_back(conjunction_at(t, *now, true));
+        return found;
+      }
       // A rising zero of g between two fine samples is a local minimum of the distance. Across a
       // coarse step the distance stayed above the threshold by construction.
       if (previous_close && previous_g < 0.0 && now->g >= 0.0) {
@@ -150,17 +160,95 @@ class PairWalk {
       }
       if (std::fabs(c - previous_c) < 1e-6 || b - a < 1e-6 || at->g == 0.0) break;
     }
+    const std::optional<double> tca = distance_minimum_near(c, at->dv.norm());
+    if (!tca) return std::nullopt;
+    at = sample(*tca);
+    if (!at) return std::nullopt;
+    return conjunction_at(*tca, *at, false);
+  }
+
+  // SGP4's velocities are not exactly the derivative of its positions (up to 0.3 m/s on the Fengyun
+  // cloud), so the zero of dr.dv lies up to d dv_error / v^2 from the distance's minimum: for slow,
+  // distant pairs by a tenth of a second. The TCA is moved to the minimum of the positions' distance:
+  // the zero of s(t) = |dr(t + e)|^2 - |dr(t - e)|^2 (e = 50 ms, the distance's slope in a symmetric
+  // difference, exact for a parabola), bracketed outward from the zero of g, then found to 1 us.
+  std::optional<double> distance_minimum_near(double t0, double speed_mps) {
+    constexpr double e = 0.05;
+    const auto slope = [&](double t) -> std::optional<double> {
+      const std::optional<PairSample> after = sample(t + e), before = sample(t - e);
+      if (!after || !before) return std::nullopt;
+      return after->dr.squaredNorm() - before->dr.squaredNorm();
+    };
+    // Searched within two fine steps of t0 and inside the window: beyond, the zero of g stands.
+    const double low = std::max(e, t0 - 2.0 * options_.fine_step_s);
+    const double high = std::min(options_.duration_s - e, t0 + 2.0 * options_.fine_step_s);
+    if (!(t0 > low && t0 < high)) return t0;
+    const std::optional<double> s0 = slope(t0);
+    if (!s0) return std::nullopt;
+    if (*s0 == 0.0) return t0;
+    // The minimum lies after t0 where the distance still falls there (s < 0), before it otherwise;
+    // the first step is about the offset SGP4's velocities give (d 0.3 m/s / v^2 at 10 km).
+    const double direction = *s0 < 0.0 ? 1.0 : -1.0;
+    double a = t0, sa = *s0;
+    double step = std::clamp(3e3 / std::max(speed_mps * speed_mps, 1e-6), 1e-4, 1.0);
+    for (;;) {
+      const double b = std::clamp(t0 + direction * step, low, high);
+      const std::optional<double> sb = slope(b);
+      if (!sb) return std::nullopt;
+      if (*sb == 0.0) return b;
+      if ((*sb < 0.0) != (sa < 0.0)) return zero_of_slope(a, sa, b, *sb, slope);
+      if (b == low || b == high) return t0;
+      a = b;
+      sa = *sb;
+      step *= 2.0;
+    }
+  }
+
+  // The zero of `slope` between a and b (of opposite signs), to 1 us, by Illinois regula falsi.
+  template <typename Slope>
+  std::optional<double> zero_of_slope(double a, double sa, double b, double sb, const Slope& slope) {
+    if (a > b) {
+      std::swap(a, b);
+      std::swap(sa, sb);
+    }
+    double c = a;
+    int side = 0;
+    for (int iteration = 0; iteration < 100 && b - a > 1e-6; ++iteration) {
+      c = (a * sb - b * sa) / (sb - sa);
+      if (!(c > a && c < b)) c = 0.5 * (a + b);
+      const std::optional<double> sc = slope(c);
+      if (!sc) return std::nullopt;
+      if (*sc == 0.0) return c;
+      if ((*sc < 0.0) == (sa < 0.0)) {
+        a = c;
+        sa = *sc;
+        if (side == -1) sb *= 0.5;
+        side = -1;
+      } else {
+        b = c;
+        sb = *sc;
+        if (side == +1) sa *= 0.5;
+        side = +1;
+      }
+    }
+    return c;
+  }
+
+  static ScreenedConjunction conjunction_at(double t, const PairSample& at, bool co_moving) {
     ScreenedConjunction conjunction;
-    conjunction.tca_s = c;
-    conjunction.miss_m = at->distance_m;
-    conjunction.relative_speed_mps = at->dv.norm();
-    const Vec3& r = at->primary.teme.position_m;
+    conjunction.tca_s = t;
+    conjunction.miss_m = at.distance_m;
+    conjunction.relative_speed_mps = at.dv.norm();
+    conjunction.co_moving = co_moving;
+    const Vec3& r = at.primary.teme.position_m;
     const Vec3 radial = r.normalized();
-    const Vec3 cross_track = r.cross(at->primary.teme.velocity_mps).normalized();
+    const Vec3 cross_track = r.cross(at.primary.teme.velocity_mps).normalized();
     const Vec3 in_track = cross_track.cross(radial);
-    conjunction.miss_rtn_m = Vec3(at->dr.dot(radial), at->dr.dot(in_track), at->dr.dot(cross_track));
-    conjunction.protected_teme = at->primary.teme;
-    conjunction.secondary_teme = at->secondary.teme;
+    // + 0: a twin's zero offset written as 0, never -0.
+    conjunction.miss_rtn_m =
+        Vec3(at.dr.dot(radial), at.dr.dot(in_track), at.dr.dot(cross_track)) + Vec3::Zero();
+    conjunction.protected_teme = at.primary.teme;
+    conjunction.secondary_teme = at.secondary.teme;
     return conjunction;
   }
 

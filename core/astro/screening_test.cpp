@@ -100,16 +100,17 @@ TEST(ScreeningTest, FindsWhatABruteForceScanFinds) {
   for (const Approach& e : expected) {
     const ScreenedConjunction* match = nullptr;
     for (const ScreenedConjunction& c : result.conjunctions) {
-      // The sieve's TCA is the zero of dr.dv with SGP4's velocities, which differ from the time
-      // derivative of its positions by up to 0.3 m/s (measured on this cloud): it is off the distance's
-      // minimum by up to d 0.3 / v^2 (0.27 s for 65 km at 270 m/s, 3e-7 s for 100 m at 10 km/s).
+      // Both TCAs are the distance's minimum, whose place is only as sharp as the distance is flat
+      // there: d(t) ~ d + v^2 dt^2 / (2 d), so positions good to 1e-7 m fix it to sqrt(2 d 1e-7) / v
+      // (1 ms for 61 km at 109 m/s). The zero of dr.dv alone, with SGP4's velocities that are not
+      // its positions' derivative, was 70 ms off here.
       const double v = c.relative_speed_mps;
-      const double tolerance_s = 1e-3 + e.miss_m * 0.3 / (v * v);
+      const double tolerance_s = 1e-5 + std::sqrt(2.0 * e.miss_m * 1e-7) / v;
       if (c.catalog_number == e.catalog_number && std::fabs(c.tca_s - e.tca_s) < tolerance_s) match = &c;
     }
     ASSERT_NE(match, nullptr) << "missed: object " << e.catalog_number << " at " << e.tca_s << " s, "
                               << e.miss_m << " m";
-    EXPECT_NEAR(match->miss_m, e.miss_m, 1e-3 * std::max(1.0, e.miss_m * 1e-3));
+    EXPECT_NEAR(match->miss_m, e.miss_m, 1e-5);
     EXPECT_NEAR(match->miss_rtn_m.norm(), match->miss_m, 1e-6 * match->miss_m + 1e-6);
     ++matched;
   }
@@ -119,6 +120,43 @@ TEST(ScreeningTest, FindsWhatABruteForceScanFinds) {
   for (std::size_t i = 1; i < result.conjunctions.size(); ++i) {
     EXPECT_LE(result.conjunctions[i - 1].tca_s, result.conjunctions[i].tca_s);
   }
+}
+
+// An element set repeated under another catalog number sits 0 m away all window, and dr.dv is zero
+// everywhere: the pair used to give no conjunction at all. Each twin is reported once, at the
+// window's start, as co-moving; a real approach of the same screening is still found.
+TEST(ScreeningTest, TwinsAreTheClosestConjunctionsOfAll) {
+  const TwoLineElementSet& parent = fengyun_parent();
+  std::vector<TwoLineElementSet> candidates;
+  for (int k = 0; k < 1000; ++k) {
+    TwoLineElementSet twin = parent;
+    twin.catalog_number = 90000 + k;
+    candidates.push_back(twin);
+  }
+  ScreeningOptions options;
+  options.start_mjd2000 = parent.epoch_mjd2000;
+  options.duration_s = 3.0 * 3600.0;
+  options.threshold_m = 100e3;
+  const ScreeningResult alone = screen_conjunctions(parent, fengyun_cloud(), options);
+  ASSERT_FALSE(alone.conjunctions.empty());
+  candidates.insert(candidates.end(), fengyun_cloud().begin(), fengyun_cloud().end());
+  const ScreeningResult result = screen_conjunctions(parent, candidates, options);
+  ASSERT_EQ(result.conjunctions.size(), 1000 + alone.conjunctions.size());
+  int twins = 0;
+  for (const ScreenedConjunction& c : result.conjunctions) {
+    if (c.catalog_number < 90000) {
+      EXPECT_FALSE(c.co_moving);
+      continue;
+    }
+    ++twins;
+    EXPECT_TRUE(c.co_moving);
+    EXPECT_EQ(c.tca_s, 0.0);
+    EXPECT_EQ(c.miss_m, 0.0);
+    EXPECT_EQ(c.relative_speed_mps, 0.0);
+  }
+  EXPECT_EQ(twins, 1000);
+  // They are sampled once each, past the filter's three: no walk through the window.
+  EXPECT_LT(result.summary.sgp4_evaluations - alone.summary.sgp4_evaluations, 1000 * 10);
 }
 
 TEST(ScreeningTest, TheResultDoesNotDependOnTheThreadCount) {

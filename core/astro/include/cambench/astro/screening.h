@@ -5,8 +5,13 @@
 // with steps the distance cannot close in (|d'(t)| <= |v_rel| <= the pair's speed bound), so it skips
 // no time at which the pair can be within the threshold; (3) where it could be, 10 s samples of the
 // closest-approach switching function g(t) = dr.dv locate each rising zero, refined to 1 us by
-// bracketing (Illinois regula falsi). A closest approach is a zero of g inside the window with the
-// distance at or below the threshold.
+// bracketing (Illinois regula falsi), then moved to the minimum of the positions' distance, since
+// SGP4's velocities are not exactly its positions' derivative (that zero can lie a tenth of a second
+// from the minimum for slow, distant pairs). A closest approach is such a minimum inside the window
+// with the distance at or below the threshold. A minimum at the window's start or end (a pair still
+// closing at the end, or parting from the start) is not one: its closest approach lies outside the
+// window. Objects moving together within the threshold (below 1 mm/s apart: an element set repeated
+// under another number) are reported once, at the first sample that sees them, flagged co_moving.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +47,7 @@ struct ScreenedConjunction {
                                    // in-track and cross-track axes
   CartesianState protected_teme;   // both states at TCA, TEME of each set's epoch
   CartesianState secondary_teme;
+  bool co_moving = false;  // the objects move together: no approach, reported where first seen
 };
 
 struct ScreeningSummary {
