@@ -62,7 +62,8 @@ std::string python_package_folder() {
     const fs::path installed = (exe.parent_path() / CAMBENCH_PYTHON_INSTALLED_PATH).lexically_normal();
     if (fs::exists(installed / "cambench" / "__init__.py", error)) return installed.string();
   }
-  if (fs::exists(fs::path(CAMBENCH_PYTHON_PATH) / "cambench" / "__init__.py", error)) return CAMBENCH_PYTHON_PATH;
+  if (fs::exists(fs::path(CAMBENCH_PYTHON_PATH) / "cambench" / "__init__.py", error))
+    return CAMBENCH_PYTHON_PATH;
   return "";
 }
 #endif

@@ -19,7 +19,8 @@ namespace cambench::cli_test {
 namespace {
 
 // `table` with the field `column` of line `line` (1: the header) set to `value`.
-std::string with_field(const std::string& table, int line, const std::string& column, const std::string& value) {
+std::string with_field(const std::string& table, int line, const std::string& column,
+                       const std::string& value) {
   std::vector<std::string> lines;
   for (std::size_t at = 0; at < table.size();) {
     const std::size_t end = table.find('\n', at);
@@ -65,7 +66,8 @@ TEST(RunCommandTest, EndlessInputsAreRefusedAtOnce) {
   const std::string out = temp_path("endless");
   const std::string good = temp_path("endless_bank") + ".jsonl";
   ASSERT_EQ(run("generate --count 1 --seed 1 --out " + good).exit_code, 0);
-  const std::string noaa_19 = "--protected " + std::string(CAMBENCH_DATA_DIR) + "/tle/active-2023-185.txt --catalog 33591";
+  const std::string noaa_19 =
+      "--protected " + std::string(CAMBENCH_DATA_DIR) + "/tle/active-2023-185.txt --catalog 33591";
   for (const std::string device : {"/dev/zero", "/dev/urandom"}) {
     for (const std::string& command :
          {"propagate --tle " + device + " --duration 86400", "screen " + noaa_19 + " --against " + device,
@@ -290,7 +292,8 @@ TEST(RunCommandTest, ShardsMergeIntoTheWholeRun) {
 TEST(RunCommandTest, ATamperedTableIsNotResumed) {
   const std::string bank = temp_path("tampered_bank") + ".jsonl";
   ASSERT_EQ(run("generate --count 3 --seed 4 --param window_days=0.2 --out " + bank).exit_code, 0);
-  const std::string args = "run --bank " + bank + " --policy noop --policy threshold --no-timings --quiet --out ";
+  const std::string args =
+      "run --bank " + bank + " --policy noop --policy threshold --no-timings --quiet --out ";
   const std::string dir = temp_path("tampered");
   ASSERT_EQ(run(args + dir).exit_code, 0);
   const std::string table = slurp(dir + "/episodes.csv");
@@ -299,7 +302,8 @@ TEST(RunCommandTest, ATamperedTableIsNotResumed) {
            {"dv_mps", "-3", "dv_mps: -3 is negative"},
            {"n_burns", "-1", "n_burns: -1 is negative"},
            {"return", "1", "return: 1 is not the sum of the reward columns"},
-           {"decision_us_mean", "12", "decision_us_mean: a timing in a run without timings (--no-timings)"}}) {
+           {"decision_us_mean", "12",
+            "decision_us_mean: a timing in a run without timings (--no-timings)"}}) {
     std::ofstream(dir + "/episodes.csv", std::ios::trunc) << with_field(table, 3, column, value);
     const Result r = run(args + dir);
     EXPECT_NE(r.exit_code, 0) << column;

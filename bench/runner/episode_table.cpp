@@ -110,11 +110,15 @@ void check_outcome(const EpisodeRow& r) {
   at_least_zero(r.n_decisions, "n_decisions");
   at_least_zero(r.infeasible_actions, "infeasible_actions");
   at_least_zero(r.n_conjunctions, "n_conjunctions");
-  const std::pair<double, const char*> deviations[] = {
-      {r.da_m, "da_m"}, {r.de, "de"}, {r.di_rad, "di_rad"}, {r.draan_rad, "draan_rad"}, {r.dargp_rad, "dargp_rad"}};
+  const std::pair<double, const char*> deviations[] = {{r.da_m, "da_m"},
+                                                       {r.de, "de"},
+                                                       {r.di_rad, "di_rad"},
+                                                       {r.draan_rad, "draan_rad"},
+                                                       {r.dargp_rad, "dargp_rad"}};
   for (const auto& [value, column] : deviations) at_least_zero(value, column);
   if (r.n_burns > r.n_decisions)
-    refuse("n_burns", std::to_string(r.n_burns) + " burns in " + std::to_string(r.n_decisions) + " decisions");
+    refuse("n_burns",
+           std::to_string(r.n_burns) + " burns in " + std::to_string(r.n_decisions) + " decisions");
   if (r.infeasible_actions > r.n_decisions) {
     refuse("infeasible_actions",
            std::to_string(r.infeasible_actions) + " in " + std::to_string(r.n_decisions) + " decisions");
@@ -140,7 +144,8 @@ void check_outcome(const EpisodeRow& r) {
   }
   // Within its threshold a reward is -v/t >= -1; past it, below -1 (at -1 exactly only by rounding).
   if (r.thresholds_met ? !within : !past)
-    refuse("thresholds_met", std::string(r.thresholds_met ? "1" : "0") + " disagrees with the reward columns");
+    refuse("thresholds_met",
+           std::string(r.thresholds_met ? "1" : "0") + " disagrees with the reward columns");
   if (r.decision_us_mean) at_least_zero(*r.decision_us_mean, "decision_us_mean");
 }
 

@@ -92,7 +92,8 @@ TEST(EpisodeTableTest, TamperedRowsAreRefused) {
   const std::vector<std::string> names = split_csv_line(header);
   const auto with = [&](std::vector<std::pair<std::string, std::string>> changes) {
     std::vector<std::string> f = fields;
-    for (const auto& [column, value] : changes) f[std::find(names.begin(), names.end(), column) - names.begin()] = value;
+    for (const auto& [column, value] : changes)
+      f[std::find(names.begin(), names.end(), column) - names.begin()] = value;
     std::string line;
     for (std::size_t k = 0; k < f.size(); ++k) line += (k ? "," : "") + f[k];
     return line;
@@ -113,7 +114,8 @@ TEST(EpisodeTableTest, TamperedRowsAreRefused) {
   EXPECT_EQ(refusal(with({{"min_miss_m", "-1"}})), "min_miss_m: -1 is negative");
   EXPECT_EQ(refusal(with({{"n_burns", "101"}})), "n_burns: 101 burns in 100 decisions");
   EXPECT_EQ(refusal(with({{"infeasible_actions", "101"}})), "infeasible_actions: 101 in 100 decisions");
-  EXPECT_EQ(refusal(with({{"dv_mps", "0"}})), "dv_mps: 0 m/s with 1 burns (fuel is used exactly when a burn is made)");
+  EXPECT_EQ(refusal(with({{"dv_mps", "0"}})),
+            "dv_mps: 0 m/s with 1 burns (fuel is used exactly when a burn is made)");
   EXPECT_EQ(refusal(with({{"return", "-0.3"}})), "return: -0.3 is not the sum of the reward columns (-0.25)");
   EXPECT_EQ(refusal(with({{"reward_dv", "0.0625"}, {"return", "-0.0625"}})),
             "reward_dv: 0.0625 is positive (a reward is at most 0)");
@@ -122,7 +124,8 @@ TEST(EpisodeTableTest, TamperedRowsAreRefused) {
             "thresholds_met: 1 disagrees with the reward columns");
   EXPECT_EQ(refusal(with({{"decision_us_mean", "-2.5"}})), "decision_us_mean: -2.5 is negative");
   EXPECT_EQ(refusal(good, false), "decision_us_mean: a timing in a run without timings (--no-timings)");
-  EXPECT_EQ(refusal(with({{"decision_us_mean", ""}}), true), "decision_us_mean: empty in a run that measures decisions");
+  EXPECT_EQ(refusal(with({{"decision_us_mean", ""}}), true),
+            "decision_us_mean: empty in a run that measures decisions");
   EXPECT_EQ(refusal(with({{"decision_us_mean", ""}}), false), "accepted");
   EpisodeRow failed;
   failed.policy = "noop";

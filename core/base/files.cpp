@@ -22,7 +22,8 @@ namespace {
 
 // Every format cambench reads is text: a NUL byte means a binary file or a device (/dev/zero,
 // /dev/urandom), refused where it is found rather than read to the size bound.
-[[noreturn]] void refuse_nul(const fs::path& path, std::string before, std::string_view chunk, std::size_t at) {
+[[noreturn]] void refuse_nul(const fs::path& path, std::string before, std::string_view chunk,
+                             std::size_t at) {
   before.append(chunk.substr(0, at));
   const auto line = 1 + std::count(before.begin(), before.end(), '\n');
   const std::size_t last_newline = before.rfind('\n');
@@ -49,7 +50,8 @@ std::optional<std::string> read_text_file(const fs::path& path, std::uintmax_t m
   std::string chunk(std::size_t{1} << 16, '\0');
   while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
     const std::string_view read(chunk.data(), static_cast<std::size_t>(in.gcount()));
-    if (const std::size_t at = read.find('\0'); at != std::string_view::npos) refuse_nul(path, text, read, at);
+    if (const std::size_t at = read.find('\0'); at != std::string_view::npos)
+      refuse_nul(path, text, read, at);
     if (text.size() + read.size() > max_bytes) refuse_size(path, max_bytes);
     text.append(read);
   }

@@ -1,7 +1,7 @@
 #include "cambench/base/files.h"
 
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -60,8 +60,9 @@ std::string read_error(const fs::path& path, std::uintmax_t max_bytes = kMaxText
 // Devices and binary files stop at their first NUL byte, which is named by line and column, instead
 // of being read to the size bound (/dev/zero grew past 1 GB in 10 s).
 TEST(ReadTextFileTest, ANulByteIsRefusedWhereItIs) {
-  EXPECT_EQ(read_error("/dev/zero"), "/dev/zero:1:1: a NUL byte: not a text file (a binary file, or a device "
-                                     "such as /dev/zero?)");
+  EXPECT_EQ(read_error("/dev/zero"),
+            "/dev/zero:1:1: a NUL byte: not a text file (a binary file, or a device "
+            "such as /dev/zero?)");
   EXPECT_NE(read_error("/dev/urandom").find("a NUL byte: not a text file"), std::string::npos);
   const fs::path path = fs::path(::testing::TempDir()) / "cambench-files-nul.txt";
   std::string text = "first line\nsecond";
@@ -78,7 +79,8 @@ TEST(ReadTextFileTest, ALargeFileIsRefusedBeforeItIsRead) {
   const fs::path path = fs::path(::testing::TempDir()) / "cambench-files-sparse.txt";
   write_file_atomically(path, "");
   fs::resize_file(path, std::uintmax_t{1} << 36);
-  EXPECT_EQ(read_error(path), path.string() + ": larger than 4294967296 bytes, more than a file of this kind holds");
+  EXPECT_EQ(read_error(path),
+            path.string() + ": larger than 4294967296 bytes, more than a file of this kind holds");
   fs::remove(path);
 }
 

@@ -271,7 +271,8 @@ std::string read_model_text(const std::string& path) {
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::status(path, ec);
   if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-    throw std::runtime_error(path + ": not a regular file (a directory, a pipe or a device): a model is a file");
+    throw std::runtime_error(path +
+                             ": not a regular file (a directory, a pipe or a device): a model is a file");
   return read_file(path);
 }
 

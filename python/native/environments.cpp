@@ -352,16 +352,17 @@ void bind_observations(py::module_& m) {
           "pc_status", [](const PredictedConjunction& c) { return std::string(to_string(c.pc_status)); })
       .def_property_readonly("miss_rtn_m",
                              [](const PredictedConjunction& c) { return to_array(c.miss_rtn_m); })
-      .def_property_readonly("relative_velocity_rtn_mps",
-                             [](const PredictedConjunction& c) { return to_array(c.relative_velocity_rtn_mps); })
+      .def_property_readonly(
+          "relative_velocity_rtn_mps",
+          [](const PredictedConjunction& c) { return to_array(c.relative_velocity_rtn_mps); })
       .def_property_readonly(
           "encounter_plane",
           [](const PredictedConjunction& c) -> py::object {
             if (!c.found) return py::none();
             Encounter e;
             try {
-              e = encounter_from_states(c.protected_at_tca, c.cov_protected_m2, c.debris_at_tca, c.cov_debris_m2,
-                                        c.hbr_m);
+              e = encounter_from_states(c.protected_at_tca, c.cov_protected_m2, c.debris_at_tca,
+                                        c.cov_debris_m2, c.hbr_m);
             } catch (const std::invalid_argument&) {
               return py::none();  // objects moving together: no plane normal to a relative velocity
             }
