@@ -258,6 +258,7 @@ std::string configuration_line(const std::string& label, const Crossed& c,
     da += r->da_m;
   }
   std::vector<double> model_means;
+  model_means.reserve(static_cast<std::size_t>(models));
   for (int k = 0; k < models; ++k) model_means.push_back(mean_return(c.pick({k}, all_scenarios)));
   double sd = 0.0;
   const double mm = mean(model_means);
