@@ -159,7 +159,8 @@ std::function<int()> add_propagate_command(CLI::App& app) {
       "--tle", args->tle_file,
       "SGP4 instead: a file of element sets (TEME states; --force-model and the constants do not "
       "apply)");
-  cmd->add_option("--catalog", args->catalog, "The object of the --tle file (NORAD number, Alpha-5 allowed)");
+  cmd->add_option("--catalog", args->catalog,
+                  "The object of the --tle file (NORAD number; Alpha-5 as A0001 or 100001)");
   CLI::Option* line1 = cmd->add_option("--line1", args->line1, "SGP4 from these two lines instead of a file");
   cmd->add_option("--line2", args->line2, "The element set's line 2");
   cmd->add_option("--start", args->start,

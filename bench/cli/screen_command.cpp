@@ -12,6 +12,23 @@
 
 namespace cambench::cli {
 
+namespace {
+
+// --catalog as a TLE writes it (five characters, Alpha-5 allowed) or as the CSVs write an Alpha-5
+// number (A0001 as 100001, up to Z9999, 339999), so that a number read off a table selects its set.
+std::int64_t catalog_option(const std::string& text) {
+  if (text.size() == 6 &&
+      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    const std::int64_t number = std::stoll(text);
+    if (number >= 100000 && number <= 339999) return number;
+    throw std::invalid_argument(quoted_value(text) +
+                                " is beyond the Alpha-5 numbers (100000 to 339999, A0000 to Z9999)");
+  }
+  return parse_catalog_number(text);
+}
+
+}  // namespace
+
 TwoLineElementSet select_element_set(const std::string& file, const std::string& catalog,
                                      const std::string& line1, const std::string& line2,
                                      const std::string& file_option) {
@@ -32,7 +49,7 @@ TwoLineElementSet select_element_set(const std::string& file, const std::string&
   }
   std::int64_t number = 0;
   try {
-    number = parse_catalog_number(catalog);
+    number = catalog_option(catalog);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--catalog: ") + e.what());
   }
@@ -66,7 +83,7 @@ std::vector<std::string> screening_options_given(const CLI::App& command) {
 void add_screening_options(CLI::App* cmd, ScreeningArgs* args, bool against_option) {
   cmd->add_option("--protected", args->protected_file, "The protected object's element sets (a TLE file)");
   cmd->add_option("--catalog", args->catalog,
-                  "The protected object in that file (NORAD number, Alpha-5 allowed)");
+                  "The protected object in that file (NORAD number; Alpha-5 as A0001 or 100001)");
   cmd->add_option("--line1", args->line1, "The protected object as two lines instead of a file");
   cmd->add_option("--line2", args->line2, "Its line 2");
   if (against_option)

@@ -86,6 +86,23 @@ TEST(ScreenCommandTest, ATwinIsReportedAndNotImported) {
   EXPECT_FALSE(std::filesystem::exists(bank));
 }
 
+// An Alpha-5 object is written in the CSVs as its number (A0001 as 100001): --catalog takes it back
+// in either form.
+TEST(ScreenCommandTest, AnAlpha5NumberSelectsItsSetInEitherForm) {
+  const std::string file = cambench::testing::scratch_folder() + "cambench_alpha5.tle";
+  std::ofstream(file)
+      << with_checksum("1 A0001U 99025A   21275.03812868  .00000659  00000-0  35477-3 0  9994") << "\n"
+      << with_checksum("2 A0001  99.0481 299.5720 0015544 109.4998 304.7581 14.16376603154110") << "\n";
+  const std::string args = "propagate --tle " + file + " --duration 60 --catalog ";
+  const Result letter = run(args + "A0001"), number = run(args + "100001");
+  ASSERT_EQ(letter.exit_code, 0) << letter.err;
+  ASSERT_EQ(number.exit_code, 0) << number.err;
+  EXPECT_EQ(letter.out, number.out);
+  const Result beyond = run(args + "340000");
+  EXPECT_EQ(beyond.exit_code, 2);
+  EXPECT_NE(beyond.err.find("'340000' is beyond the Alpha-5 numbers"), std::string::npos) << beyond.err;
+}
+
 TEST(ScreenCommandTest, ScreenRefusesBadInputAndWritesNothing) {
   const std::string tle = std::string(CAMBENCH_DATA_DIR) + "/tle/";
   const std::string out = cambench::testing::scratch_folder() + "cambench_screen_bad.csv";
