@@ -136,35 +136,50 @@ class PairWalk {
     return s;
   }
 
-  // The zero of g in [a, b] (g(a) < 0 <= g(b)) to 1 us, by the Illinois variant of regula falsi.
+  // The zero of g in [a, b] (g(a) < 0 <= g(b)) to 1 us, then the distance's minimum near it.
   std::optional<ScreenedConjunction> refine(double a, double ga, double b, double gb) {
-    std::optional<PairSample> at;
+    double speed_mps = 0.0;  // at the last sample of g, the zero's
+    const auto g = [&](double t) -> std::optional<double> {
+      const std::optional<PairSample> at = sample(t);
+      if (!at) return std::nullopt;
+      speed_mps = at->dv.norm();
+      return at->g;
+    };
+    const std::optional<double> zero = bracketed_zero(a, ga, b, gb, g);
+    if (!zero) return std::nullopt;
+    const std::optional<double> tca = distance_minimum_near(*zero, speed_mps);
+    if (!tca) return std::nullopt;
+    const std::optional<PairSample> at = sample(*tca);
+    if (!at) return std::nullopt;
+    return conjunction_at(*tca, *at, false);
+  }
+
+  // The zero of f between a < b, where f has opposite signs, to 1 us by the Illinois variant of
+  // regula falsi; none when a sample fails. Used for g and for the distance's slope alike.
+  template <typename F>
+  static std::optional<double> bracketed_zero(double a, double fa, double b, double fb, const F& f) {
     double c = b;
     int side = 0;
     for (int iteration = 0; iteration < 100; ++iteration) {
       const double previous_c = c;
-      c = (a * gb - b * ga) / (gb - ga);
+      c = (a * fb - b * fa) / (fb - fa);
       if (!(c > a && c < b)) c = 0.5 * (a + b);
-      at = sample(c);
-      if (!at) return std::nullopt;
-      if (at->g < 0.0) {
+      const std::optional<double> fc = f(c);
+      if (!fc) return std::nullopt;
+      if ((*fc < 0.0) == (fa < 0.0)) {
         a = c;
-        ga = at->g;
-        if (side == -1) gb *= 0.5;
+        fa = *fc;
+        if (side == -1) fb *= 0.5;
         side = -1;
       } else {
         b = c;
-        gb = at->g;
-        if (side == +1) ga *= 0.5;
+        fb = *fc;
+        if (side == +1) fa *= 0.5;
         side = +1;
       }
-      if (std::fabs(c - previous_c) < 1e-6 || b - a < 1e-6 || at->g == 0.0) break;
+      if (std::fabs(c - previous_c) < 1e-6 || b - a < 1e-6 || *fc == 0.0) break;
     }
-    const std::optional<double> tca = distance_minimum_near(c, at->dv.norm());
-    if (!tca) return std::nullopt;
-    at = sample(*tca);
-    if (!at) return std::nullopt;
-    return conjunction_at(*tca, *at, false);
+    return c;
   }
 
   // SGP4's velocities are not exactly the derivative of its positions (up to 0.3 m/s on the Fengyun
@@ -196,42 +211,13 @@ class PairWalk {
       const std::optional<double> sb = slope(b);
       if (!sb) return std::nullopt;
       if (*sb == 0.0) return b;
-      if ((*sb < 0.0) != (sa < 0.0)) return zero_of_slope(a, sa, b, *sb, slope);
+      if ((*sb < 0.0) != (sa < 0.0))
+        return direction > 0.0 ? bracketed_zero(a, sa, b, *sb, slope) : bracketed_zero(b, *sb, a, sa, slope);
       if (b == low || b == high) return t0;
       a = b;
       sa = *sb;
       step *= 2.0;
     }
-  }
-
-  // The zero of `slope` between a and b (of opposite signs), to 1 us, by Illinois regula falsi.
-  template <typename Slope>
-  std::optional<double> zero_of_slope(double a, double sa, double b, double sb, const Slope& slope) {
-    if (a > b) {
-      std::swap(a, b);
-      std::swap(sa, sb);
-    }
-    double c = a;
-    int side = 0;
-    for (int iteration = 0; iteration < 100 && b - a > 1e-6; ++iteration) {
-      c = (a * sb - b * sa) / (sb - sa);
-      if (!(c > a && c < b)) c = 0.5 * (a + b);
-      const std::optional<double> sc = slope(c);
-      if (!sc) return std::nullopt;
-      if (*sc == 0.0) return c;
-      if ((*sc < 0.0) == (sa < 0.0)) {
-        a = c;
-        sa = *sc;
-        if (side == -1) sb *= 0.5;
-        side = -1;
-      } else {
-        b = c;
-        sb = *sc;
-        if (side == +1) sa *= 0.5;
-        side = +1;
-      }
-    }
-    return c;
   }
 
   static ScreenedConjunction conjunction_at(double t, const PairSample& at, bool co_moving) {
