@@ -55,12 +55,9 @@ TEST(ScreenCommandTest, ScreenWritesTheConjunctionsOfTheCore) {
   EXPECT_EQ(two.out, std::string(std::istreambuf_iterator<char>(again), {}));
 }
 
-// A line with its checksum (column 69) made again: digits summed, a minus sign counting 1, mod 10.
+// A hand-edited line with its checksum (column 69) made again by the reader's own rule.
 std::string with_checksum(std::string line) {
-  int sum = 0;
-  for (std::size_t k = 0; k + 1 < line.size(); ++k)
-    sum += line[k] == '-' ? 1 : (line[k] >= '0' && line[k] <= '9' ? line[k] - '0' : 0);
-  line.back() = static_cast<char>('0' + sum % 10);
+  line.back() = static_cast<char>('0' + cambench::tle_checksum(line));
   return line;
 }
 
